@@ -1,4 +1,4 @@
-/* msk_sim.h -- forward dynamics of a model on ODE (lib/sim.c).
+/* msk_sim.h -- forward dynamics of a model on ODE (lib/sim*.c).
  *
  * Include after msk.h.  (To be included by msk.h.)
  *
@@ -11,7 +11,7 @@
  *             joint (ankle, subtalar, mtp, and the coupled walker knee): an
  *             ODE hinge about the instantaneous screw axis of the joint at the
  *             current coordinate, re-aimed every step, with coordinate
- *             projection (see lib/sim.c: exact coupled kinematics, no drift);
+ *             projection (see lib/sim_kin.c: exact coupled kinematics, no drift);
  *   ball      three free rotations r1 r2 r3 (identity functions, orthonormal
  *             axes, no translation; the hip): ODE ball + Euler AMotor (stops);
  *   driven    every moving axis follows a coordinate of another joint (the
@@ -42,8 +42,8 @@
  * a leapfrog start (the first step's velocity set to the half-step value,
  * fixed pelvis only), BDF2 for the fibre lengths, an exponential
  * activation step, and the passive moments and the stops of the re-aimed
- * hinges and ball joints as centred spring-damper motor rows (lib/sim.c,
- * pas_motor; the stops' penetration averaged over the step's sweep;
+ * hinges and ball joints as centred spring-damper motor rows
+ * (lib/sim_passive.c, pas_motor; the stops' penetration averaged over the step's sweep;
  * fixed-axis hinges keep ODE's stop).  Step h vs h/4, every coordinate,
  * every step over 1 s (test_sim): the Fig. 15 run within 0.2 deg at 4 ms;
  * pulse trains on all muscles (the benchmark's run) within 0.29 deg at
@@ -77,7 +77,7 @@ typedef struct msk_sim_opts {
 	double path_tol;        /* wrapped muscle paths: exact evaluation when a
 	                         * coordinate the muscle crosses has moved by more
 	                         * than path_tol (rad) since the last one, else the
-	                         * tangent points are held on their bodies (lib/sim.c);
+	                         * tangent points are held on their bodies (lib/sim_path.c);
 	                         * 0: exact every step [MSK_SIM_PATH_TOL] */
 	int fast;               /* 1: fast mode (below) [0] */
 	const struct msk_surr *surr;  /* fast mode: a fit of m to use (msk_surr_new;
@@ -101,7 +101,7 @@ typedef struct msk_sim_opts {
  * (Falisse 2019); the knee converted to flexion-positive; mtp: the linear
  * spring of Falisse et al. 2022 (PLoS ONE 17:e0256311), klin = 25 N m/rad,
  * d = 2 N m s/rad.  Applied through ODE angular motors as a linearly
- * implicit spring-damper (stable at any step, see lib/sim.c).
+ * implicit spring-damper (stable at any step, see lib/sim_passive.c).
  * Joint stops (clamped coordinates, paper Table 6) are ODE stops that act
  * as a one-sided spring-damper (stop_k, stop_d) beyond the range. */
 typedef struct msk_sim_passive {

@@ -1,101 +1,23 @@
-/* sim.c -- forward dynamics of a model on ODE, driven by muscle excitations.
+/* sim.c -- forward dynamics of a model on ODE, driven by muscle excitations
+ * (msk_sim.h): the public API and the step.
  *
- * Representation (msk_sim.h gives the joint kinds).  The model state is kept
- * in generalized coordinates q, qd (the model's own coordinates); ODE holds
- * the same state in maximal coordinates and does the rigid-body dynamics:
- * joint constraints, joint stops (LCP; soft: a spring-damper through stop
- * ERP/CFM), gravity, gyroscopic terms, the passive joint moments (motor rows,
- * linearly implicit and centred: see pas_motor), and the muscle and ligament forces
- * applied at their path points.  One step is
- *   1. apply the forces of the current state (paths at q_n; wrapped muscle
- *      paths held on their bodies between exact evaluations, see cpath),
- *   2. aim every hinge at the instantaneous screw axis of its joint at q_n,
- *      set the stops, dWorldStep(h),
- *   3. read q_{n+1}, qd_{n+1} back from the ODE bodies (hinge angle
- *      increments, ball joints by z-x-y / r1-r2-r3 angle extraction),
- *   4. project the bodies below a coupled hinge (the knee) onto the exact
- *      coupled pose of the new coordinate (positions; ODE's next constraint
- *      solve makes the velocities consistent), so the knee follows the
- *      model's coupled functions exactly and does not drift; plain hinges
- *      and ball joints are ODE's own (drift corrected by ERP),
- *   5. muscle states: activation by an exponential step; fibre length by
- *      implicit Euler (Newton on the force balance, fibre_fast, falling back
- *      to the safeguarded Newton on g(x) = x - lm - h f(x), f from
- *      msk_mtu_deriv) at the geometry of q_{n+1}, then the tendon and
- *      ligament forces at t_{n+1}.
- *
- * Fast mode (msk_sim.h): the same step with eval_fast for the path work
- * (fit at q_{n+1}; dL/dt = -sum r_c qd_c) and fast_forces for step 1
- * (Q_c = sum r_c F as joint torques), BDF2 fibres, and the hip and knee
- * stops as penalty rows.  Both modes take the leapfrog start, the
- * exponential activation step and the centred passive rows below: each
- * removes a first-order error.  Measured step h vs h/4 over 1 s, every
- * step compared, on two runs: the Fig. 15 run and the benchmark's pulse
- * trains on all muscles (which drive every joint into its stops).  Fast
- * mode before: Fig. 15 0.43 deg at 2.5 ms, but pulse trains 1.49 deg (hip
- * rotation swinging between its stop and -20 deg at ~100 deg/s); each
- * change below on the pulse run at 2.5 ms: excitation at the step midpoint
- * 0.99 deg; exponential activation 0.45; centred passive rows and hip/knee
- * stops 0.30 (Fig. 15: 0.27; 0.42 since glmax1 wraps continuously at the
- * hip rotation stop, lib/path.c); the stops' penetration averaged over
- * the step's sweep 0.29 (Fig. 15 0.09), and 0.40 at 4 ms, the default
- * fast step since.  Default mode, 1 ms vs 0.25 ms, Fig. 15
- * run: 0.32 deg before, 0.23 with the three shared changes:
- *   leapfrog start (fixed pelvis): ODE's step (v += h a(x); x += h v) is the leapfrog
- *     scheme when its velocity is read as the half-step one; starting from
- *     v_0 instead of v_{-1/2} leaves a velocity offset h a_0 / 2 that
- *     persists (an O(h) error): after the first step the state is reset to
- *     qd = (qd_0 + qd_1) / 2, q = q_1 - h (qd_1 - qd_0) / 2;
- *   BDF2 fibres: lm1 = (4 lm0 - lm_-1) / 3 + (2 h / 3) f(lm1), the implicit
- *     Euler solver with lm0' = (4 lm0 - lm_-1) / 3, h' = 2 h / 3, and a
- *     quadratic predictor;
- *   activation: a1 = u + (a0 - u) exp(-h / tau(a_mid)), a_mid from an
- *     implicit Euler predictor (implicit Euler alone is first order: with
- *     tau_act = 10 ms it lags the pulses by ~h/2);
- *   passive moments and stops: centred rows (pas_motor).  The stops of the
- *     re-aimed knee hinge and of the ball hip are penalty rows on the
- *     model's coordinates (ODE's stops there act on ODE's own angle
- *     measures, re-set every step); fixed-axis hinges keep ODE's stop.
- *     Tried and measured worse on the pulse run at 4 ms: every stop as a
- *     centred row (1.88 deg: the ankle hitting its stop at ~200 deg/s is
- *     under-resolved, and the centred row lets it in deeper), every stop as
- *     a fully implicit row (0.80), half implicit (0.54); kept: 0.41.
- * Cost per step (bench_simulate, pulse trains, 4 ms): ~27 us: the fit
- * ~20 %, fibres ~20 % (Newton until a step below 1e-6 lopt: 1e-5 left a
- * BDF2 residual of 1e-7 lopt, the test's bound), dWorldStep ~15 % (the
- * passive/stop motor rows unbounded, so ODE factors them instead of
- * pivoting them in its LCP: -7 %), kinematics (sin/cos, 3x3 products of
- * the body poses) ~12 %; dWorldQuickStep is no
- * cheaper for these 10 bodies (10 iterations: the same time, and 1.0 deg
- * from the direct solver).
- *
- * Cost per 1 ms step of the default model (88 MTUs, 20 ligaments): about
- * 60 us, of which ODE's dWorldStep ~14 us; exact paths every step ~120 us. 
- *
- * Why the coupled knee is a re-aimed hinge with projection: ODE's joints
- * cannot express a rotation whose axis and centre move as functions of the
- * angle (walker knee: tibial rotation up to 15 deg and 7 mm of translation
- * over 0-120 deg of flexion).  A fixed hinge would miss that motion by up
- * to 15 deg.  The instantaneous screw axis gives the exact velocity space of
- * the tibia relative to the femur at each step (up to the small pitch, which
- * the velocity projection puts back), and the position projection puts the
- * tibia on the exact coupled pose, so the pose error is zero at every step
- * (checked by test_sim).  What remains is a dynamics error of order h (the
- * axis is held fixed within a step): it vanishes with the step, which the
- * convergence test measures.
- *
- * Driven bodies (patella): placed from the coupled coordinates; their mass
- * is lumped into the parent rigid body at the initial posture (0.086 kg per
- * patella, moved by a few cm over the knee range); a force F at a point x on
- * them acts on the parent body at x plus a generalized force
- * F . dx/dtheta on the driving coordinate theta, applied as a torque pair
- * about the driving hinge (virtual work, exact for the model's kinematics).
- *
- * Path forces: a tension F along a path with points x_k (msk_path_eval) puts
- * F (u_k - u_{k-1}) on point k, u_k the unit vector from x_k to x_{k+1}, on
- * the body the point moves with; the MTU lengthening speed is
- * -sum (u_k - u_{k-1}) . v_k, its exact dual (tangent points slide without
- * changing the length to first order).
+ * The state is kept in the model's own coordinates q, qd; ODE holds it in
+ * maximal coordinates and does the rigid-body dynamics (joint constraints,
+ * stops, gravity, the passive rows of sim_passive.c).  One step:
+ *   1. the forces of the current state: muscles and ligaments at their path
+ *      points (sim_path.c) or, in fast mode, as joint torques (sim_fast.c);
+ *   2. hinges re-aimed at their joint's screw axis at q_n (sim_kin.c), the
+ *      passive and stop rows set, dWorldStep(h);
+ *   3. q_{n+1}, qd_{n+1} read back from the bodies (sim_kin.c);
+ *   4. the bodies below a coupled hinge (the knee) projected onto the exact
+ *      coupled pose of the new coordinate, so the knee does not drift;
+ *   5. activations by an exponential step, then the paths, fibre lengths
+ *      (sim_fibre.c) and forces at the geometry of q_{n+1}.
+ * Every part that would leave a first-order error in h is made second order
+ * (the leapfrog start below, the exponential activation step, BDF2 fibres in
+ * fast mode, centred passive rows): the step-size convergence is measured by
+ * test_sim, and the history of those measurements and of the cost per step
+ * is in bench/README.md.
  */
 #include "sim_impl.h"
 
@@ -162,13 +84,13 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 	s->pas = calloc((size_t)(nc ? nc : 1), sizeof *s->pas);
 	s->cp = malloc(sizeof *s->cp * (size_t)(m->nmus + 1));
 	s->cq = malloc(sizeof(double) * (size_t)(m->nmus * nc + 1));
-	s->fg = malloc(sizeof(double) * (size_t)(2 * m->nmus + 1));
-	for (i = 0; s->fg && i < m->nmus; i++) {
-		double hh = m->mus[i].lopt * sin(m->mus[i].alpha0);
-		s->fg[2 * i] = msk_mtu_lm_min(&m->mus[i]);
-		s->fg[2 * i + 1] = hh * hh;
+	s->fibre_geom = malloc(sizeof(double) * (size_t)(2 * m->nmus + 1));
+	for (i = 0; s->fibre_geom && i < m->nmus; i++) {
+		double thick = m->mus[i].lopt * sin(m->mus[i].alpha0);
+		s->fibre_geom[2 * i] = msk_mtu_lm_min(&m->mus[i]);
+		s->fibre_geom[2 * i + 1] = thick * thick;
 	}
-	if (!s->fg || !s->pas || !s->cp || !s->cq || !s->j || !s->cfree || !s->q || !s->qs || !s->P || !s->u || !s->ll || !s->mp || !s->lp) {
+	if (!s->fibre_geom || !s->pas || !s->cp || !s->cq || !s->j || !s->cfree || !s->q || !s->qs || !s->P || !s->u || !s->ll || !s->mp || !s->lp) {
 		msk_sim_free(s);
 		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
 	}
@@ -226,7 +148,7 @@ void msk_sim_free(msk_sim *s)
 	}
 	free(s->b); free(s->j); free(s->cfree); free(s->q); free(s->qs); free(s->P);
 	free(s->u); free(s->ll); free(s->mp); free(s->lp); free(s->pas); free(s->cp); free(s->cq);
-	msk_surr_free(s->own_surr); free(s->xc); free(s->xr); free(s->Q); free(s->lmp); free(s->fg);
+	msk_surr_free(s->own_surr); free(s->xc); free(s->xr); free(s->Q); free(s->lmp); free(s->fibre_geom);
 	free(s);
 }
 
@@ -297,7 +219,8 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	int i, jj, c, rc;
 	double *qd0 = s->qs + 2 * m->ncoord;
 	double z[3] = { 0, 0, 0 };
-	/* 1. forces of the current state */
+	/* 1. forces of the current state (muscles and ligaments; other external
+	 * forces join here) */
 	for (jj = 0; jj < m->njoint; jj++) {
 		s->j[jj].tau = 0;
 		if (s->j[jj].kind == J_BALL) sim_ball_dual(s, jj, s->j[jj].dual);
@@ -331,7 +254,11 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	if ((rc = check(s, err))) return rc;
 	for (c = 0; c < m->ncoord; c++) s->qdd[c] = (s->qd[c] - qd0[c]) / s->h;
 	if (s->nstep == 0 && !s->froot) {
-		/* leapfrog start (see the top of the file) */
+		/* leapfrog start (fixed pelvis): ODE's step (v += h a(x); x += h v)
+		 * is the leapfrog scheme when its velocity is read as the half-step
+		 * one; starting from v_0 instead of v_{-1/2} would leave a velocity
+		 * offset h a_0 / 2 that persists (an O(h) error), so after the first
+		 * step qd = (qd_0 + qd_1) / 2, q = q_1 - h (qd_1 - qd_0) / 2 */
 		for (c = 0; c < m->ncoord; c++) {
 			if (!s->cfree[c]) continue;
 			s->q[c] -= 0.5 * s->h * (s->qd[c] - qd0[c]);
@@ -347,19 +274,8 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 		sim_set_bodies(s, 1, z, z);
 	}
 	s->nstep++;
-	{
-		double wr[3] = { 0, 0, 0 }, vr[3] = { 0, 0, 0 };
-		int b;
-		for (b = 1; b < m->nbody; b++)
-			if (s->b[b].kind == B_DYN && s->j[m->body[b].joint].kind == J_FREE) {
-				memcpy(wr, dBodyGetAngularVel(s->b[b].id), sizeof wr);
-				memcpy(vr, dBodyGetLinearVel(s->b[b].id), sizeof vr);
-			}
-		sim_project_coupled(s);
-		sim_poses(s, s->q, NULL, s->P);
-		(void)wr; (void)vr;
-	}
-	(void)z;
+	sim_project_coupled(s);
+	sim_poses(s, s->q, NULL, s->P);
 	/* 5. muscle states */
 	for (i = 0; i < m->nmus; i++) {
 		const msk_muscle *mu = &m->mus[i];
@@ -370,7 +286,9 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 		if (!(tau > 0)) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "muscle %s: activation time constants must be positive", mu->name);
 		{
 			/* exponential step with the time constant at the midpoint
-			 * (second order; the implicit Euler predictor gives it) */
+			 * (second order; the implicit Euler predictor gives it;
+			 * implicit Euler alone is first order: with tau_act = 10 ms
+			 * it lags the pulses by ~h/2) */
 			double am = 0.5 * (a + (a + s->h * u / tau) / (1 + s->h / tau));
 			tau = u > am ? mu->tau_act * (0.5 + 1.5 * am) : mu->tau_deact / (0.5 + 1.5 * am);
 			s->a[i] = msk_act_clip(mu, u + (a - u) * exp(-s->h / tau));

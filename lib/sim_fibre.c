@@ -1,4 +1,6 @@
-/* sim_fibre.c -- fibre-length states of the simulation's muscles (lib/sim.c). */
+/* sim_fibre.c -- fibre-length states of the simulation's muscles (lib/sim.c):
+ * one implicit step of the fibre length per muscle, by Newton on the force
+ * balance with a safeguarded fallback. */
 #include "sim_impl.h"
 
 static int fibre_rate(const msk_muscle *mu, double lmt, double vmt, double a, double lm, double *f, msk_mtu_out *o)
@@ -46,28 +48,30 @@ int sim_fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, doubl
  * over), takes 2-3 iterations.  Returns 0 with *lm1 and *ft, or 1 when it
  * cannot vouch for the root (non-decreasing R, clamp at the shortest fibre,
  * no convergence): the caller falls back to fibre_step. */
-static int fibre_fast_tol(const msk_muscle *mu, const double *fg, double lmt, double a, double lm0, double h, double x0,
+static int fibre_fast_tol(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
                           double tol, double *lm1, double *ft);
-int sim_fibre_fast(const msk_muscle *mu, const double *fg, double lmt, double a, double lm0, double h, double x0,
+int sim_fibre_fast(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
                       double *lm1, double *ft)
 {
-	return fibre_fast_tol(mu, fg, lmt, a, lm0, h, x0, 1e-13, lm1, ft);
+	return fibre_fast_tol(mu, fibre_geom, lmt, a, lm0, h, x0, 1e-13, lm1, ft);
 }
 
 /* the force balance R(x) of fibre_fast and its derivative dR/dx; *t the
- * normalised tendon force at x, *dt its derivative dt/dx */
-static double fibre_R(const msk_muscle *mu, double hh2, double lmt, double a, double lm0, double kv, double x, double *dR, double *t, double *dt)
+ * normalised tendon force at x, *dt its derivative dt/dx.  thick_sq: the
+ * squared fibre thickness (constant-thickness pennation); dvn_dx: the
+ * normalised fibre velocity per metre of x, 1 / (h vmax lopt) */
+static double fibre_R(const msk_muscle *mu, double thick_sq, double lmt, double a, double lm0, double dvn_dx, double x, double *dR, double *t, double *dt)
 {
 	double il = 1 / mu->lopt;
-	double p = sqrt(x * x - hh2), ca = p / x, e = (lmt - p - mu->lts) / mu->lts;
-	double dft, dfl, dfp, dfv, fl, fp, fv, v = (x - lm0) * kv, dca;
+	double p = sqrt(x * x - thick_sq), ca = p / x, e = (lmt - p - mu->lts) / mu->lts;
+	double dft, dfl, dfp, dfv, fl, fp, fv, v = (x - lm0) * dvn_dx, dca;
 	*t = msk_mtu_ft(e, &dft);
 	fl = msk_mtu_fl(x * il, &dfl);
 	fp = msk_mtu_fpe(x * il, &dfp);
 	fv = msk_mtu_fv(v, &dfv);
-	dca = hh2 / (x * x * p);
+	dca = thick_sq / (x * x * p);
 	*dt = -dft * (x / p) / mu->lts;
-	*dR = -dft * (x / p) / (mu->lts * ca) - *t * dca / (ca * ca) - (dfp + a * dfl * fv) * il - (a * fl * dfv + mu->damping) * kv;
+	*dR = -dft * (x / p) / (mu->lts * ca) - *t * dca / (ca * ca) - (dfp + a * dfl * fv) * il - (a * fl * dfv + mu->damping) * dvn_dx;
 	return *t / ca - fp - a * fl * fv - mu->damping * v;
 }
 
@@ -77,20 +81,20 @@ static double fibre_R(const msk_muscle *mu, double hh2, double lmt, double a, do
  * there: if R(lo) <= 0 the root lies below lo and the fibre stays at lo
  * (what fibre_step's clamp converges to: a slack tendon, the fibre at its
  * limit), else Newton goes on from between lo and x. */
-static int fibre_fast_tol(const msk_muscle *mu, const double *fg, double lmt, double a, double lm0, double h, double x0,
+static int fibre_fast_tol(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
                           double tol, double *lm1, double *ft)
 {
-	/* fg: the muscle's shortest fibre and squared fibre thickness (s->fg) */
-	double lo = fg[0], hh2 = fg[1], kv = 1 / (h * mu->vmax * mu->lopt), x = x0, R, dR, t, dt, dx;
+	/* fibre_geom: the muscle's shortest fibre and squared fibre thickness (s->fibre_geom) */
+	double lo = fibre_geom[0], thick_sq = fibre_geom[1], dvn_dx = 1 / (h * mu->vmax * mu->lopt), x = x0, R, dR, t, dt, dx;
 	int it;
 	if (!(x > lo)) x = lm0 > lo ? lm0 : lo * 1.0001;
 	for (it = 0; it < 12; it++) {
-		R = fibre_R(mu, hh2, lmt, a, lm0, kv, x, &dR, &t, &dt);
+		R = fibre_R(mu, thick_sq, lmt, a, lm0, dvn_dx, x, &dR, &t, &dt);
 		if (!(dR < 0)) return 1;
 		dx = -R / dR;
 		if (fabs(dx) > 0.1 * mu->lopt) dx = dx > 0 ? 0.1 * mu->lopt : -0.1 * mu->lopt;
 		if (!(x + dx > lo)) {
-			double Rl = fibre_R(mu, hh2, lmt, a, lm0, kv, lo, &dR, &t, &dt);
+			double Rl = fibre_R(mu, thick_sq, lmt, a, lm0, dvn_dx, lo, &dR, &t, &dt);
 			if (!(Rl > 0)) {
 				*lm1 = lo;
 				*ft = t * mu->f0;
@@ -111,8 +115,12 @@ static int fibre_fast_tol(const msk_muscle *mu, const double *fg, double lmt, do
 	return 1;
 }
 
-/* muscle state at the new geometry: fibre length by implicit Euler (or the
- * static equilibrium at the start), tendon force into s->ft[i] */
+/* muscle state at the new geometry (fast mode): fibre length by BDF2 after
+ * the first step (implicit Euler on it, or the static equilibrium at the
+ * start), tendon force into s->ft[i].  BDF2,
+ *   lm1 = (4 lm0 - lm_-1) / 3 + (2 h / 3) f(lm1),
+ * is the implicit Euler solver with lm0' = (4 lm0 - lm_-1) / 3 and
+ * h' = 2 h / 3 (h_eff), started from a quadratic predictor. */
 int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 {
 	const msk_muscle *mu = &s->m->mus[i];
@@ -126,10 +134,10 @@ int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 		if (!rc) s->lm[i] = o.lm;
 		s->vm[i] = 0;
 	} else {
-		double x, f, lm0 = s->lm[i], hh = s->h, x0 = s->lm[i] + s->h * s->vm[i];
-		if (s->nfib > 0) { lm0 = (4 * s->lm[i] - s->lmp[i]) / 3; hh = 2 * s->h / 3; }
+		double x, f, lm0 = s->lm[i], h_eff = s->h, x0 = s->lm[i] + s->h * s->vm[i];
+		if (s->nfib > 0) { lm0 = (4 * s->lm[i] - s->lmp[i]) / 3; h_eff = 2 * s->h / 3; }
 		if (s->nfib > 1) x0 = 3 * (s->lm[i] - s->lmp[i]) + s->lmpp[i];
-		if (!fibre_fast_tol(mu, s->fg + 2 * i, s->lmt[i], s->a[i], lm0, hh, x0, s->surr ? 1e-6 : 1e-7, &x, &f)) {
+		if (!fibre_fast_tol(mu, s->fibre_geom + 2 * i, s->lmt[i], s->a[i], lm0, h_eff, x0, s->surr ? 1e-6 : 1e-7, &x, &f)) {
 			s->vm[i] = (x - s->lm[i]) / s->h;
 			s->lmpp[i] = s->lmp[i];
 			s->lmp[i] = s->lm[i];
@@ -137,7 +145,7 @@ int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 			s->ft[i] = f;
 			return 0;
 		}
-		rc = sim_fibre_step(mu, s->lmt[i], s->vmt[i], s->a[i], lm0, hh, &x, &o);
+		rc = sim_fibre_step(mu, s->lmt[i], s->vmt[i], s->a[i], lm0, h_eff, &x, &o);
 		if (!rc) { s->vm[i] = (x - s->lm[i]) / s->h; s->lmpp[i] = s->lmp[i]; s->lmp[i] = s->lm[i]; s->lm[i] = x; }
 	}
 	if (rc || !isfinite(o.ft) || !isfinite(s->lm[i]))

@@ -87,7 +87,8 @@ struct msk_sim {
 	double *xr;                      /* moment arms, same layout (muscles, then ligaments) */
 	double *Q;                       /* generalised forces of muscles and ligaments [ncoord] */
 	double *lmp, *lmpp;              /* fibre lengths one and two steps back (BDF2, predictor) */
-	double *fg;                      /* per muscle: shortest fibre, squared fibre thickness [2 nmus] */
+	double *fibre_geom;               /* per muscle: shortest fibre, squared fibre thickness
+	                                  * (lopt sin alpha0)^2 [2 nmus] */
 	long nfib;                       /* fibre steps since the start */
 	long nstep;                      /* steps since the start */
 	int froot;                       /* a free root body */
@@ -139,7 +140,7 @@ int sim_eval_paths(msk_sim *s, int init, msk_err *err);
 /* sim_fibre.c */
 int sim_fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, double lm0, double h,
                    double *lm1, msk_mtu_out *o);
-int sim_fibre_fast(const msk_muscle *mu, const double *fg, double lmt, double a, double lm0, double h, double x0,
+int sim_fibre_fast(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
                    double *lm1, double *ft);
 int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err);
 

@@ -1,6 +1,27 @@
 /* sim_kin.c -- the model's coordinates and ODE's bodies (lib/sim.c):
  * body poses at q, ODE bodies set from (q, qd), hinge axes re-aimed,
- * (q, qd) read back after a step, the coupled knee projected. */
+ * (q, qd) read back after a step (hinge angle increments, ball joints by
+ * z-x-y / r1-r2-r3 angle extraction), the coupled knee projected.
+ *
+ * Why the coupled knee is a re-aimed hinge with projection: ODE's joints
+ * cannot express a rotation whose axis and centre move as functions of the
+ * angle (walker knee: tibial rotation up to 15 deg and 7 mm of translation
+ * over 0-120 deg of flexion).  A fixed hinge would miss that motion by up
+ * to 15 deg.  The instantaneous screw axis gives the exact velocity space of
+ * the tibia relative to the femur at each step (up to the small pitch, which
+ * the velocity projection puts back), and the position projection puts the
+ * tibia on the exact coupled pose, so the pose error is zero at every step
+ * (checked by test_sim).  What remains is a dynamics error of order h (the
+ * axis is held fixed within a step): it vanishes with the step, which the
+ * convergence test measures.  Plain hinges and ball joints are ODE's own
+ * (drift corrected by ERP).
+ *
+ * Driven bodies (patella): placed from the coupled coordinates; their mass
+ * is lumped into the parent rigid body at the initial posture (0.086 kg per
+ * patella, moved by a few cm over the knee range); a force F at a point x on
+ * them acts on the parent body at x plus a generalized force
+ * F . dx/dtheta on the driving coordinate theta, applied as a torque pair
+ * about the driving hinge (virtual work, exact for the model's kinematics). */
 #include "sim_impl.h"
 
 #include <stdlib.h>

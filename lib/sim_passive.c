@@ -63,7 +63,8 @@ void sim_pas_setup(msk_sim *s)
 		if (s->o.damping >= 0) { p->damp = s->o.damping; if (s->o.damping > 0) p->on = 1; }
 	}
 	/* fast mode: the stops of the re-aimed hinges and the ball joints are
-	 * penalty rows on the model's coordinates (pas_motor); fixed-axis
+	 * penalty rows on the model's coordinates (pas_motor; ODE's stops there
+	 * act on ODE's own angle measures, re-set every step); fixed-axis
 	 * hinges keep ODE's stop, which measures their coordinate exactly.
 	 * Not in the default mode: there the pulse run (1 ms vs 0.25 ms)
 	 * gets worse with them, 0.24 -> 0.78 deg */

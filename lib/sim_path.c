@@ -1,6 +1,12 @@
 /* sim_path.c -- muscle and ligament paths in the simulation (lib/sim.c):
  * forces at the path points, paths held on their bodies between exact
- * evaluations, and the default mode's forces of the current state. */
+ * evaluations, and the default mode's forces of the current state.
+ *
+ * Path forces: a tension F along a path with points x_k (msk_path_eval) puts
+ * F (u_k - u_{k-1}) on point k, u_k the unit vector from x_k to x_{k+1}, on
+ * the body the point moves with; the MTU lengthening speed is
+ * -sum (u_k - u_{k-1}) . v_k, its exact dual (tangent points slide without
+ * changing the length to first order). */
 #include "sim_impl.h"
 
 #include <stdlib.h>
@@ -98,7 +104,7 @@ int sim_eval_paths(msk_sim *s, int init, msk_err *err)
 			s->vm[i] = 0;
 		} else {
 			double x, f;
-			if (!sim_fibre_fast(mu, s->fg + 2 * i, s->lmt[i], s->a[i], s->lm[i], s->h, s->lm[i] + s->h * s->vm[i], &x, &f)) {
+			if (!sim_fibre_fast(mu, s->fibre_geom + 2 * i, s->lmt[i], s->a[i], s->lm[i], s->h, s->lm[i] + s->h * s->vm[i], &x, &f)) {
 				s->vm[i] = (x - s->lm[i]) / s->h;
 				s->lm[i] = x;
 				s->ft[i] = f;

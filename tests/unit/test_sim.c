@@ -377,7 +377,7 @@ static void test_soft_stop(void)
 }
 
 /* fast mode: the ball joint's stops are penalty rows on the model's
- * coordinates (lib/sim.c pas_motor).  The two-segment chain, knee locked,
+ * coordinates (lib/sim_passive.c pas_motor).  The two-segment chain, knee locked,
  * released at hip flexion 20 deg against a lower stop at 10 deg, viscous
  * damping 1 N m s/rad, passive table off: it rests where
  * kp (lo - th) = g (m1 c1 + m2 c2) sin th (segment centres of mass 0.17 and
