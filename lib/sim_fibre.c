@@ -11,7 +11,7 @@ static int fibre_rate(const msk_muscle *mu, double lmt, double vmt, double a, do
 /* implicit Euler on the fibre length: g(x) = x - lm0 - h f(x) = 0, by a
  * safeguarded Newton (derivative by a forward difference); o receives the
  * MTU state at the solution */
-int sim_fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, double lm0, double h,
+static int fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, double lm0, double h,
                       double *lm1, msk_mtu_out *o)
 {
 	double x = lm0, f, fd, lo = msk_mtu_lm_min(mu), dx = 1e-7 * mu->lopt, tol = 1e-10 * mu->lopt;
@@ -37,25 +37,6 @@ int sim_fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, doubl
 	return 0;
 }
 
-/* The same implicit Euler step by Newton on the force balance itself, with
- * the fibre velocity v = (x - lm0) / h as a function of the unknown fibre
- * length x (normalised by f0, analytic derivatives, no inner inversion of
- * the force-velocity curve):
- *   R(x) = F^T(e(x)) / cos(alpha(x)) - F^PE(x) - a F^L(x) F^V(v_n(x)) - d v_n(x)
- * v_n = v / (vmax lopt).  R is strictly decreasing for the step sizes used
- * (the -(a F^L F^V' + d) / (h vmax lopt) term dominates); its root is the
- * root of fibre_step's g.  Starts from x0 (the previous velocity carried
- * over), takes 2-3 iterations.  Returns 0 with *lm1 and *ft, or 1 when it
- * cannot vouch for the root (non-decreasing R, clamp at the shortest fibre,
- * no convergence): the caller falls back to fibre_step. */
-static int fibre_fast_tol(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
-                          double tol, double *lm1, double *ft);
-int sim_fibre_fast(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
-                      double *lm1, double *ft)
-{
-	return fibre_fast_tol(mu, fibre_geom, lmt, a, lm0, h, x0, 1e-13, lm1, ft);
-}
-
 /* the force balance R(x) of fibre_fast and its derivative dR/dx; *t the
  * normalised tendon force at x, *dt its derivative dt/dx.  thick_sq: the
  * squared fibre thickness (constant-thickness pennation); dvn_dx: the
@@ -75,14 +56,26 @@ static double fibre_R(const msk_muscle *mu, double thick_sq, double lmt, double 
 	return *t / ca - fp - a * fl * fv - mu->damping * v;
 }
 
-/* Newton on R from x0; stops when the step is below tol lopt (Newton's
+/* The same implicit Euler step by Newton on the force balance itself, with
+ * the fibre velocity v = (x - lm0) / h as a function of the unknown fibre
+ * length x (normalised by f0, analytic derivatives, no inner inversion of
+ * the force-velocity curve):
+ *   R(x) = F^T(e(x)) / cos(alpha(x)) - F^PE(x) - a F^L(x) F^V(v_n(x)) - d v_n(x)
+ * v_n = v / (vmax lopt).  R is strictly decreasing for the step sizes used
+ * (the -(a F^L F^V' + d) / (h vmax lopt) term dominates); its root is the
+ * root of fibre_step's g.  Starts from x0 (the previous velocity carried
+ * over), takes 2-3 iterations.  Returns 0 with *lm1 and *ft, or 1 when it
+ * cannot vouch for the root (non-decreasing R, clamp at the shortest fibre,
+ * no convergence): the caller falls back to fibre_step.
+ *
+ * Newton on R from x0; stops when the step is below tol lopt (Newton's
  * error after it is ~ (R''/2R') dx^2; measured BDF2 residual 6e-9 lopt for
  * tol = 1e-6 at the fast mode's steps, 1e-7 for 1e-5).  A step below the shortest fibre lo is clamped
  * there: if R(lo) <= 0 the root lies below lo and the fibre stays at lo
  * (what fibre_step's clamp converges to: a slack tendon, the fibre at its
  * limit), else Newton goes on from between lo and x. */
-static int fibre_fast_tol(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
-                          double tol, double *lm1, double *ft)
+static int fibre_fast(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
+                      double tol, double *lm1, double *ft)
 {
 	/* fibre_geom: the muscle's shortest fibre and squared fibre thickness (s->fibre_geom) */
 	double lo = fibre_geom[0], thick_sq = fibre_geom[1], dvn_dx = 1 / (h * mu->vmax * mu->lopt), x = x0, R, dR, t, dt, dx;
@@ -115,12 +108,14 @@ static int fibre_fast_tol(const msk_muscle *mu, const double *fibre_geom, double
 	return 1;
 }
 
-/* muscle state at the new geometry (fast mode): fibre length by BDF2 after
- * the first step (implicit Euler on it, or the static equilibrium at the
- * start), tendon force into s->ft[i].  BDF2,
+/* muscle state at the new geometry: fibre length by implicit Euler (fast
+ * mode: BDF2 after the first step; the static equilibrium at the start),
+ * tendon force into s->ft[i].  BDF2,
  *   lm1 = (4 lm0 - lm_-1) / 3 + (2 h / 3) f(lm1),
  * is the implicit Euler solver with lm0' = (4 lm0 - lm_-1) / 3 and
- * h' = 2 h / 3 (h_eff), started from a quadratic predictor. */
+ * h' = 2 h / 3 (h_eff), started from a quadratic predictor.  Newton stops
+ * at a step below 1e-6 lopt in fast mode (its cost matters there), 1e-13
+ * lopt in the default mode. */
 int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 {
 	const msk_muscle *mu = &s->m->mus[i];
@@ -137,16 +132,19 @@ int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 		double x, f, lm0 = s->lm[i], h_eff = s->h, x0 = s->lm[i] + s->h * s->vm[i];
 		if (s->nfib > 0) { lm0 = (4 * s->lm[i] - s->lmp[i]) / 3; h_eff = 2 * s->h / 3; }
 		if (s->nfib > 1) x0 = 3 * (s->lm[i] - s->lmp[i]) + s->lmpp[i];
-		if (!fibre_fast_tol(mu, s->fibre_geom + 2 * i, s->lmt[i], s->a[i], lm0, h_eff, x0, s->surr ? 1e-6 : 1e-7, &x, &f)) {
+		if (!fibre_fast(mu, s->fibre_geom + 2 * i, s->lmt[i], s->a[i], lm0, h_eff, x0, s->surr ? 1e-6 : 1e-13, &x, &f)) {
 			s->vm[i] = (x - s->lm[i]) / s->h;
-			s->lmpp[i] = s->lmp[i];
-			s->lmp[i] = s->lm[i];
+			if (s->lmp) { s->lmpp[i] = s->lmp[i]; s->lmp[i] = s->lm[i]; }
 			s->lm[i] = x;
 			s->ft[i] = f;
 			return 0;
 		}
-		rc = sim_fibre_step(mu, s->lmt[i], s->vmt[i], s->a[i], lm0, h_eff, &x, &o);
-		if (!rc) { s->vm[i] = (x - s->lm[i]) / s->h; s->lmpp[i] = s->lmp[i]; s->lmp[i] = s->lm[i]; s->lm[i] = x; }
+		rc = fibre_step(mu, s->lmt[i], s->vmt[i], s->a[i], lm0, h_eff, &x, &o);
+		if (!rc) {
+			s->vm[i] = (x - s->lm[i]) / s->h;
+			if (s->lmp) { s->lmpp[i] = s->lmp[i]; s->lmp[i] = s->lm[i]; }
+			s->lm[i] = x;
+		}
 	}
 	if (rc || !isfinite(o.ft) || !isfinite(s->lm[i]))
 		return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "diverged at t = %.6g s: muscle %s (fibre length %g cm, MTU length %g cm): %s",

@@ -138,10 +138,6 @@ void sim_path_forces(msk_sim *s);
 int sim_eval_paths(msk_sim *s, int init, msk_err *err);
 
 /* sim_fibre.c */
-int sim_fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, double lm0, double h,
-                   double *lm1, msk_mtu_out *o);
-int sim_fibre_fast(const msk_muscle *mu, const double *fibre_geom, double lmt, double a, double lm0, double h, double x0,
-                   double *lm1, double *ft);
 int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err);
 
 /* sim_passive.c */

@@ -85,7 +85,6 @@ int sim_eval_paths(msk_sim *s, int init, msk_err *err)
 	sim_driven_deriv(s);
 	for (i = 0; i < m->nmus; i++) {
 		const msk_muscle *mu = &m->mus[i];
-		msk_mtu_out o;
 		if (mu->placeholder) continue;
 		if (init || cpath_get(s, i, &s->mp[i])) {
 			if ((rc = msk_path_eval(m, 0, i, s->q, s->P, &s->mp[i])))
@@ -95,28 +94,7 @@ int sim_eval_paths(msk_sim *s, int init, msk_err *err)
 		} else s->nheld++;
 		s->lmt[i] = s->mp[i].length;
 		s->vmt[i] = path_speed(s, &s->mp[i]);
-		if (s->o.rigid_tendon) {
-			rc = msk_mtu_rigid(mu, s->lmt[i], s->vmt[i], s->a[i], &o);
-			if (!rc) s->lm[i] = o.lm;
-		} else if (init) {
-			rc = msk_mtu_equilibrium(mu, s->lmt[i], s->a[i], &o);
-			if (!rc) s->lm[i] = o.lm;
-			s->vm[i] = 0;
-		} else {
-			double x, f;
-			if (!sim_fibre_fast(mu, s->fibre_geom + 2 * i, s->lmt[i], s->a[i], s->lm[i], s->h, s->lm[i] + s->h * s->vm[i], &x, &f)) {
-				s->vm[i] = (x - s->lm[i]) / s->h;
-				s->lm[i] = x;
-				s->ft[i] = f;
-				continue;
-			}
-			rc = sim_fibre_step(mu, s->lmt[i], s->vmt[i], s->a[i], s->lm[i], s->h, &x, &o);
-			if (!rc) { s->vm[i] = (x - s->lm[i]) / s->h; s->lm[i] = x; }
-		}
-		if (rc || !isfinite(o.ft) || !isfinite(s->lm[i]))
-			return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "diverged at t = %.6g s: muscle %s (fibre length %g cm, MTU length %g cm): %s",
-			                   s->t, mu->name, 100 * s->lm[i], 100 * s->lmt[i], rc ? msk_strerror(rc) : "non-finite force");
-		s->ft[i] = o.ft;
+		if ((rc = sim_fibre_update(s, i, init, err))) return rc;
 	}
 	for (i = 0; i < m->nlig; i++) {
 		const msk_ligament *lg = &m->lig[i];
