@@ -2,10 +2,14 @@
 #ifndef MSK_OSIM_H
 #define MSK_OSIM_H
 
-/* What the importer met and could not map, one line per item. */
+/* What the importer met and could not map, one line per item: an msk_msgs
+ * (msgs; filled by msk_msgs_add, freed by msk_msgs_clear), whose n and line
+ * are also reachable as rep.n and rep.line. */
 typedef struct msk_osim_report {
-	int n;
-	char **line;
+	union {
+		msk_msgs msgs;
+		struct { int n, cap; char **line; };   /* = msgs.n, msgs.cap, msgs.line */
+	};
 	/* counts of what was imported */
 	int nbody, njoint, ncoord, nmus, nwrap, nconstraint, nlig;
 	int version;            /* OpenSimDocument Version */

@@ -14,6 +14,12 @@
 
 enum { MSK_FMT_TSV = 0, MSK_FMT_STO = 1, MSK_FMT_MOT = 2 };
 
+/* The output format a file name asks for, the one rule every tool uses:
+ * a name ending in ".mot" or ".sto" (any case: RUN.STO, x.Mot) is OpenSim
+ * storage (MSK_FMT_MOT, MSK_FMT_STO); anything else, "-" (stdout) and NULL
+ * is TSV. */
+int msk_table_format_for_name(const char *name);
+
 /* A whole table held as text cells, for the model tables (names and numbers
  * mixed) and for any table a tool reads whole.  Each row keeps the line number
  * it came from so that errors can name file:line:column. */

@@ -204,19 +204,13 @@ static void note(ctx *c, const xmlNode *n, const char *fmt, ...)
 static void note(ctx *c, const xmlNode *n, const char *fmt, ...)
 {
 	char msg[480], line[512];
-	char **nl;
 	va_list ap;
 	va_start(ap, fmt);
 	vsnprintf(msg, sizeof msg, fmt, ap);
 	va_end(ap);
 	if (n && lineno(n) > 0) snprintf(line, sizeof line, "line %ld: %s", lineno(n), msg);
 	else scpy(line, sizeof line, msg);
-	nl = realloc(c->rep->line, sizeof *nl * (size_t)(c->rep->n + 1));
-	if (!nl) { c->rc = c->rc ? c->rc : MSK_ENOMEM; return; }
-	c->rep->line = nl;
-	nl[c->rep->n] = strdup(line);
-	if (!nl[c->rep->n]) { c->rc = c->rc ? c->rc : MSK_ENOMEM; return; }
-	c->rep->n++;
+	if (msk_msgs_add(&c->rep->msgs, "%s", line)) c->rc = c->rc ? c->rc : MSK_ENOMEM;
 }
 
 /* Count an element that is not mapped. */
@@ -1680,10 +1674,8 @@ static int read_file(const char *path, char **buf, size_t *len, msk_err *err)
 
 void msk_osim_report_clear(msk_osim_report *rep)
 {
-	int i;
 	if (!rep) return;
-	for (i = 0; i < rep->n; i++) free(rep->line[i]);
-	free(rep->line);
+	msk_msgs_clear(&rep->msgs);
 	memset(rep, 0, sizeof *rep);
 }
 

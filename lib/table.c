@@ -367,8 +367,7 @@ static int read_header(struct lr *l, struct hdr *h, char ***f, int *fcap, msk_er
 		if (rc < 0) return rc;
 	}
 	/* OpenSim: labels follow endheader */
-	h->format = l->name[0] && strlen(l->name) >= 4 &&
-	            strcasecmp(l->name + strlen(l->name) - 4, ".mot") == 0 ? MSK_FMT_MOT : MSK_FMT_STO;
+	h->format = msk_table_format_for_name(l->name) == MSK_FMT_MOT ? MSK_FMT_MOT : MSK_FMT_STO;
 	for (;;) {
 		rc = lr_get(l, &s, &nl, err);
 		if (rc < 0) return rc;
@@ -693,6 +692,15 @@ static void wr_free(msk_wr *w)
 	free(w->rows);
 	free(w->line);
 	free(w);
+}
+
+int msk_table_format_for_name(const char *name)
+{
+	size_t n = name ? strlen(name) : 0;
+	if (n < 4 || name[n - 4] != '.') return MSK_FMT_TSV;
+	if (strcasecmp(name + n - 3, "mot") == 0) return MSK_FMT_MOT;
+	if (strcasecmp(name + n - 3, "sto") == 0) return MSK_FMT_STO;
+	return MSK_FMT_TSV;
 }
 
 msk_wr *msk_wr_new(FILE *fp, int format, int ncol, const char *const *names,

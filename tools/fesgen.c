@@ -263,12 +263,6 @@ static void pace(double t0, double t)
 	}
 }
 
-static int ends_with(const char *s, const char *suf)
-{
-	size_t a = strlen(s), b = strlen(suf);
-	return a >= b && !strcmp(s + a - b, suf);
-}
-
 int main(int argc, char **argv)
 {
 	struct opts o;
@@ -403,9 +397,7 @@ int main(int argc, char **argv)
 			snprintf(lab, sizeof lab, "%s.fast[-]", m->mus[col[k]].name); cn[3 + 3 * k] = strdup(lab);
 		}
 		for (j = 0; j < nc; j++) if (!cn[j]) nan_ = 1;
-		w = nan_ ? NULL : msk_wr_new(out, ends_with(o.out ? o.out : "", ".sto") ? MSK_FMT_STO :
-		                            ends_with(o.out ? o.out : "", ".mot") ? MSK_FMT_MOT : MSK_FMT_TSV,
-		                            nc, (const char *const *)cn, 0);
+		w = nan_ ? NULL : msk_wr_new(out, msk_table_format_for_name(o.out), nc, (const char *const *)cn, 0);
 		for (j = 0; j < nc; j++) free(cn[j]);
 		free(cn);
 		if (!w) { fprintf(stderr, PROG ": cannot set up the output table\n"); goto out; }
@@ -459,9 +451,7 @@ int main(int argc, char **argv)
 		for (k = 0; k < nout; k++) names[k] = m->mus[col[k]].name;
 	} else {
 		char lab[MSK_NAME + 32];
-		int fmt = MSK_FMT_TSV;
-		if (o.out && (ends_with(o.out, ".sto") || ends_with(o.out, ".mot")))
-			fmt = ends_with(o.out, ".sto") ? MSK_FMT_STO : MSK_FMT_MOT;
+		int fmt = msk_table_format_for_name(o.out);
 		if (!(names[0] = strdup("time[s]"))) goto out;
 		for (k = 0; k < nout; k++) {
 			snprintf(lab, sizeof lab, "%s.excitation[-]", m->mus[col[k]].name);

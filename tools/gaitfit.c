@@ -37,7 +37,14 @@
 #define MIN_GAP 0.4     /* s between detected heel strikes */
 #define DEG_PER_RAD (180 / PI)
 
+#define MAXT10 16
+
+/* one row of the paper's Table 10 (share/data/paper_table10.tsv) */
+struct t10 { char mov[16], base[MSK_NAME]; double rmse, nmse; };
+
 struct opts {
+	struct t10 t10[MAXT10];   /* -T: the rows of that case */
+	int nt10;
 	const char *ref, *joints, *hs_sim, *hs_ref, *hs_col, *band, *out, *table10, *flip, *model;
 	double thr, k;
 	int nmse, fit, verbose;
@@ -233,6 +240,10 @@ static int parse(int argc, char **argv, struct opts *o)
 		o->fo.groups = o->groups;
 	} else if (nfit) {
 		fprintf(stderr, PROG ": -%c applies to the fit mode only (-F)\n", nfit);
+		usage(stderr); return 2;
+	}
+	if (!o->fit && (o->ref || o->table10) && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
+		fprintf(stderr, PROG ": -o %s: the report has text columns, TSV only (not OpenSim .mot/.sto)\n", o->out);
 		usage(stderr); return 2;
 	}
 	if (!o->ref && !o->table10 && o->band) {
@@ -456,52 +467,104 @@ out:
 	return rc;
 }
 
-/* paper's Table 10 (Cardona & Garcia Cena 2019): RMSE [deg], NMSE [%]; NaN = not given */
-static const struct { const char *mov, *base; double rmse[2], nmse[2]; } table10[] = {
-	{ "HFE", "hip_flexion", { 2.222, 2.542 }, { 2.743, 3.650 } },
-	{ "KFE", "knee_angle", { 2.793, 3.685 }, { 0.752, 1.733 } },
-	{ "AFE", "ankle_angle", { 0.9619, NAN }, { 1.7361, 0.5765 } },
-};
+/* The paper's Table 10 rows of case o->table10 (RMSE [deg], NMSE [%]; NaN =
+ * not given), from $MSK_SHAREDIR/data/paper_table10.tsv; 0 or 1 (message
+ * printed). */
+static int t10_load(struct opts *o)
+{
+	msk_tab *t = NULL;
+	msk_err e;
+	char path[1100];
+	int cc, cm, cj, cr, cn, rc = 1;
+	long r;
+	memset(&e, 0, sizeof e);
+	snprintf(path, sizeof path, "%s/data/paper_table10.tsv", msk_sharedir());
+	if (msk_tab_read(path, &t, &e) || msk_tab_need(t, "case", &cc, &e) || msk_tab_need(t, "movement", &cm, &e) ||
+	    msk_tab_need(t, "joint", &cj, &e) || msk_tab_need(t, "rmse", &cr, &e) || msk_tab_need(t, "nmse", &cn, &e)) {
+		err_out(&e);
+		goto out;
+	}
+	o->nt10 = 0;
+	for (r = 0; r < t->nrow; r++) {
+		struct t10 *x = &o->t10[o->nt10];
+		if (strcmp(msk_tab_str(t, r, cc), o->table10)) continue;
+		if (o->nt10 == MAXT10) {
+			fprintf(stderr, PROG ": %s:%ld: more than %d rows for case '%s'\n", t->file, t->line[r], MAXT10, o->table10);
+			goto out;
+		}
+		if (msk_tab_num(t, r, cr, 1, &x->rmse, &e) || msk_tab_num(t, r, cn, 1, &x->nmse, &e)) { err_out(&e); goto out; }
+		snprintf(x->mov, sizeof x->mov, "%s", msk_tab_str(t, r, cm));
+		snprintf(x->base, sizeof x->base, "%s", msk_tab_str(t, r, cj));
+		o->nt10++;
+	}
+	if (o->nt10 == 0) { fprintf(stderr, PROG ": %s: no rows for case '%s'\n", t->file, o->table10); goto out; }
+	rc = 0;
+out:
+	msk_tab_free(t);
+	return rc;
+}
 
-static int t10_row(const char *joint)
+/* the Table 10 row of a joint (its name without the side suffix), -1 when none */
+static int t10_row(const struct opts *o, const char *joint)
 {
 	int i;
 	size_t l;
-	for (i = 0; i < 3; i++) {
-		l = strlen(table10[i].base);
-		if (!strncmp(joint, table10[i].base, l) && (joint[l] == 0 || joint[l] == '_')) return i;
+	for (i = 0; i < o->nt10; i++) {
+		l = strlen(o->t10[i].base);
+		if (!strncmp(joint, o->t10[i].base, l) && (joint[l] == 0 || joint[l] == '_')) return i;
 	}
 	return -1;
 }
 
 static void num(FILE *fp, double v) { fputc('\t', fp); msk_print_num(fp, v); }
 
-static int write_band(FILE *fp, const struct opts *o, char **joint, int nj, const double *all, int ncyc, int nfile)
+/* The band over the pooled cycles: TSV, or OpenSim storage when the name
+ * ends in .mot/.sto (msk_table_format_for_name). */
+static int write_band(FILE *fp, const char *name, const struct opts *o, char **joint, int nj, const double *all,
+                      int ncyc, int nfile)
 {
 	double *mean = malloc(sizeof(double) * NP), *sd = malloc(sizeof(double) * NP * (size_t)nj);
-	double *mn = malloc(sizeof(double) * NP * (size_t)nj);
-	int j, k;
-	if (!mean || !sd || !mn) { free(mean); free(sd); free(mn); fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	double *mn = malloc(sizeof(double) * NP * (size_t)nj), *row = malloc(sizeof(double) * (size_t)(1 + 4 * nj));
+	char **lab = calloc((size_t)(1 + 4 * nj), sizeof *lab), line[400];
+	int j, k, rc = 1, nc = 1 + 4 * nj;
+	msk_wr *w = NULL;
+	if (!mean || !sd || !mn || !row || !lab) goto nomem;
+	for (j = 0; j < nc; j++) if (!(lab[j] = malloc(MSK_NAME + 16))) goto nomem;
 	for (j = 0; j < nj; j++) {
 		msk_gait_band(all + (size_t)j * (size_t)ncyc * NP, ncyc, NP, mean, sd + (size_t)j * NP);
 		memcpy(mn + (size_t)j * NP, mean, sizeof(double) * NP);
 	}
-	fprintf(fp, "## gaitfit band: mean and sample SD (n-1) over %d cycle%s from %d table%s; lo, hi = mean -+ %g SD\n",
-	        ncyc, ncyc == 1 ? "" : "s", nfile, nfile == 1 ? "" : "s", o->k);
-	fputs("# cycle[%]", fp);
-	for (j = 0; j < nj; j++)
-		fprintf(fp, "\t%s[deg]\t%s.sd[deg]\t%s.lo[deg]\t%s.hi[deg]", joint[j], joint[j], joint[j], joint[j]);
-	fputc('\n', fp);
+	snprintf(lab[0], MSK_NAME + 16, "cycle[%%]");
+	for (j = 0; j < nj; j++) {
+		snprintf(lab[1 + 4 * j], MSK_NAME + 16, "%s[deg]", joint[j]);
+		snprintf(lab[2 + 4 * j], MSK_NAME + 16, "%s.sd[deg]", joint[j]);
+		snprintf(lab[3 + 4 * j], MSK_NAME + 16, "%s.lo[deg]", joint[j]);
+		snprintf(lab[4 + 4 * j], MSK_NAME + 16, "%s.hi[deg]", joint[j]);
+	}
+	if (!(w = msk_wr_new(fp, msk_table_format_for_name(name), nc, (const char *const *)lab, 1))) {
+		fprintf(stderr, PROG ": cannot set up the band table (a joint named twice in -j?)\n");
+		goto out;
+	}
+	snprintf(line, sizeof line, "gaitfit band: mean and sample SD (n-1) over %d cycle%s from %d table%s; lo, hi = mean -+ %g SD",
+	         ncyc, ncyc == 1 ? "" : "s", nfile, nfile == 1 ? "" : "s", o->k);
+	msk_wr_comment(w, line);
 	for (k = 0; k < NP; k++) {
-		msk_print_num(fp, 100.0 * k / (NP - 1));
+		row[0] = 100.0 * k / (NP - 1);
 		for (j = 0; j < nj; j++) {
 			double m = mn[(size_t)j * NP + (size_t)k], s = sd[(size_t)j * NP + (size_t)k];
-			num(fp, m); num(fp, s); num(fp, m - o->k * s); num(fp, m + o->k * s);
+			row[1 + 4 * j] = m; row[2 + 4 * j] = s; row[3 + 4 * j] = m - o->k * s; row[4 + 4 * j] = m + o->k * s;
 		}
-		fputc('\n', fp);
+		if (msk_wr_row(w, row)) break;
 	}
-	free(mean); free(sd); free(mn);
-	return 0;
+	rc = msk_wr_close(w) ? 1 : 0;
+	if (rc) fprintf(stderr, PROG ": write error\n");
+	goto out;
+nomem:
+	fprintf(stderr, PROG ": out of memory\n");
+out:
+	if (lab) for (j = 0; j < nc; j++) free(lab[j]);
+	free(lab); free(row); free(mean); free(sd); free(mn);
+	return rc;
 }
 
 /* The report of the pooled simulated curves all[(j ncyc + c) n + i] against
@@ -557,16 +620,16 @@ static int write_report(FILE *out, const struct opts *o, char **joint, int nj, c
 			free(refc); return 1;
 		}
 		if (o->table10) {
-			int r = t10_row(joint[j]), cs = !strcmp(o->table10, "ms");
-			fprintf(out, "%s\t%s", r >= 0 ? table10[r].mov : "-", joint[j]);
-			num(out, r >= 0 ? table10[r].rmse[cs] : NAN); num(out, f.rmse);
-			num(out, r >= 0 ? table10[r].nmse[cs] : NAN);
+			int r = t10_row(o, joint[j]);
+			fprintf(out, "%s\t%s", r >= 0 ? o->t10[r].mov : "-", joint[j]);
+			num(out, r >= 0 ? o->t10[r].rmse : NAN); num(out, f.rmse);
+			num(out, r >= 0 ? o->t10[r].nmse : NAN);
 			for (i = 0; i < MSK_NMSE_N; i++) num(out, f.nmse[i]);
 			num(out, f.r2);
 			fprintf(out, "\t%d", ncyc);
 			{
 				msk_gait_fit g;
-				double pr = r >= 0 ? table10[r].rmse[cs] : NAN;
+				double pr = r >= 0 ? o->t10[r].rmse : NAN;
 				long q;
 				for (q = 0; q < n; q++) phase[q] = refc[q] + (isfinite(pr) ? pr : 0);
 				msk_gait_compare(refc, phase, n, 1, NULL, &g);
@@ -666,8 +729,8 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	msk_tab *rt = NULL;
 	struct curves ref, fixc;
 	msk_fit_result res;
-	char path[1100], what[2048], line[4096], **fix = NULL, **labels = NULL;
-	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, *row = NULL, phase[NP], T;
+	char path[1100], what[2048], line[4096], **fix = NULL, **labels = NULL, **clab = NULL;
+	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, *row = NULL, *crow = NULL, phase[NP], T;
 	int ret = 1, rc, j, i, f, nfix = 0, np, nm, ncol, aopen = 0, copen = 0, nuse;
 	const double *q0, *qd0;
 	const int *use;
@@ -768,7 +831,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
 	aopen = 1;
-	if (!(wr = msk_wr_new(af.fp, MSK_FMT_TSV, ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (!(wr = msk_wr_new(af.fp, msk_table_format_for_name(o->out), ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
 	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
 	         "frames (1 %% of the cycle), linear in time between rows", o->model, o->ref ? o->ref : o->table10, T, o->fo.step, o->fo.nodes,
@@ -806,15 +869,30 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	if (o->curves_out) {
 		if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); goto out; }
 		copen = 1;
-		fprintf(cf.fp, "## gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle\n", T);
-		fputs("# cycle[%]", cf.fp);
-		for (j = 0; j < nj; j++) fprintf(cf.fp, "\t%s[deg]", joint[j]);
-		fputc('\n', cf.fp);
-		for (f = 0; f < NP; f++) {
-			msk_print_num(cf.fp, 100.0 * f / (NP - 1));
-			for (j = 0; j < nj; j++) num(cf.fp, all[(size_t)j * NP + f]);
-			fputc('\n', cf.fp);
+		if (!(clab = calloc((size_t)nj + 1, sizeof *clab)) || !(crow = malloc(sizeof(double) * ((size_t)nj + 1)))) {
+			fprintf(stderr, PROG ": out of memory\n");
+			goto out;
 		}
+		for (j = 0; j <= nj; j++) {
+			char b[MSK_NAME + 16];
+			if (j == 0) snprintf(b, sizeof b, "cycle[%%]");
+			else snprintf(b, sizeof b, "%s[deg]", joint[j - 1]);
+			if (!(clab[j] = strdup(b))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+		}
+		if (!(wr = msk_wr_new(cf.fp, msk_table_format_for_name(o->curves_out), nj + 1, (const char *const *)clab, 1))) {
+			fprintf(stderr, PROG ": cannot set up the -c table (a joint named twice in -j?)\n");
+			goto out;
+		}
+		snprintf(line, sizeof line, "gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle", T);
+		msk_wr_comment(wr, line);
+		for (f = 0; f < NP; f++) {
+			crow[0] = 100.0 * f / (NP - 1);
+			for (j = 0; j < nj; j++) crow[1 + j] = all[(size_t)j * NP + f];
+			if (msk_wr_row(wr, crow)) break;
+		}
+		rc = msk_wr_close(wr) ? MSK_EIO : rc;
+		wr = NULL;
+		if (rc == MSK_EIO) { fprintf(stderr, PROG ": %s: write error\n", o->curves_out); goto out; }
 		copen = 0;
 		if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
 	}
@@ -835,6 +913,8 @@ out:
 	if (copen) msk_afile_abort(&cf);
 	if (labels) for (j = 0; j < ncol; j++) free(labels[j]);
 	free(labels); free(row);
+	if (clab) for (j = 0; j <= nj; j++) free(clab[j]);
+	free(clab); free(crow);
 	msk_fit_free(F);
 	msk_model_free(m);
 	msk_tab_free(rt);
@@ -862,6 +942,7 @@ int main(int argc, char **argv)
 	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }
 	if (o.hs_ref && (rc = parse_times("-E", o.hs_ref, hs_ref, &nhs_ref))) { usage(stderr); return rc; }
 	if (split(o.joints, &joint, &nj) || !nj) { fprintf(stderr, PROG ": -j: no joints\n"); usage(stderr); return 2; }
+	if (o.table10 && t10_load(&o)) goto out;
 	if (o.fit) { ret = fit_main(&o, joint, nj, hs_ref, nhs_ref); goto out; }
 	if (o.flip && split(o.flip, &flip, &nflip)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	if (o.nsim == 0) { stdin_only[0] = defsim; o.sim = stdin_only; o.nsim = 1; }
@@ -918,7 +999,7 @@ int main(int argc, char **argv)
 		out = af.fp; opened = 1;
 	}
 	if (!refarg) {
-		if (write_band(out, &o, joint, nj, all, ncyc, o.nsim)) goto out;
+		if (write_band(out, o.out, &o, joint, nj, all, ncyc, o.nsim)) goto out;
 	} else {
 		char what[1400];
 		snprintf(what, sizeof what, "## gaitfit -r %s: %d simulated cycle%s from %d table%s, %s", ref.file, ncyc,
@@ -929,7 +1010,7 @@ int main(int argc, char **argv)
 			if (!sim[0].cyc) { fprintf(stderr, PROG ": -b: a band needs cycle-normalised tables (-e, -H or cycle[%%])\n"); goto out; }
 			if (msk_afile_open(&bf, o.band, &err)) { err_out(&err); goto out; }
 			bopened = 1;
-			if (write_band(bf.fp, &o, joint, nj, all, ncyc, o.nsim)) goto out;
+			if (write_band(bf.fp, o.band, &o, joint, nj, all, ncyc, o.nsim)) goto out;
 			bopened = 0;
 			if (msk_afile_commit(&bf, &err)) { err_out(&err); goto out; }
 		}

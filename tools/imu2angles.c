@@ -242,11 +242,10 @@ static int sensor_of(struct src *s, const char *base)
 
 static int src_open(struct src *s, const char *path, msk_err *err)
 {
-	size_t n = strlen(path);
 	int i, c, ncol;
 	memset(s, 0, sizeof *s);
 	s->file = strcmp(path, "-") ? path : "<stdin>";
-	if (n > 4 && (strcasecmp(path + n - 4, ".sto") == 0 || strcasecmp(path + n - 4, ".mot") == 0)) {
+	if (msk_table_format_for_name(path) != MSK_FMT_TSV) {
 		int rc = msk_tab_read(path, &s->tab, err);
 		if (rc) return rc;
 		s->mode = MODE_QUAT;
@@ -909,12 +908,8 @@ int main(int argc, char **argv)
 		int fmt = MSK_FMT_TSV, nc = op.nc + 1 + (o.norm ? 2 : 0), j = 0;
 		const char **lab = calloc((size_t)nc, sizeof *lab);
 		char (*lb)[MSK_NAME + 16] = calloc((size_t)nc, sizeof *lb);
-		size_t n;
 		if (!lab || !lb) { free(lab); free(lb); goto out; }
-		if (o.out && (n = strlen(o.out)) > 4) {
-			if (!strcasecmp(o.out + n - 4, ".mot")) fmt = MSK_FMT_MOT;
-			else if (!strcasecmp(o.out + n - 4, ".sto")) fmt = MSK_FMT_STO;
-		}
+		fmt = msk_table_format_for_name(o.out);
 		if (o.norm) { snprintf(lb[j++], sizeof lb[0], "cycle"); snprintf(lb[j++], sizeof lb[0], "gait_cycle[%%]"); }
 		snprintf(lb[j++], sizeof lb[0], "time[s]");
 		for (k = 0; k < op.nc; k++) snprintf(lb[j++], sizeof lb[0], "%s[deg]", op.cname[k]);

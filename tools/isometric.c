@@ -59,7 +59,7 @@ static void help(void)
 	      "  -M LIST    comma-separated muscles or groups [every muscle crossing COORD]\n"
 	      "  -a ACT     activation of every muscle, 0..1; 0 = passive moments only [1]\n"
 	      "  -p C=V,..  hold coordinates C at V degrees [defaults]\n"
-	      "  -o FILE    write to FILE (atomically) [stdout]\n"
+	      "  -o FILE    write to FILE (atomically; .mot/.sto, any case: OpenSim storage) [stdout]\n"
 	      "  -u         flush every row;  -v  verbose;  -h  help;  -V  version\n\n"
 	      "example (the paper's Fig. 13 set-up):\n"
 	      "  isometric -g knee-flexion -r 0:120:1 -p hip_flexion_r=70,ankle_angle_r=0\n", stdout);
@@ -192,8 +192,10 @@ int main(int argc, char **argv)
 	msk_afile af;
 	FILE *out = stdout;
 	int *mus = NULL, *stat = NULL, *warned = NULL;
-	int nm = 0, rc, ret = 1, i, k, nk, c = -1, g = -1, opened = 0, skipped = 0;
-	double *q = NULL, *mact = NULL, *mpas = NULL;
+	int nm = 0, rc, ret = 1, i, k, nk, c = -1, g = -1, opened = 0, skipped = 0, nc = 0, n;
+	double *q = NULL, *mact = NULL, *mpas = NULL, *row = NULL;
+	char **lab = NULL;
+	msk_wr *w = NULL;
 	double lo, st;
 	const msk_coord *cc;
 	char buf[1400];
@@ -270,16 +272,27 @@ int main(int argc, char **argv)
 		out = af.fp;
 		opened = 1;
 	}
-	fprintf(out, "## isometric -m %s -c %s -r %g:%g:%g -a %g", o.model, cc->name, lo, lo + (nk - 1) * st, st, o.act);
-	if (o.group) fprintf(out, " -g %s", m->group[g].name);
-	if (o.pose) fprintf(out, " -p %s", o.pose);
-	fputc('\n', out);
-	fprintf(out, "## moment = sum over muscles of r F^T (static fibre-tendon equilibrium), about +%s; "
-	        "r = moment of a unit tension along the path (tangent points held), h = 0.5 deg\n", cc->name);
-	fprintf(out, "## active/passive: the parts of F^T from a F^L and F^PE at the equilibrium fibre length\n");
-	fprintf(out, "# %s[deg]\tmoment[N*m]\tactive[N*m]\tpassive[N*m]", cc->name);
-	for (i = 0; i < nm; i++) fprintf(out, "\t%s[N*m]", m->mus[mus[i]].name);
-	fputc('\n', out);
+	nc = 4 + nm;
+	if (!(lab = calloc((size_t)nc, sizeof *lab)) || !(row = malloc(sizeof(double) * (size_t)nc))) goto out;
+	for (i = 0; i < nc; i++) if (!(lab[i] = malloc(MSK_NAME + 16))) goto out;
+	snprintf(lab[0], MSK_NAME + 16, "%s[deg]", cc->name);
+	snprintf(lab[1], MSK_NAME + 16, "moment[N*m]");
+	snprintf(lab[2], MSK_NAME + 16, "active[N*m]");
+	snprintf(lab[3], MSK_NAME + 16, "passive[N*m]");
+	for (i = 0; i < nm; i++) snprintf(lab[4 + i], MSK_NAME + 16, "%s[N*m]", m->mus[mus[i]].name);
+	if (!(w = msk_wr_new(out, msk_table_format_for_name(o.out), nc, (const char *const *)lab, 1))) {
+		fprintf(stderr, PROG ": cannot set up the output table (a muscle named twice in -M?)\n");
+		goto out;
+	}
+	msk_wr_flush_each(w, o.flush);
+	n = snprintf(buf, sizeof buf, "isometric -m %s -c %s -r %g:%g:%g -a %g", o.model, cc->name, lo, lo + (nk - 1) * st, st, o.act);
+	if (o.group && n < (int)sizeof buf) n += snprintf(buf + n, sizeof buf - (size_t)n, " -g %s", m->group[g].name);
+	if (o.pose && n < (int)sizeof buf) snprintf(buf + n, sizeof buf - (size_t)n, " -p %s", o.pose);
+	msk_wr_comment(w, buf);
+	snprintf(buf, sizeof buf, "moment = sum over muscles of r F^T (static fibre-tendon equilibrium), about +%s; "
+	        "r = moment of a unit tension along the path (tangent points held), h = 0.5 deg", cc->name);
+	msk_wr_comment(w, buf);
+	msk_wr_comment(w, "active/passive: the parts of F^T from a F^L and F^PE at the equilibrium fibre length");
 	for (k = 0; k < nk; k++) {
 		double x = lo + k * st, ta = 0, tp = 0;
 		q[c] = x * DEG;
@@ -296,16 +309,15 @@ int main(int argc, char **argv)
 			ta += mact[i];
 			tp += mpas[i];
 		}
-		msk_print_num(out, x);
-		fputc('\t', out); msk_print_num(out, ta + tp);
-		fputc('\t', out); msk_print_num(out, ta);
-		fputc('\t', out); msk_print_num(out, tp);
-		for (i = 0; i < nm; i++) { fputc('\t', out); msk_print_num(out, mact[i] + mpas[i]); }
-		fputc('\n', out);
-		if (o.flush) fflush(out);
+		row[0] = x; row[1] = ta + tp; row[2] = ta; row[3] = tp;
+		for (i = 0; i < nm; i++) row[4 + i] = mact[i] + mpas[i];
+		if (msk_wr_row(w, row)) break;
 		if (o.verbose && (k % 20 == 0 || k == nk - 1))
 			fprintf(stderr, PROG ": %d/%d angles\n", k + 1, nk);
 	}
+	rc = msk_wr_close(w);
+	w = NULL;
+	if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
 	if (opened) {
 		opened = 0;
 		if (msk_afile_commit(&af, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
@@ -314,9 +326,12 @@ int main(int argc, char **argv)
 out:
 	if (opened) msk_afile_abort(&af);
 	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
+		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));   /* else said */
 		ret = 1;
 	}
+	if (w) msk_wr_close(w);
+	if (lab) for (i = 0; i < nc; i++) free(lab[i]);
+	free(lab); free(row);
 	free(q); free(mact); free(mpas); free(stat); free(warned); free(mus);
 	msk_model_free(m);
 	return ret;

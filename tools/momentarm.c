@@ -53,7 +53,7 @@ static void help(void)
 	      "  -L         add MTU lengths [cm]\n"
 	      "  -D         moment arm = -dL/dq (difference of lengths, h = 0.5 deg)\n"
 	      "  -A         every muscle over every free coordinate it crosses (long table)\n"
-	      "  -o FILE    write to FILE (atomically) [stdout]\n"
+	      "  -o FILE    write to FILE (atomically; .mot/.sto, any case: OpenSim storage) [stdout]\n"
 	      "  -u         flush every row;  -v  verbose;  -h  help;  -V  version\n\n"
 	      "example:\n  momentarm -c knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r -p hip_flexion_r=70\n", stdout);
 }
@@ -86,6 +86,11 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (optind != argc) { usage(stderr); return 2; }
 	if (!o->all && !o->coord) { fprintf(stderr, PROG ": -c COORD (or -A) is required\n"); usage(stderr); return 2; }
 	if (o->all && (o->coord || o->range)) { fprintf(stderr, PROG ": -A takes no -c or -r\n"); usage(stderr); return 2; }
+	if (o->all && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
+		fprintf(stderr, PROG ": -o %s: -A writes a long table with names, TSV only (not OpenSim .mot/.sto)\n", o->out);
+		usage(stderr);
+		return 2;
+	}
 	return 0;
 }
 
@@ -230,21 +235,173 @@ static size_t cat(char *row, size_t n, const char *s, char c)
 }
 
 
+/* the state both modes share */
+struct run {
+	const struct opts *o;
+	const msk_model *m;
+	const double *q;      /* the pose the other coordinates are held at */
+	elem *e;              /* -M elements (or, in the sweep, those crossing -c) */
+	int ne;
+	FILE *out;
+};
+
+/* -c COORD: one coordinate swept over -r; a wide table through msk_wr (TSV,
+ * or OpenSim storage for a .mot/.sto -o).  Returns the exit status. */
+static int sweep_main(struct run *x)
+{
+	const struct opts *o = x->o;
+	const msk_model *m = x->m;
+	const msk_coord *cc;
+	msk_wr *w = NULL;
+	char **lab = NULL, line[600];
+	double lo, st, u, *r = NULL, *L = NULL, *row = NULL;
+	int nk, c, i, k, nc = 0, rc, ret = 1;
+	if ((c = msk_model_coord(m, o->coord)) < 0) {
+		fprintf(stderr, PROG ": unknown coordinate '%s' in model %s\n", o->coord, m->name);
+		return 1;
+	}
+	cc = &m->coord[c];
+	if (cc->indep >= 0) {
+		fprintf(stderr, PROG ": coordinate '%s' follows '%s': sweep that one\n", o->coord, m->coord[cc->indep].name);
+		return 1;
+	}
+	u = unit_of(cc);
+	{
+		msk_msgs wm = { 0 };
+		msk_err e;
+		int gr = msk_cli_grid(cc, o->range, &lo, &st, &nk, &wm, &e);
+		tool_warnings(&wm);
+		if (gr) {
+			fprintf(stderr, PROG ": %s\n", e.msg);
+			if (gr == MSK_EPARSE) usage(stderr);
+			return gr != MSK_EINVAL ? 2 : 1;
+		}
+	}
+	if (!o->list) {
+		for (i = 0; i < m->nmus; i++)
+			if (!m->mus[i].placeholder && msk_path_crosses(m, 0, i, c)) add_elem(&x->e, &x->ne, 0, i);
+		if (x->ne == 0) { fprintf(stderr, PROG ": no muscle crosses %s\n", cc->name); return 1; }
+	}
+	r = malloc(sizeof(double) * (size_t)nk * (size_t)x->ne);
+	L = malloc(sizeof(double) * (size_t)nk * (size_t)x->ne);
+	nc = 1 + x->ne * (o->lengths ? 2 : 1);
+	lab = calloc((size_t)nc, sizeof *lab);
+	row = malloc(sizeof(double) * (size_t)nc);
+	if (!r || !L || !lab || !row) goto out;
+	if ((rc = sweep(m, o->dl, c, lo * u, st * u, nk, x->e, x->ne, x->q, r, L))) {
+		fprintf(stderr, PROG ": path evaluation failed: %s\n", msk_strerror(rc));
+		goto out;
+	}
+	for (i = 0; i < nc; i++) if (!(lab[i] = malloc(MSK_NAME + 16))) goto out;
+	snprintf(lab[0], MSK_NAME + 16, "%s[%s]", cc->name, cc->type == MSK_COORD_ROT ? "deg" : "m");
+	for (i = 0; i < x->ne; i++) {
+		snprintf(lab[1 + i], MSK_NAME + 16, "%s[cm]", ename(m, x->e[i]));
+		if (o->lengths) snprintf(lab[1 + x->ne + i], MSK_NAME + 16, "%s.length[cm]", ename(m, x->e[i]));
+	}
+	if (!(w = msk_wr_new(x->out, msk_table_format_for_name(o->out), nc, (const char *const *)lab,
+	                     cc->type == MSK_COORD_ROT))) {
+		fprintf(stderr, PROG ": cannot set up the output table (duplicate elements in -M?)\n");
+		goto out;
+	}
+	msk_wr_flush_each(w, o->flush);
+	snprintf(line, sizeof line, "momentarm -m %s -c %s -r %g:%g:%g", o->model, cc->name, lo, lo + (nk - 1) * st, st);
+	msk_wr_comment(w, line);
+	if (o->dl)
+		snprintf(line, sizeof line, "moment arm r = -dL/dq in cm%s, fourth-order central difference, h = 0.5 %s",
+		         cc->type == MSK_COORD_ROT ? " (q in rad)" : " per m (x 100, dimensionless)", cc->type == MSK_COORD_ROT ? "deg" : "mm");
+	else
+		snprintf(line, sizeof line, "moment arm: moment of a unit tension at the path points (wrap tangent points fixed on their bodies), cm%s",
+		         cc->type == MSK_COORD_ROT ? "" : " per m (x 100)");
+	msk_wr_comment(w, line);
+	for (k = 0; k < nk; k++) {
+		row[0] = lo + k * st;
+		for (i = 0; i < x->ne; i++) {
+			row[1 + i] = 100 * r[(size_t)k * x->ne + i];
+			if (o->lengths) row[1 + x->ne + i] = 100 * L[(size_t)k * x->ne + i];
+		}
+		if (msk_wr_row(w, row)) break;
+	}
+	rc = msk_wr_close(w);
+	w = NULL;
+	if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
+	ret = 0;
+out:
+	if (w) msk_wr_close(w);
+	if (lab) for (i = 0; i < nc; i++) free(lab[i]);
+	free(lab); free(row); free(r); free(L);
+	return ret;
+}
+
+/* -A: every muscle (or -M element) over every free rotational coordinate it
+ * crosses, 1 deg grid; a long table with names (TSV only).  Exit status. */
+static int all_main(struct run *x)
+{
+	const struct opts *o = x->o;
+	const msk_model *m = x->m;
+	elem *all = NULL;
+	double *r = NULL, *L = NULL;
+	int na = 0, c, i, k, rc, ret = 1;
+	fprintf(x->out, "## momentarm -m %s -A: every muscle over every free coordinate it crosses, 1 deg grid\n", o->model);
+	fprintf(x->out, "# coordinate\tangle[deg]\tmuscle\tmoment_arm[cm]\tlength[cm]\n");
+	for (c = 0; c < m->ncoord; c++) {
+		const msk_coord *cc = &m->coord[c];
+		int nk;
+		if (cc->indep >= 0 || cc->locked || cc->type != MSK_COORD_ROT) continue;
+		na = 0;
+		for (i = 0; i < (o->list ? x->ne : m->nmus); i++) {
+			elem e = o->list ? x->e[i] : (elem){ 0, i };
+			if (e.kind == 0 && m->mus[e.idx].placeholder) continue;
+			if (msk_path_crosses(m, e.kind, e.idx, c)) add_elem(&all, &na, e.kind, e.idx);
+		}
+		if (!na) continue;
+		nk = (int)floor((cc->hi - cc->lo) / DEG + 1e-9) + 1;
+		free(r); free(L);
+		r = malloc(sizeof(double) * (size_t)nk * (size_t)na);
+		L = malloc(sizeof(double) * (size_t)nk * (size_t)na);
+		if (!r || !L) goto out;
+		if ((rc = sweep(m, o->dl, c, cc->lo, DEG, nk, all, na, x->q, r, L))) {
+			fprintf(stderr, PROG ": path evaluation failed: %s\n", msk_strerror(rc));
+			goto out;
+		}
+		for (k = 0; k < nk; k++) {
+			char ang[40];
+			msk_fmt_num(ang, sizeof ang, cc->lo / DEG + k);
+			for (i = 0; i < na; i++) {
+				char row[400];
+				size_t n = 0;
+				n = cat(row, n, cc->name, '\t');
+				n = cat(row, n, ang, '\t');
+				n = cat(row, n, ename(m, all[i]), '\t');
+				n += (size_t)msk_fmt_num(row + n, 40, 100 * r[(size_t)k * na + i]);
+				row[n++] = '\t';
+				n += (size_t)msk_fmt_num(row + n, 40, 100 * L[(size_t)k * na + i]);
+				row[n++] = '\n';
+				fwrite(row, 1, n, x->out);
+				if (o->flush) fflush(x->out);
+			}
+		}
+	}
+	ret = 0;
+out:
+	free(all); free(r); free(L);
+	return ret;
+}
+
 int main(int argc, char **argv)
 {
 	struct opts o;
+	struct run x;
 	msk_model *m = NULL;
 	msk_err err;
 	msk_afile af;
-	FILE *out = stdout;
-	elem *e = NULL;
-	int ne = 0, rc, ret = 1, i, k, c = -1, opened = 0;
-	double *q = NULL, *r = NULL, *L = NULL;
+	int rc, ret = 1, opened = 0;
+	double *q = NULL;
 	char buf[1400];
 
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (!o.flush) setvbuf(stdout, NULL, _IOFBF, 1 << 16);
 	memset(&err, 0, sizeof err);
+	memset(&x, 0, sizeof x);
 	if ((rc = msk_model_open(o.model, &m, &err))) {
 		msk_err_format(&err, buf, sizeof buf);
 		fprintf(stderr, PROG ": %s\n", buf);
@@ -254,114 +411,15 @@ int main(int argc, char **argv)
 	if (!q) goto out;
 	msk_model_default_q(m, q);
 	if (o.pose && (rc = tool_pose(m, o.pose, q, 0, 'p'))) { ret = rc; goto out; }
-	if (o.list && parse_list(m, o.list, &e, &ne)) goto out;
+	x.o = &o; x.m = m; x.q = q; x.out = stdout;
+	if (o.list && parse_list(m, o.list, &x.e, &x.ne)) goto out;
 	if (o.out) {
 		if (msk_afile_open(&af, o.out, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
-		out = af.fp;
+		x.out = af.fp;
 		opened = 1;
 	}
-	if (!o.all) {
-		double lo, st, u;
-		int nk;
-		const msk_coord *cc;
-		if ((c = msk_model_coord(m, o.coord)) < 0) {
-			fprintf(stderr, PROG ": unknown coordinate '%s' in model %s\n", o.coord, m->name);
-			goto out;
-		}
-		cc = &m->coord[c];
-		if (cc->indep >= 0) {
-			fprintf(stderr, PROG ": coordinate '%s' follows '%s': sweep that one\n", o.coord, m->coord[cc->indep].name);
-			goto out;
-		}
-		u = unit_of(cc);
-		{
-			msk_msgs w = { 0 };
-			msk_err e;
-			int gr = msk_cli_grid(cc, o.range, &lo, &st, &nk, &w, &e);
-			tool_warnings(&w);
-			if (gr) {
-				fprintf(stderr, PROG ": %s\n", e.msg);
-				if (gr == MSK_EPARSE) usage(stderr);
-				if (gr != MSK_EINVAL) ret = 2;
-				goto out;
-			}
-		}
-		if (!o.list) {
-			for (i = 0; i < m->nmus; i++)
-				if (!m->mus[i].placeholder && msk_path_crosses(m, 0, i, c)) add_elem(&e, &ne, 0, i);
-			if (ne == 0) { fprintf(stderr, PROG ": no muscle crosses %s\n", cc->name); goto out; }
-		}
-		r = malloc(sizeof(double) * (size_t)nk * (size_t)ne);
-		L = malloc(sizeof(double) * (size_t)nk * (size_t)ne);
-		if (!r || !L) goto out;
-		if ((rc = sweep(m, o.dl, c, lo * u, st * u, nk, e, ne, q, r, L))) {
-			fprintf(stderr, PROG ": path evaluation failed: %s\n", msk_strerror(rc));
-			goto out;
-		}
-		fprintf(out, "## momentarm -m %s -c %s -r %g:%g:%g\n", o.model, cc->name, lo, lo + (nk - 1) * st, st);
-		if (o.dl)
-			fprintf(out, "## moment arm r = -dL/dq in cm%s, fourth-order central difference, h = 0.5 %s\n",
-			        cc->type == MSK_COORD_ROT ? " (q in rad)" : " per m (x 100, dimensionless)", cc->type == MSK_COORD_ROT ? "deg" : "mm");
-		else
-			fprintf(out, "## moment arm: moment of a unit tension at the path points (wrap tangent points fixed on their bodies), cm%s\n",
-			        cc->type == MSK_COORD_ROT ? "" : " per m (x 100)");
-		fprintf(out, "# %s[%s]", cc->name, cc->type == MSK_COORD_ROT ? "deg" : "m");
-		for (i = 0; i < ne; i++) fprintf(out, "\t%s[cm]", ename(m, e[i]));
-		if (o.lengths) for (i = 0; i < ne; i++) fprintf(out, "\t%s.length[cm]", ename(m, e[i]));
-		fputc('\n', out);
-		for (k = 0; k < nk; k++) {
-			msk_print_num(out, lo + k * st);
-			for (i = 0; i < ne; i++) { fputc('\t', out); msk_print_num(out, 100 * r[(size_t)k * ne + i]); }
-			if (o.lengths) for (i = 0; i < ne; i++) { fputc('\t', out); msk_print_num(out, 100 * L[(size_t)k * ne + i]); }
-			fputc('\n', out);
-			if (o.flush) fflush(out);
-		}
-	} else {
-		elem *all = NULL;
-		int na = 0;
-		fprintf(out, "## momentarm -m %s -A: every muscle over every free coordinate it crosses, 1 deg grid\n", o.model);
-		fprintf(out, "# coordinate\tangle[deg]\tmuscle\tmoment_arm[cm]\tlength[cm]\n");
-		for (c = 0; c < m->ncoord; c++) {
-			const msk_coord *cc = &m->coord[c];
-			int nk;
-			if (cc->indep >= 0 || cc->locked || cc->type != MSK_COORD_ROT) continue;
-			na = 0;
-			for (i = 0; i < (o.list ? ne : m->nmus); i++) {
-				elem x = o.list ? e[i] : (elem){ 0, i };
-				if (x.kind == 0 && m->mus[x.idx].placeholder) continue;
-				if (msk_path_crosses(m, x.kind, x.idx, c)) add_elem(&all, &na, x.kind, x.idx);
-			}
-			if (!na) continue;
-			nk = (int)floor((cc->hi - cc->lo) / DEG + 1e-9) + 1;
-			free(r); free(L);
-			r = malloc(sizeof(double) * (size_t)nk * (size_t)na);
-			L = malloc(sizeof(double) * (size_t)nk * (size_t)na);
-			if (!r || !L) { free(all); goto out; }
-			if ((rc = sweep(m, o.dl, c, cc->lo, DEG, nk, all, na, q, r, L))) {
-				fprintf(stderr, PROG ": path evaluation failed: %s\n", msk_strerror(rc));
-				free(all);
-				goto out;
-			}
-			for (k = 0; k < nk; k++) {
-				char ang[40];
-				msk_fmt_num(ang, sizeof ang, cc->lo / DEG + k);
-				for (i = 0; i < na; i++) {
-					char row[400];
-					size_t n = 0;
-					n = cat(row, n, cc->name, '\t');
-					n = cat(row, n, ang, '\t');
-					n = cat(row, n, ename(m, all[i]), '\t');
-					n += (size_t)msk_fmt_num(row + n, 40, 100 * r[(size_t)k * na + i]);
-					row[n++] = '\t';
-					n += (size_t)msk_fmt_num(row + n, 40, 100 * L[(size_t)k * na + i]);
-					row[n++] = '\n';
-					fwrite(row, 1, n, out);
-					if (o.flush) fflush(out);
-				}
-			}
-		}
-		free(all);
-	}
+	if ((ret = o.all ? all_main(&x) : sweep_main(&x))) goto out;
+	ret = 1;
 	if (opened) {
 		opened = 0;
 		if (msk_afile_commit(&af, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
@@ -370,10 +428,10 @@ int main(int argc, char **argv)
 out:
 	if (opened) msk_afile_abort(&af);
 	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
+		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));   /* else said */
 		ret = 1;
 	}
-	free(q); free(r); free(L); free(e);
+	free(q); free(x.e);
 	msk_model_free(m);
 	return ret;
 }

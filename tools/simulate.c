@@ -533,8 +533,7 @@ int main(int argc, char **argv)
 	if (!(labels = malloc(sizeof(char *) * (size_t)ncols)) || !(row = malloc(sizeof(double) * (size_t)ncols))) goto out;
 	for (i = 0; i < ncols; i++) labels[i] = cols[i].label;
 	if (o.out) {
-		size_t L = strlen(o.out);
-		if (L > 4 && (!strcmp(o.out + L - 4, ".sto") || !strcmp(o.out + L - 4, ".mot"))) fmt = !strcmp(o.out + L - 4, ".sto") ? MSK_FMT_STO : MSK_FMT_MOT;
+		fmt = msk_table_format_for_name(o.out);
 		if (msk_afile_open(&af, o.out, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
 		out = af.fp;
 		opened = 1;

@@ -47,3 +47,11 @@ expect_fail 2 "-F needs -o FILE" gaitfit -F -m default -r normal
 gaitfit -h | grep -q "^usage: gaitfit" || die "-h"; pass "-h prints usage to stdout"
 # write error
 expect_fail 1 "write error" sh -c 'gaitfit -r cyc.tsv cyc.tsv > /dev/full'
+# -T reads the paper's Table 10 from $MSK_SHAREDIR/data/paper_table10.tsv: a damaged copy
+# is a data error with its place
+mkdir -p sh/data
+cp "$MSK_SHAREDIR/data/gait_normal.tsv" sh/data/
+sed 's/^normal	KFE	knee_angle	2.793/normal	KFE	knee_angle	2.7x3/' "$MSK_SHAREDIR/data/paper_table10.tsv" > sh/data/paper_table10.tsv
+expect_fail 1 "paper_table10.tsv:13:4: column 'rmse\[deg\]'" env MSK_SHAREDIR="$PWD/sh" gaitfit -T normal sh/data/gait_normal.tsv
+grep -v '^normal' "$MSK_SHAREDIR/data/paper_table10.tsv" > sh/data/paper_table10.tsv
+expect_fail 1 "no rows for case 'normal'" env MSK_SHAREDIR="$PWD/sh" gaitfit -T normal sh/data/gait_normal.tsv

@@ -600,8 +600,25 @@ static void test_afile(void)
 	msk_afile_abort(&a);
 }
 
+/* one rule for the output format by name: .mot/.sto in any case -> OpenSim */
+static void test_format_for_name(void)
+{
+	static const struct { const char *name; int fmt; } c[] = {
+		{ "run.sto", MSK_FMT_STO }, { "RUN.STO", MSK_FMT_STO }, { "a.Sto", MSK_FMT_STO },
+		{ "x.mot", MSK_FMT_MOT }, { "X.MOT", MSK_FMT_MOT }, { "dir.sto/x.mOt", MSK_FMT_MOT },
+		{ ".sto", MSK_FMT_STO },
+		{ "x.tsv", MSK_FMT_TSV }, { "x.motion", MSK_FMT_TSV }, { "xmot", MSK_FMT_TSV },
+		{ "x.sto.tsv", MSK_FMT_TSV }, { "mot", MSK_FMT_TSV }, { "-", MSK_FMT_TSV }, { "", MSK_FMT_TSV },
+	};
+	size_t i;
+	for (i = 0; i < sizeof c / sizeof *c; i++)
+		ok(msk_table_format_for_name(c[i].name) == c[i].fmt, "format for '%s': %d", c[i].name, c[i].fmt);
+	ok(msk_table_format_for_name(NULL) == MSK_FMT_TSV, "format for NULL (stdout): TSV");
+}
+
 int main(void)
 {
+	test_format_for_name();
 	test_header_units_lookup();
 	test_comments_nan_crlf();
 	test_errors();
