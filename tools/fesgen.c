@@ -263,242 +263,259 @@ static void pace(double t0, double t)
 	}
 }
 
-int main(int argc, char **argv)
-{
-	struct opts o;
-	msk_model *m = NULL;
-	msk_profile *prof = NULL;
-	msk_err err;
-	msk_afile af;
+/* What the three modes share: the model, the selections and the parameters
+ * read from the options (setup), the output stream. */
+struct gen {
+	const struct opts *o;
+	msk_model *m;
+	msk_profile *prof;
 	msk_train tr;
 	msk_stim st;
-	msk_wr *w = NULL;
-	msk_exc_pub *pub = NULL;
-	FILE *out = stdout;
-	int rc, ret = 1, i, k, opened = 0, nsel = 0, nout = 0, nag = 0, nan_ = 0, stim, *role = NULL;
-	int *sel = NULL, *col = NULL, *pcol = NULL;
-	double *amp = NULL, *tdel = NULL, *wid = NULL, *row = NULL, delay_s = 0, rise = 0, fall = 0, dur, t0;
-	char **names = NULL, path[1200];
-	long nrow;
+	FILE *out;
+	int nsel, nout, nag, stim;
+	int *sel, *col, *pcol, *role;      /* selected muscles, output columns, profile columns, 1 agonist 2 antagonist */
+	double *amp, *tdel, *wid, delay_s, rise, fall;
+};
 
-	if ((rc = parse(argc, argv, &o))) return rc;
+/* selections, parameters, profile and output columns; 0 or the exit status */
+static int setup(struct gen *g)
+{
+	const struct opts *o = g->o;
+	msk_model *m = g->m;
+	msk_err err;
+	char path[1200];
+	int i, k, rc;
 	memset(&err, 0, sizeof err);
-	if ((rc = msk_model_open(o.model, &m, &err))) { errmsg(&err); return 1; }
-	sel = malloc(sizeof(int) * (size_t)(m->nmus + 1));
-	col = malloc(sizeof(int) * (size_t)(m->nmus + 1));
-	pcol = malloc(sizeof(int) * (size_t)(m->nmus + 1));
-	role = calloc((size_t)m->nmus + 1, sizeof(int));
-	amp = malloc(sizeof(double) * (size_t)(m->nmus + 1));
-	tdel = calloc((size_t)m->nmus + 1, sizeof(double));
-	wid = calloc((size_t)m->nmus + 1, sizeof(double));
-	names = calloc((size_t)m->nmus + 2, sizeof(char *));
-	row = calloc((size_t)m->nmus + 2, sizeof(double));
-	if (!sel || !col || !pcol || !role || !amp || !tdel || !wid || !names || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	for (i = 0; i < m->nmus; i++) amp[i] = 1;
+	g->sel = malloc(sizeof(int) * (size_t)(m->nmus + 1));
+	g->col = malloc(sizeof(int) * (size_t)(m->nmus + 1));
+	g->pcol = malloc(sizeof(int) * (size_t)(m->nmus + 1));
+	g->role = calloc((size_t)m->nmus + 1, sizeof(int));
+	g->amp = malloc(sizeof(double) * (size_t)(m->nmus + 1));
+	g->tdel = calloc((size_t)m->nmus + 1, sizeof(double));
+	g->wid = calloc((size_t)m->nmus + 1, sizeof(double));
+	if (!g->sel || !g->col || !g->pcol || !g->role || !g->amp || !g->tdel || !g->wid) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	for (i = 0; i < m->nmus; i++) g->amp[i] = 1;
 
 	/* selections: agonists (-g, -M), antagonists (-a) */
-	if (o.ago && parse_list(m, "-g", o.ago, sel, &nsel)) goto out;
-	if (o.mus && parse_list(m, "-M", o.mus, sel, &nsel)) goto out;
-	nag = nsel;
-	if (o.anta) {
+	if (o->ago && parse_list(m, "-g", o->ago, g->sel, &g->nsel)) return 1;
+	if (o->mus && parse_list(m, "-M", o->mus, g->sel, &g->nsel)) return 1;
+	g->nag = g->nsel;
+	if (o->anta) {
 		int *tmp = malloc(sizeof(int) * (size_t)(m->nmus + 1)), nt = 0, j;
-		if (!tmp) goto out;
-		if (parse_list(m, "-a", o.anta, tmp, &nt)) { free(tmp); goto out; }
+		if (!tmp) return 1;
+		if (parse_list(m, "-a", o->anta, tmp, &nt)) { free(tmp); return 1; }
 		for (j = 0; j < nt; j++) {
-			for (i = 0; i < nag; i++)
-				if (sel[i] == tmp[j]) {
+			for (i = 0; i < g->nag; i++)
+				if (g->sel[i] == tmp[j]) {
 					fprintf(stderr, PROG ": %s is both agonist and antagonist\n", m->mus[tmp[j]].name);
-					free(tmp); goto out;
+					free(tmp); return 1;
 				}
-			sel[nsel++] = tmp[j];
+			g->sel[g->nsel++] = tmp[j];
 		}
 		free(tmp);
 	}
-	for (i = 0; i < nsel; i++) role[sel[i]] = i < nag ? 1 : 2;
+	for (i = 0; i < g->nsel; i++) g->role[g->sel[i]] = i < g->nag ? 1 : 2;
 
 	/* parameters */
-	stim = !isnan(o.cur_ma);
-	msk_stim_defaults(&st);
-	st.freq = o.freq; st.pw = o.pw_us * 1e-6; st.amp = stim ? o.cur_ma * 1e-3 : 0;
-	if (o.charge) {
+	g->stim = !isnan(o->cur_ma);
+	msk_stim_defaults(&g->st);
+	g->st.freq = o->freq; g->st.pw = o->pw_us * 1e-6; g->st.amp = g->stim ? o->cur_ma * 1e-3 : 0;
+	if (o->charge) {
 		double a, b;
-		if ((rc = parse_pair("-Q", o.charge, &a, &b))) { ret = rc; goto out; }
-		st.q_th = a * 1e-6; st.q_sat = b * 1e-6;
+		if ((rc = parse_pair("-Q", o->charge, &a, &b))) return rc;
+		g->st.q_th = a * 1e-6; g->st.q_sat = b * 1e-6;
 	}
-	if (o.f05) {
-		if ((rc = parse_pair("-F", o.f05, &st.f05_slow, &st.f05_fast))) { ret = rc; goto out; }
-	}
-	if (stim && msk_stim_check(&st, &err)) { fprintf(stderr, PROG ": %s\n", err.msg); ret = 2; goto out; }
-	if (o.amp && (rc = parse_spec(m, "-A", o.amp, amp, 0, o.profile ? 1e9 : 1,
-	                               o.profile ? "[0, inf) (profile scale)" : "[0, 1] (amplitude)"))) { ret = rc; goto out; }
-	if (o.tdelay && (rc = parse_spec(m, "-T", o.tdelay, tdel, -100, 100, "[-100, 100] %"))) { ret = rc; goto out; }
-	if (o.widen && (rc = parse_spec(m, "-W", o.widen, wid, 0, 100, "[0, 100] %"))) { ret = rc; goto out; }
-	if (o.ramp && (rc = parse_pair("-r", o.ramp, &rise, &fall))) { ret = rc; goto out; }
-	msk_train_defaults(&tr);
-	tr.period = o.period; tr.duty = o.duty; tr.rise = rise; tr.fall = fall;
-	if (o.delay) {
+	if (o->f05 && (rc = parse_pair("-F", o->f05, &g->st.f05_slow, &g->st.f05_fast))) return rc;
+	if (g->stim && msk_stim_check(&g->st, &err)) { fprintf(stderr, PROG ": %s\n", err.msg); return 2; }
+	if (o->amp && (rc = parse_spec(m, "-A", o->amp, g->amp, 0, o->profile ? 1e9 : 1,
+	                               o->profile ? "[0, inf) (profile scale)" : "[0, 1] (amplitude)"))) return rc;
+	if (o->tdelay && (rc = parse_spec(m, "-T", o->tdelay, g->tdel, -100, 100, "[-100, 100] %"))) return rc;
+	if (o->widen && (rc = parse_spec(m, "-W", o->widen, g->wid, 0, 100, "[0, 100] %"))) return rc;
+	if (o->ramp && (rc = parse_pair("-r", o->ramp, &g->rise, &g->fall))) return rc;
+	msk_train_defaults(&g->tr);
+	g->tr.period = o->period; g->tr.duty = o->duty; g->tr.rise = g->rise; g->tr.fall = g->fall;
+	if (o->delay) {
 		char *e;
-		double v = strtod(o.delay, &e);
-		if (e == o.delay || !isfinite(v) || (*e && strcmp(e, "s"))) {
-			fprintf(stderr, PROG ": -D: expected a fraction of the period or seconds ('0.3s'), found '%s'\n", o.delay);
-			usage(stderr); ret = 2; goto out;
+		double v = strtod(o->delay, &e);
+		if (e == o->delay || !isfinite(v) || (*e && strcmp(e, "s"))) {
+			fprintf(stderr, PROG ": -D: expected a fraction of the period or seconds ('0.3s'), found '%s'\n", o->delay);
+			usage(stderr); return 2;
 		}
-		delay_s = *e ? v : v * o.period;
-	} else delay_s = 0.5 * o.period;
-	if (!o.profile && !o.curves) {
-		for (i = 0; i < nsel; i++) {
-			tr.amp = amp[sel[i]];
-			tr.delay = role[sel[i]] == 2 ? delay_s : 0;
-			if (msk_train_check(&tr, &err)) { fprintf(stderr, PROG ": %s\n", err.msg); ret = 2; goto out; }
+		g->delay_s = *e ? v : v * o->period;
+	} else g->delay_s = 0.5 * o->period;
+	if (!o->profile && !o->curves) {
+		for (i = 0; i < g->nsel; i++) {
+			g->tr.amp = g->amp[g->sel[i]];
+			g->tr.delay = g->role[g->sel[i]] == 2 ? g->delay_s : 0;
+			if (msk_train_check(&g->tr, &err)) { fprintf(stderr, PROG ": %s\n", err.msg); return 2; }
 		}
-		if (!nsel && msk_train_check(&tr, &err)) { fprintf(stderr, PROG ": %s\n", err.msg); ret = 2; goto out; }
+		if (!g->nsel && msk_train_check(&g->tr, &err)) { fprintf(stderr, PROG ": %s\n", err.msg); return 2; }
 	}
 
 	/* profile */
-	if (o.profile) {
-		const char *pp = o.profile;
+	if (o->profile) {
+		const char *pp = o->profile;
 		if (!strcmp(pp, "normal")) {
 			snprintf(path, sizeof path, "%s/data/gait_excitation_normal.tsv", msk_sharedir());
 			pp = path;
 		}
-		if (msk_profile_read(pp, &prof, &err)) { errmsg(&err); goto out; }
+		if (msk_profile_read(pp, &g->prof, &err)) { errmsg(&err); return 1; }
 	}
 
 	/* output columns */
-	if ((o.profile && nsel) || (!o.profile && o.sparse) || o.curves) {
-		for (i = 0; i < m->nmus; i++) if (role[i]) col[nout++] = i;
+	if ((o->profile && g->nsel) || (!o->profile && o->sparse) || o->curves) {
+		for (i = 0; i < m->nmus; i++) if (g->role[i]) g->col[g->nout++] = i;
 	} else {
-		for (i = 0; i < m->nmus; i++) if (!m->mus[i].placeholder) col[nout++] = i;
+		for (i = 0; i < m->nmus; i++) if (!m->mus[i].placeholder) g->col[g->nout++] = i;
 	}
-	if (!nout) { fprintf(stderr, PROG ": no muscle selected\n"); goto out; }
-	if (o.profile)
-		for (k = 0; k < nout; k++)
-			if ((pcol[k] = msk_profile_col(prof, m->mus[col[k]].name)) < 0) {
-				fprintf(stderr, PROG ": %s: no column '%s.excitation'\n", prof->file, m->mus[col[k]].name);
-				goto out;
+	if (!g->nout) { fprintf(stderr, PROG ": no muscle selected\n"); return 1; }
+	if (o->profile)
+		for (k = 0; k < g->nout; k++)
+			if ((g->pcol[k] = msk_profile_col(g->prof, m->mus[g->col[k]].name)) < 0) {
+				fprintf(stderr, PROG ": %s: no column '%s.excitation'\n", g->prof->file, m->mus[g->col[k]].name);
+				return 1;
 			}
+	return 0;
+}
 
-	if (o.out) {
-		if (msk_afile_open(&af, o.out, &err)) { errmsg(&err); goto out; }
-		out = af.fp;
-		opened = 1;
+/* -K: recruitment curves, 101 rows over the command (or the current); exit status */
+static int curves_main(struct gen *g)
+{
+	const struct opts *o = g->o;
+	const msk_model *m = g->m;
+	msk_wr *w;
+	char lab[3 * MSK_NAME], path[1200];
+	int nc = 1 + 3 * g->nout, j, k, bad = 0, rc;
+	char **cn = calloc((size_t)nc, sizeof *cn);
+	double *r2;
+	if (!cn) return 1;
+	cn[0] = strdup(g->stim ? "current[mA]" : "u[-]");
+	for (k = 0; k < g->nout; k++) {
+		snprintf(lab, sizeof lab, "%s.recruited[-]", m->mus[g->col[k]].name); cn[1 + 3 * k] = strdup(lab);
+		snprintf(lab, sizeof lab, "%s.slow[-]", m->mus[g->col[k]].name); cn[2 + 3 * k] = strdup(lab);
+		snprintf(lab, sizeof lab, "%s.fast[-]", m->mus[g->col[k]].name); cn[3 + 3 * k] = strdup(lab);
 	}
+	for (j = 0; j < nc; j++) if (!cn[j]) bad = 1;
+	w = bad ? NULL : msk_wr_new(g->out, msk_table_format_for_name(o->out), nc, (const char *const *)cn, 0);
+	for (j = 0; j < nc; j++) free(cn[j]);
+	free(cn);
+	if (!w) { fprintf(stderr, PROG ": cannot set up the output table\n"); return 1; }
+	if (g->stim) snprintf(path, sizeof path, "fesgen -K: FES recruitment by stimulus charge, %g us at %g Hz", o->pw_us, o->freq);
+	else snprintf(path, sizeof path, "fesgen -K: recruitment %s, apportion %s, slow_frac and u_rec of model %s",
+	              o->recruit == MSK_RECRUIT_FES ? "fes" : o->recruit == MSK_RECRUIT_NATURAL ? "natural" : "per model",
+	              o->apportion == MSK_APPORTION_EQUAL ? "equal" : "pcsa", m->name);
+	msk_wr_comment(w, path);
+	if (!(r2 = malloc(sizeof(double) * (size_t)nc))) { msk_wr_close(w); return 1; }
+	for (j = 0; j <= 100; j++) {
+		double u = j / 100.0;
+		r2[0] = g->stim ? u * o->cur_ma : u;
+		for (k = 0; k < g->nout; k++) {
+			const msk_muscle *mu = &m->mus[g->col[k]];
+			int type = o->recruit >= 0 ? o->recruit : mu->recruit;
+			double sl, f;
+			r2[1 + 3 * k] = g->stim ? msk_stim_excitation(&g->st, mu->slow_frac, u, &sl, &f)
+			                        : msk_recruit(type, o->apportion, mu->slow_frac, mu->u_rec, u, &sl, &f);
+			r2[2 + 3 * k] = sl; r2[3 + 3 * k] = f;
+		}
+		if (msk_wr_row(w, r2)) break;
+	}
+	free(r2);
+	rc = msk_wr_close(w);
+	if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); return 1; }
+	return 0;
+}
 
-	/* recruitment curves */
-	if (o.curves) {
-		char lab[3 * MSK_NAME];
-		int nc = 1 + 3 * nout, j;
-		char **cn = calloc((size_t)nc, sizeof *cn);
-		if (!cn) goto out;
-		cn[0] = strdup(stim ? "current[mA]" : "u[-]");
-		for (k = 0; k < nout; k++) {
-			snprintf(lab, sizeof lab, "%s.recruited[-]", m->mus[col[k]].name); cn[1 + 3 * k] = strdup(lab);
-			snprintf(lab, sizeof lab, "%s.slow[-]", m->mus[col[k]].name); cn[2 + 3 * k] = strdup(lab);
-			snprintf(lab, sizeof lab, "%s.fast[-]", m->mus[col[k]].name); cn[3 + 3 * k] = strdup(lab);
-		}
-		for (j = 0; j < nc; j++) if (!cn[j]) nan_ = 1;
-		w = nan_ ? NULL : msk_wr_new(out, msk_table_format_for_name(o.out), nc, (const char *const *)cn, 0);
-		for (j = 0; j < nc; j++) free(cn[j]);
-		free(cn);
-		if (!w) { fprintf(stderr, PROG ": cannot set up the output table\n"); goto out; }
-		if (stim) snprintf(path, sizeof path, "fesgen -K: FES recruitment by stimulus charge, %g us at %g Hz", o.pw_us, o.freq);
-		else snprintf(path, sizeof path, "fesgen -K: recruitment %s, apportion %s, slow_frac and u_rec of model %s",
-		              o.recruit == MSK_RECRUIT_FES ? "fes" : o.recruit == MSK_RECRUIT_NATURAL ? "natural" : "per model",
-		              o.apportion == MSK_APPORTION_EQUAL ? "equal" : "pcsa", m->name);
-		msk_wr_comment(w, path);
-		double *r2 = malloc(sizeof(double) * (size_t)nc);
-		if (!r2) goto out;
-		for (j = 0; j <= 100; j++) {
-			double u = j / 100.0;
-			r2[0] = stim ? u * o.cur_ma : u;
-			for (k = 0; k < nout; k++) {
-				const msk_muscle *mu = &m->mus[col[k]];
-				int type = o.recruit >= 0 ? o.recruit : mu->recruit;
-				double s, f;
-				r2[1 + 3 * k] = stim ? msk_stim_excitation(&st, mu->slow_frac, u, &s, &f)
-				                     : msk_recruit(type, o.apportion, mu->slow_frac, mu->u_rec, u, &s, &f);
-				r2[2 + 3 * k] = s; r2[3 + 3 * k] = f;
-			}
-			if (msk_wr_row(w, r2)) break;
-		}
-		free(r2);
-		rc = msk_wr_close(w);
-		w = NULL;
-		if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
-		goto done;
-	}
+/* the excitation of output column k at time t: the profile (-G) or the
+ * trains, then through FES stimulation or the recruitment model */
+static double excitation_at(struct gen *g, int k, double t)
+{
+	const struct opts *o = g->o;
+	int mi = g->col[k];
+	const msk_muscle *mu = &g->m->mus[mi];
+	double v;
+	if (o->profile) v = msk_profile_eval_mod(g->prof, g->pcol[k], 100 * t / o->ctime, g->amp[mi], g->tdel[mi], g->wid[mi]);
+	else if (g->role[mi]) {
+		g->tr.amp = g->amp[mi];
+		g->tr.delay = g->role[mi] == 2 ? g->delay_s : 0;
+		v = msk_train_eval(&g->tr, t);
+	} else v = 0;
+	if (g->stim) v = (o->profile || g->role[mi]) ? msk_stim_excitation(&g->st, mu->slow_frac, v, NULL, NULL) : 0;
+	else if (o->recruit != RC_NONE)
+		v = msk_recruit(o->recruit == RC_MODEL ? mu->recruit : o->recruit, o->apportion,
+		                mu->slow_frac, mu->u_rec, v, NULL, NULL);
+	return v;
+}
+
+/* trains (-g/-M/-a) or a profile (-G): excitations over time, to the table
+ * or to LCM (-l); exit status */
+static int series_main(struct gen *g)
+{
+	const struct opts *o = g->o;
+	const msk_model *m = g->m;
+	msk_wr *w = NULL;
+	msk_exc_pub *pub = NULL;
+	char **names = NULL, path[1200];
+	double *row = NULL, dur, t0;
+	long nrow;
+	int k, rc, ret = 1;
 
 	/* duration */
-	if (!isnan(o.dur)) dur = o.dur;
-	else if (o.profile) dur = o.cycles * o.ctime;
-	else if (o.anta) dur = o.period > 1 ? o.period : 1;
+	if (!isnan(o->dur)) dur = o->dur;
+	else if (o->profile) dur = o->cycles * o->ctime;
+	else if (o->anta) dur = o->period > 1 ? o->period : 1;
 	else dur = 1;
 	{
-		double n = floor(dur / o.step + 1e-9) + 1;
+		double n = floor(dur / o->step + 1e-9) + 1;
 		if (!isfinite(n) || n > 1e9) {
-			fprintf(stderr, PROG ": duration %g s at step %g s makes more than 1e9 rows\n", dur, o.step);
-			ret = 2;
-			goto out;
+			fprintf(stderr, PROG ": duration %g s at step %g s makes more than 1e9 rows\n", dur, o->step);
+			return 2;
 		}
 		nrow = (long)n;
 	}
-
-	if (o.url) {
-		if (!(pub = msk_exc_pub_new(o.url, MSK_EXCITATION_CHANNEL))) {
-			fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.url);
+	names = calloc((size_t)g->nout + 2, sizeof(char *));
+	row = calloc((size_t)g->nout + 2, sizeof(double));
+	if (!names || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (o->url) {
+		if (!(pub = msk_exc_pub_new(o->url, MSK_EXCITATION_CHANNEL))) {
+			fprintf(stderr, PROG ": cannot open LCM '%s'\n", o->url);
 			goto out;
 		}
-		for (k = 0; k < nout; k++) names[k] = m->mus[col[k]].name;
+		for (k = 0; k < g->nout; k++) names[k] = m->mus[g->col[k]].name;
 	} else {
 		char lab[MSK_NAME + 32];
-		int fmt = msk_table_format_for_name(o.out);
+		int fmt = msk_table_format_for_name(o->out);
 		if (!(names[0] = strdup("time[s]"))) goto out;
-		for (k = 0; k < nout; k++) {
-			snprintf(lab, sizeof lab, "%s.excitation[-]", m->mus[col[k]].name);
+		for (k = 0; k < g->nout; k++) {
+			snprintf(lab, sizeof lab, "%s.excitation[-]", m->mus[g->col[k]].name);
 			if (!(names[k + 1] = strdup(lab))) goto out;
 		}
-		if (!(w = msk_wr_new(out, fmt, nout + 1, (const char *const *)names, 0))) {
+		if (!(w = msk_wr_new(g->out, fmt, g->nout + 1, (const char *const *)names, 0))) {
 			fprintf(stderr, PROG ": cannot set up the output table\n");
 			goto out;
 		}
-		msk_wr_flush_each(w, o.flush);
-		if (o.profile)
-			snprintf(path, sizeof path, "fesgen -G %s -c %d -C %g -d %g%s%s%s%s%s%s%s%s", o.profile, o.cycles, o.ctime, o.step,
-			         o.amp ? " -A " : "", o.amp ? o.amp : "", o.tdelay ? " -T " : "", o.tdelay ? o.tdelay : "",
-			         o.widen ? " -W " : "", o.widen ? o.widen : "", stim ? " (stimulation: current envelope)" : "",
-			         o.recruit != RC_NONE ? " (through recruitment)" : "");
+		msk_wr_flush_each(w, o->flush);
+		if (o->profile)
+			snprintf(path, sizeof path, "fesgen -G %s -c %d -C %g -d %g%s%s%s%s%s%s%s%s", o->profile, o->cycles, o->ctime, o->step,
+			         o->amp ? " -A " : "", o->amp ? o->amp : "", o->tdelay ? " -T " : "", o->tdelay ? o->tdelay : "",
+			         o->widen ? " -W " : "", o->widen ? o->widen : "", g->stim ? " (stimulation: current envelope)" : "",
+			         o->recruit != RC_NONE ? " (through recruitment)" : "");
 		else
 			snprintf(path, sizeof path, "fesgen trains: period %g s, duty %g, ramps %g:%g s, antagonist delay %g s, %g s every %g s%s%s",
-			         o.period, o.duty, rise, fall, delay_s, dur, o.step,
-			         stim ? " (stimulation through FES recruitment)" : "", o.recruit != RC_NONE ? " (through recruitment)" : "");
+			         o->period, o->duty, g->rise, g->fall, g->delay_s, dur, o->step,
+			         g->stim ? " (stimulation through FES recruitment)" : "", o->recruit != RC_NONE ? " (through recruitment)" : "");
 		msk_wr_comment(w, path);
 	}
-	if (o.verbose)
-		fprintf(stderr, PROG ": %d muscles (%d stimulated), %ld rows of %g s\n", nout, nsel, nrow, o.step);
+	if (o->verbose)
+		fprintf(stderr, PROG ": %d muscles (%d stimulated), %ld rows of %g s\n", g->nout, g->nsel, nrow, o->step);
 
 	t0 = now_s();
 	for (long r = 0; r < nrow; r++) {
-		double t = (double)r * o.step;
-		for (k = 0; k < nout; k++) {
-			int mi = col[k];
-			const msk_muscle *mu = &m->mus[mi];
-			double v;
-			if (o.profile) v = msk_profile_eval_mod(prof, pcol[k], 100 * t / o.ctime, amp[mi], tdel[mi], wid[mi]);
-			else if (role[mi]) {
-				tr.amp = amp[mi];
-				tr.delay = role[mi] == 2 ? delay_s : 0;
-				v = msk_train_eval(&tr, t);
-			} else v = 0;
-			if (stim) v = (o.profile || role[mi]) ? msk_stim_excitation(&st, mu->slow_frac, v, NULL, NULL) : 0;
-			else if (o.recruit != RC_NONE)
-				v = msk_recruit(o.recruit == RC_MODEL ? mu->recruit : o.recruit, o.apportion,
-				                mu->slow_frac, mu->u_rec, v, NULL, NULL);
-			row[k + 1] = v;
-		}
+		double t = (double)r * o->step;
+		for (k = 0; k < g->nout; k++) row[k + 1] = excitation_at(g, k, t);
 		row[0] = t;
-		if (o.realtime) pace(t0, t);
+		if (o->realtime) pace(t0, t);
 		if (pub) {
-			if (msk_exc_pub_send(pub, t, nout, (const char *const *)names, row + 1)) {
+			if (msk_exc_pub_send(pub, t, g->nout, (const char *const *)names, row + 1)) {
 				fprintf(stderr, PROG ": LCM publish failed at t = %g s\n", t);
 				goto out;
 			}
@@ -512,24 +529,49 @@ int main(int argc, char **argv)
 		w = NULL;
 		if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
 	}
-done:
+	ret = 0;
+out:
+	if (w) msk_wr_close(w);
+	if (!o->url && names) for (k = 0; k <= g->nout; k++) free(names[k]);
+	free(names); free(row);
+	msk_exc_pub_free(pub);
+	return ret;
+}
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	struct gen g;
+	msk_err err;
+	msk_afile af;
+	int rc, ret = 1, opened = 0;
+
+	if ((rc = parse(argc, argv, &o))) return rc;
+	memset(&err, 0, sizeof err);
+	memset(&g, 0, sizeof g);
+	g.o = &o;
+	g.out = stdout;
+	if ((rc = msk_model_open(o.model, &g.m, &err))) { errmsg(&err); return 1; }
+	if ((rc = setup(&g))) { ret = rc; goto out; }
+	if (o.out) {
+		if (msk_afile_open(&af, o.out, &err)) { errmsg(&err); goto out; }
+		g.out = af.fp;
+		opened = 1;
+	}
+	if ((rc = o.curves ? curves_main(&g) : series_main(&g))) { ret = rc; goto out; }
 	if (opened) {
 		opened = 0;
 		if (msk_afile_commit(&af, &err)) { errmsg(&err); goto out; }
 	}
 	ret = 0;
 out:
-	if (w) msk_wr_close(w);
 	if (opened) msk_afile_abort(&af);
 	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
 		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
 		ret = 1;
 	}
-	if (!o.url && names) for (i = 0; i <= nout; i++) free(names[i]);
-	free(names);
-	msk_exc_pub_free(pub);
-	msk_profile_free(prof);
-	free(sel); free(col); free(pcol); free(role); free(amp); free(tdel); free(wid); free(row);
-	msk_model_free(m);
+	msk_profile_free(g.prof);
+	free(g.sel); free(g.col); free(g.pcol); free(g.role); free(g.amp); free(g.tdel); free(g.wid);
+	msk_model_free(g.m);
 	return ret;
 }

@@ -719,47 +719,24 @@ out:
 	return rc;
 }
 
-static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, int nhs_ref)
+/* -F: the reference as the fit wants it: refr[f nj + j] the mean of its
+ * cycles in rad, qfix[c] the locked coordinates at its 0 % where it has them
+ * (NaN otherwise); 0 or 1 (message printed) */
+static int fit_reference(const struct opts *o, const msk_model *m, const char *path, char **joint, int nj,
+                         const double *hs_ref, int nhs_ref, const struct curves *ref, double *refr, double *qfix)
 {
-	msk_model *m = NULL;
-	msk_fit *F = NULL;
-	msk_err err;
-	msk_afile af, cf;
-	msk_wr *wr = NULL;
 	msk_tab *rt = NULL;
-	struct curves ref, fixc;
-	msk_fit_result res;
-	char path[1100], what[2048], line[4096], **fix = NULL, **labels = NULL, **clab = NULL;
-	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, *row = NULL, *crow = NULL, phase[NP], T;
-	int ret = 1, rc, j, i, f, nfix = 0, np, nm, ncol, aopen = 0, copen = 0, nuse;
-	const double *q0, *qd0;
-	const int *use;
-	size_t len;
-
-	memset(&ref, 0, sizeof ref);
+	struct curves fixc;
+	msk_err err;
+	char **fix = malloc(sizeof(char *) * (size_t)(m->ncoord + 1));
+	int i, j, f, nfix = 0, ret = 1;
 	memset(&fixc, 0, sizeof fixc);
-	memset(&err, 0, sizeof err);
-	memset(&res, 0, sizeof res);
-	ref_path(o->ref ? o->ref : o->table10, path, sizeof path);
-	if (load(path, joint, nj, hs_ref, nhs_ref, o, NULL, 0, &ref)) goto out;
-	if (!ref.cyc) {
-		fprintf(stderr, PROG ": %s: the fit needs the reference over one gait cycle: a cycle[%%] column, or a time[s] "
-		        "column with heel strikes (-E, -H)\n", ref.file);
-		goto out;
-	}
-	if ((rc = msk_model_open(o->model, &m, &err))) { err_out(&err); goto out; }
-	T = o->fo.cycle;
-	/* reference curves (mean of its cycles) in rad */
-	refr = malloc(sizeof(double) * NP * (size_t)nj);
-	qfix = malloc(sizeof(double) * (size_t)m->ncoord);
-	fix = malloc(sizeof(char *) * (size_t)(m->ncoord + 1));
-	if (!refr || !qfix || !fix) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (!fix) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
 	for (j = 0; j < nj; j++) {
 		double mean[NP];
-		msk_gait_band(ref.y + (size_t)j * ref.ncyc * NP, ref.ncyc, NP, mean, NULL);
+		msk_gait_band(ref->y + (size_t)j * ref->ncyc * NP, ref->ncyc, NP, mean, NULL);
 		for (f = 0; f < NP; f++) refr[f * nj + j] = mean[f] / DEG_PER_RAD;
 	}
-	/* locked coordinates at the reference's 0 % where it has them */
 	for (i = 0; i < m->ncoord; i++) qfix[i] = NAN;
 	memset(&err, 0, sizeof err);
 	if (msk_tab_read(path, &rt, &err)) { err_out(&err); goto out; }
@@ -777,6 +754,160 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 			qfix[msk_model_coord(m, fix[j])] = v / fixc.ncyc / DEG_PER_RAD;
 		}
 	}
+	ret = 0;
+out:
+	msk_tab_free(rt);
+	free(fixc.y); free(fix);
+	return ret;
+}
+
+/* -F -o FILE: the fitted excitation table with its provenance; rc the fit's
+ * status (nonzero: not converged); 0 or 1 (message printed) */
+static int write_excitation(const struct opts *o, const msk_model *m, const msk_fit *F, char **joint, int nj,
+                            const msk_fit_result *res, int rc, const double *u)
+{
+	msk_afile af;
+	msk_wr *wr = NULL;
+	char line[4096], **labels = NULL;
+	double *row = NULL, T = o->fo.cycle;
+	const double *q0, *qd0;
+	const int *use;
+	int i, j, f, nm = m->nmus, ncol = 1, nuse, aopen = 0, ret = 1;
+	size_t len;
+	msk_err err;
+	memset(&err, 0, sizeof err);
+	msk_fit_initial(F, &q0, &qd0, &nuse, &use);
+	for (i = 0; i < nm; i++) if (!m->mus[i].placeholder) ncol++;
+	labels = calloc((size_t)ncol, sizeof(char *));
+	row = malloc(sizeof(double) * (size_t)ncol);
+	if (!labels || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	labels[0] = strdup("time[s]");
+	for (i = 0, j = 1; i < nm; i++)
+		if (!m->mus[i].placeholder) {
+			char b[MSK_NAME + 16];
+			snprintf(b, sizeof b, "%s.excitation", m->mus[i].name);
+			labels[j++] = strdup(b);
+		}
+	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
+	aopen = 1;
+	if (!(wr = msk_wr_new(af.fp, msk_table_format_for_name(o->out), ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
+	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
+	         "frames (1 %% of the cycle), linear in time between rows", o->model, o->ref ? o->ref : o->table10, T, o->fo.step, o->fo.nodes,
+	         o->fo.bound, o->fo.maxeval, o->fo.global, o->fo.starts, o->fo.seed,
+	         strstr(joint[0], "_l") ? "left" : "right");
+	msk_wr_comment(wr, line);
+	len = (size_t)snprintf(line, sizeof line, "initial state (the smoothed reference at 0 %%):");
+	for (j = 0; j < nj && len < sizeof line; j++) {
+		int c = msk_model_coord(m, joint[j]);
+		len += (size_t)snprintf(line + len, sizeof line - len, " %s=%.6g deg, %.6g deg/s;", joint[j], q0[c] * DEG_PER_RAD, qd0[c] * DEG_PER_RAD);
+	}
+	if (len < sizeof line) snprintf(line + len, sizeof line - len, " all other coordinates locked (reference's values at 0 %% where it has them, else defaults)");
+	msk_wr_comment(wr, line);
+	len = (size_t)snprintf(line, sizeof line, "base excitation: %s; %d muscles fitted (the others 0)",
+	                       o->init ? o->init : o->zero ? "zero" : "static optimisation (minimum sum of squared activations, activation dynamics inverted)", nuse);
+	msk_wr_comment(wr, line);
+	len = (size_t)snprintf(line, sizeof line, "result: cost %.6g deg^2 (start %.6g), rmse", res->cost, res->cost0);
+	for (j = 0; j < nj && j < 8 && len < sizeof line; j++)
+		len += (size_t)snprintf(line + len, sizeof line - len, " %s %.4f deg%s", joint[j], res->rmse[j], j + 1 < nj ? "," : "");
+	if (len < sizeof line)
+		snprintf(line + len, sizeof line - len, "; %d simulations, %.1f s; %s", res->nevals, res->seconds,
+		         rc ? "NOT CONVERGED (best result found)" : "converged");
+	msk_wr_comment(wr, line);
+	for (f = 0; f < NP; f++) {
+		row[0] = msk_fit_time(F, f);
+		for (i = 0, j = 1; i < nm; i++) if (!m->mus[i].placeholder) row[j++] = u[f * nm + i];
+		if (msk_wr_row(wr, row)) break;
+	}
+	i = msk_wr_close(wr);
+	wr = NULL;
+	if (i) { fprintf(stderr, PROG ": %s: write error\n", o->out); goto out; }
+	aopen = 0;
+	if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
+	ret = 0;
+out:
+	if (wr) msk_wr_close(wr);
+	if (aopen) msk_afile_abort(&af);
+	if (labels) for (j = 0; j < ncol; j++) free(labels[j]);
+	free(labels); free(row);
+	return ret;
+}
+
+/* -F -c FILE: the fitted simulation's angles all[j NP + f] in deg; 0 or 1 */
+static int write_fit_angles(const struct opts *o, char **joint, int nj, const double *all)
+{
+	msk_afile cf;
+	msk_wr *wr = NULL;
+	msk_err err;
+	char line[400], **clab = NULL;
+	double *crow = NULL;
+	int j, f, copen = 0, ret = 1;
+	memset(&err, 0, sizeof err);
+	if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); return 1; }
+	copen = 1;
+	if (!(clab = calloc((size_t)nj + 1, sizeof *clab)) || !(crow = malloc(sizeof(double) * ((size_t)nj + 1)))) {
+		fprintf(stderr, PROG ": out of memory\n");
+		goto out;
+	}
+	for (j = 0; j <= nj; j++) {
+		char b[MSK_NAME + 16];
+		if (j == 0) snprintf(b, sizeof b, "cycle[%%]");
+		else snprintf(b, sizeof b, "%s[deg]", joint[j - 1]);
+		if (!(clab[j] = strdup(b))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	}
+	if (!(wr = msk_wr_new(cf.fp, msk_table_format_for_name(o->curves_out), nj + 1, (const char *const *)clab, 1))) {
+		fprintf(stderr, PROG ": cannot set up the -c table (a joint named twice in -j?)\n");
+		goto out;
+	}
+	snprintf(line, sizeof line, "gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle", o->fo.cycle);
+	msk_wr_comment(wr, line);
+	for (f = 0; f < NP; f++) {
+		crow[0] = 100.0 * f / (NP - 1);
+		for (j = 0; j < nj; j++) crow[1 + j] = all[(size_t)j * NP + f];
+		if (msk_wr_row(wr, crow)) break;
+	}
+	j = msk_wr_close(wr);
+	wr = NULL;
+	if (j) { fprintf(stderr, PROG ": %s: write error\n", o->curves_out); goto out; }
+	copen = 0;
+	if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
+	ret = 0;
+out:
+	if (wr) msk_wr_close(wr);
+	if (copen) msk_afile_abort(&cf);
+	if (clab) for (j = 0; j <= nj; j++) free(clab[j]);
+	free(clab); free(crow);
+	return ret;
+}
+
+static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, int nhs_ref)
+{
+	msk_model *m = NULL;
+	msk_fit *F = NULL;
+	msk_err err;
+	struct curves ref;
+	msk_fit_result res;
+	char path[1100], what[2048];
+	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, phase[NP], T;
+	int ret = 1, rc, j, f, np, nm;
+
+	memset(&ref, 0, sizeof ref);
+	memset(&err, 0, sizeof err);
+	memset(&res, 0, sizeof res);
+	ref_path(o->ref ? o->ref : o->table10, path, sizeof path);
+	if (load(path, joint, nj, hs_ref, nhs_ref, o, NULL, 0, &ref)) goto out;
+	if (!ref.cyc) {
+		fprintf(stderr, PROG ": %s: the fit needs the reference over one gait cycle: a cycle[%%] column, or a time[s] "
+		        "column with heel strikes (-E, -H)\n", ref.file);
+		goto out;
+	}
+	if ((rc = msk_model_open(o->model, &m, &err))) { err_out(&err); goto out; }
+	T = o->fo.cycle;
+	refr = malloc(sizeof(double) * NP * (size_t)nj);
+	qfix = malloc(sizeof(double) * (size_t)m->ncoord);
+	if (!refr || !qfix) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (fit_reference(o, m, path, joint, nj, hs_ref, nhs_ref, &ref, refr, qfix)) goto out;
 	o->fo.so = !o->init && !o->zero;
 	if (o->verbose) { o->fo.progress = progress; o->fo.ctx = NULL; }
 	if ((rc = msk_fit_new(m, nj, (const char *const *)joint, NP, refr, qfix, &o->fo, &F, &err))) {
@@ -814,88 +945,8 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 			for (f = 0; f < NP; f++) all[(size_t)j * NP + f] = failed ? 0 : sim[f * nj + j] * DEG_PER_RAD;
 	}
 	msk_fit_excitation(F, x, u);
-	msk_fit_initial(F, &q0, &qd0, &nuse, &use);
-	/* excitation table */
-	ncol = 1;
-	for (i = 0; i < nm; i++) if (!m->mus[i].placeholder) ncol++;
-	labels = calloc((size_t)ncol, sizeof(char *));
-	row = malloc(sizeof(double) * (size_t)ncol);
-	if (!labels || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	labels[0] = strdup("time[s]");
-	for (i = 0, j = 1; i < nm; i++)
-		if (!m->mus[i].placeholder) {
-			char b[MSK_NAME + 16];
-			snprintf(b, sizeof b, "%s.excitation", m->mus[i].name);
-			labels[j++] = strdup(b);
-		}
-	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
-	aopen = 1;
-	if (!(wr = msk_wr_new(af.fp, msk_table_format_for_name(o->out), ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
-	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
-	         "frames (1 %% of the cycle), linear in time between rows", o->model, o->ref ? o->ref : o->table10, T, o->fo.step, o->fo.nodes,
-	         o->fo.bound, o->fo.maxeval, o->fo.global, o->fo.starts, o->fo.seed,
-	         strstr(joint[0], "_l") ? "left" : "right");
-	msk_wr_comment(wr, line);
-	len = (size_t)snprintf(line, sizeof line, "initial state (the smoothed reference at 0 %%):");
-	for (j = 0; j < nj && len < sizeof line; j++) {
-		int c = msk_model_coord(m, joint[j]);
-		len += (size_t)snprintf(line + len, sizeof line - len, " %s=%.6g deg, %.6g deg/s;", joint[j], q0[c] * DEG_PER_RAD, qd0[c] * DEG_PER_RAD);
-	}
-	if (len < sizeof line) snprintf(line + len, sizeof line - len, " all other coordinates locked (reference's values at 0 %% where it has them, else defaults)");
-	msk_wr_comment(wr, line);
-	len = (size_t)snprintf(line, sizeof line, "base excitation: %s; %d muscles fitted (the others 0)",
-	                       o->init ? o->init : o->zero ? "zero" : "static optimisation (minimum sum of squared activations, activation dynamics inverted)", nuse);
-	msk_wr_comment(wr, line);
-	len = (size_t)snprintf(line, sizeof line, "result: cost %.6g deg^2 (start %.6g), rmse", res.cost, res.cost0);
-	for (j = 0; j < nj && j < 8 && len < sizeof line; j++)
-		len += (size_t)snprintf(line + len, sizeof line - len, " %s %.4f deg%s", joint[j], res.rmse[j], j + 1 < nj ? "," : "");
-	if (len < sizeof line)
-		snprintf(line + len, sizeof line - len, "; %d simulations, %.1f s; %s", res.nevals, res.seconds,
-		         rc ? "NOT CONVERGED (best result found)" : "converged");
-	msk_wr_comment(wr, line);
-	for (f = 0; f < NP; f++) {
-		row[0] = msk_fit_time(F, f);
-		for (i = 0, j = 1; i < nm; i++) if (!m->mus[i].placeholder) row[j++] = u[f * nm + i];
-		if (msk_wr_row(wr, row)) break;
-	}
-	rc = msk_wr_close(wr) ? MSK_EIO : rc;
-	wr = NULL;
-	if (rc == MSK_EIO) { fprintf(stderr, PROG ": %s: write error\n", o->out); goto out; }
-	aopen = 0;
-	if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
-	/* fitted angles */
-	if (o->curves_out) {
-		if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); goto out; }
-		copen = 1;
-		if (!(clab = calloc((size_t)nj + 1, sizeof *clab)) || !(crow = malloc(sizeof(double) * ((size_t)nj + 1)))) {
-			fprintf(stderr, PROG ": out of memory\n");
-			goto out;
-		}
-		for (j = 0; j <= nj; j++) {
-			char b[MSK_NAME + 16];
-			if (j == 0) snprintf(b, sizeof b, "cycle[%%]");
-			else snprintf(b, sizeof b, "%s[deg]", joint[j - 1]);
-			if (!(clab[j] = strdup(b))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-		}
-		if (!(wr = msk_wr_new(cf.fp, msk_table_format_for_name(o->curves_out), nj + 1, (const char *const *)clab, 1))) {
-			fprintf(stderr, PROG ": cannot set up the -c table (a joint named twice in -j?)\n");
-			goto out;
-		}
-		snprintf(line, sizeof line, "gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle", T);
-		msk_wr_comment(wr, line);
-		for (f = 0; f < NP; f++) {
-			crow[0] = 100.0 * f / (NP - 1);
-			for (j = 0; j < nj; j++) crow[1 + j] = all[(size_t)j * NP + f];
-			if (msk_wr_row(wr, crow)) break;
-		}
-		rc = msk_wr_close(wr) ? MSK_EIO : rc;
-		wr = NULL;
-		if (rc == MSK_EIO) { fprintf(stderr, PROG ": %s: write error\n", o->curves_out); goto out; }
-		copen = 0;
-		if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
-	}
+	if (write_excitation(o, m, F, joint, nj, &res, rc, u)) goto out;
+	if (o->curves_out && write_fit_angles(o, joint, nj, all)) goto out;
 	/* report */
 	for (f = 0; f < NP; f++) phase[f] = 100.0 * f / (NP - 1);
 	snprintf(what, sizeof what, "## gaitfit -F -r %s: the fitted simulation (msk forward dynamics, pelvis fixed, %s) "
@@ -908,17 +959,9 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	ret = 0;
 out:
-	if (wr) msk_wr_close(wr);
-	if (aopen) msk_afile_abort(&af);
-	if (copen) msk_afile_abort(&cf);
-	if (labels) for (j = 0; j < ncol; j++) free(labels[j]);
-	free(labels); free(row);
-	if (clab) for (j = 0; j <= nj; j++) free(clab[j]);
-	free(clab); free(crow);
 	msk_fit_free(F);
 	msk_model_free(m);
-	msk_tab_free(rt);
-	free(ref.y); free(fixc.y); free(refr); free(qfix); free(fix); free(x); free(sim); free(all); free(u);
+	free(ref.y); free(refr); free(qfix); free(x); free(sim); free(all); free(u);
 	return ret;
 }
 
