@@ -125,6 +125,31 @@ int msk_gait_cycles(const double *t, const double *y, long n, const double *hs, 
 	return 0;
 }
 
+int msk_gait_cycles_linear(const double *t, const double *y, long n, int ny, const double *hs, int nhs,
+                           int npts, double *tau, double *out)
+{
+	long r = 0;
+	int c, k, j;
+	double tol;
+	if (!t || !y || !hs || !out || n < 2 || ny < 1 || nhs < 2 || npts < 2) return MSK_EINVAL;
+	tol = 1e-9 * (fabs(t[n - 1] - t[0]) + 1);
+	for (c = 0; c < nhs; c++) {
+		if (!isfinite(hs[c]) || hs[c] < t[0] - tol || hs[c] > t[n - 1] + tol) return MSK_ERANGE;
+		if (c && !(hs[c] > hs[c - 1])) return MSK_ERANGE;
+	}
+	for (c = 0; c + 1 < nhs; c++)
+		for (k = 0; k < npts; k++) {
+			double tt = hs[c] + (double)k / (npts - 1) * (hs[c + 1] - hs[c]), u;
+			size_t o = (size_t)c * (size_t)npts + (size_t)k;
+			while (r + 2 < n && t[r + 1] <= tt) r++;
+			u = (tt - t[r]) / (t[r + 1] - t[r]);
+			if (tau) tau[o] = tt;
+			for (j = 0; j < ny; j++)
+				out[o * (size_t)ny + (size_t)j] = (1 - u) * y[(size_t)r * (size_t)ny + (size_t)j] + u * y[((size_t)r + 1) * (size_t)ny + (size_t)j];
+		}
+	return 0;
+}
+
 int msk_gait_regrid(const double *x, const double *y, long n, double x0, double x1,
                     int npts, double *out)
 {

@@ -233,6 +233,7 @@ struct msk_imu {
 	double *qw;            /* working coordinates */
 	double *qcal;
 	int calibrated;
+	int bounded;           /* clamp the coordinates to their ranges (default 1) */
 };
 
 static int ends_with(const char *s, const char *suf)
@@ -294,6 +295,7 @@ int msk_imu_new(const msk_model *m, int nsens, const char *const *names, char si
 	*out = NULL;
 	if (!m || nsens < 1) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "no sensors");
 	s = calloc(1, sizeof *s);
+	if (s) s->bounded = 1;
 	if (!s) return MSK_ENOMEM;
 	s->m = m;
 	s->ns = nsens;
@@ -379,10 +381,33 @@ int msk_imu_body(const msk_imu *s, int i) { return s && i >= 0 && i < s->ns ? s-
 int msk_imu_ncoord(const msk_imu *s) { return s ? s->ncoord : 0; }
 int msk_imu_coord(const msk_imu *s, int k) { return s && k >= 0 && k < s->ncoord ? s->coord[k] : -1; }
 
+void msk_rot_space_xyz(const double e[3], double R[9])
+{
+	static const double ex[3] = { 1, 0, 0 }, ey[3] = { 0, 1, 0 }, ez[3] = { 0, 0, 1 };
+	double Rx[9], Ry[9], Rz[9], T[9];
+	msk_rot_axis(ex, e[0], Rx);
+	msk_rot_axis(ey, e[1], Ry);
+	msk_rot_axis(ez, e[2], Rz);
+	mm(Ry, Rx, T);
+	mm(Rz, T, R);
+}
+
+void msk_imu_heading_from(const double qs[4], const double fwd[3], const double S[9], double Wg[9])
+{
+	static const double ey[3] = { 0, 1, 0 };
+	double ang, f[3], fg[3], Ry[9];
+	/* the base sensor's forward axis, in the ground, made horizontal */
+	msk_quat_rotate(qs, fwd, f);
+	mv(S, f, fg);
+	ang = atan2(-fg[2], fg[0]);     /* heading of fg about +y (x towards -z) */
+	msk_rot_axis(ey, -ang, Ry);
+	mm(Ry, S, Wg);
+}
+
 void msk_imu_heading(const double qs[4], const double fwd[3], const double up[3], double Wg[9])
 {
 	static const double ex[3] = { 1, 0, 0 }, ey[3] = { 0, 1, 0 };
-	double u[3], n = norm3(up), T[9], ax[3], ang, f[3], fg[3], Ry[9];
+	double u[3], n = norm3(up), T[9], ax[3], ang;
 	int i;
 	for (i = 0; i < 3; i++) u[i] = up[i] / n;
 	/* T: the shortest rotation taking u to the ground's y */
@@ -392,12 +417,7 @@ void msk_imu_heading(const double qs[4], const double fwd[3], const double up[3]
 		if (u[1] > 0) { memset(T, 0, sizeof T); T[0] = T[4] = T[8] = 1; }
 		else msk_rot_axis(ex, PI, T);
 	} else msk_rot_axis(ax, ang, T);
-	/* the base sensor's forward axis, in the ground, made horizontal */
-	msk_quat_rotate(qs, fwd, f);
-	mv(T, f, fg);
-	ang = atan2(-fg[2], fg[0]);     /* heading of fg about +y (x towards -z) */
-	msk_rot_axis(ey, -ang, Ry);
-	mm(Ry, T, Wg);
+	msk_imu_heading_from(qs, fwd, T, Wg);
 }
 
 int msk_imu_calibrate(msk_imu *s, const double *qs, const double *qcal, const double *Wg)
@@ -462,40 +482,23 @@ static void residual(msk_imu *s, const struct chain *c, const double Rm[9], doub
 	msk_rot_log(E, r);
 }
 
-/* solve the n x n system A x = b (A symmetric positive definite), Cholesky */
-static int chol_solve(double *A, double *b, int n)
-{
-	int i, j, k;
-	for (j = 0; j < n; j++) {
-		double d = A[j * n + j];
-		for (k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
-		if (!(d > 0)) return -1;
-		d = sqrt(d);
-		A[j * n + j] = d;
-		for (i = j + 1; i < n; i++) {
-			double v = A[i * n + j];
-			for (k = 0; k < j; k++) v -= A[i * n + k] * A[j * n + k];
-			A[i * n + j] = v / d;
-		}
-	}
-	for (i = 0; i < n; i++) {
-		for (k = 0; k < i; k++) b[i] -= A[i * n + k] * b[k];
-		b[i] /= A[i * n + i];
-	}
-	for (i = n - 1; i >= 0; i--) {
-		for (k = i + 1; k < n; k++) b[i] -= A[k * n + i] * b[k];
-		b[i] /= A[i * n + i];
-	}
-	return 0;
-}
-
+/* Levenberg-Marquardt on the chain's coordinates; with s->bounded each
+ * coordinate stays in its range [lo, hi]: a coordinate at a bound whose step
+ * points out of the range is held there and the step re-solved without it
+ * (active set), the others are clamped to their bounds */
 static int solve_chain(msk_imu *s, struct chain *c, const double Rm[9])
 {
 	const double h = 1e-6;
-	double r[3], rp[3], rn[3], J[3 * MAXQ], A[MAXQ * MAXQ], g[MAXQ], cost, x0[MAXQ];
-	int it, k, a, b, n = c->nq;
+	double r[3], rp[3], rn[3], J[3 * MAXQ], A[MAXQ * MAXQ], g[MAXQ], cost, x0[MAXQ], lo[MAXQ], hi[MAXQ];
+	int it, k, a, b, n = c->nq, held[MAXQ];
+	for (k = 0; k < n; k++) {
+		const msk_coord *cc = &s->m->coord[c->c[k]];
+		lo[k] = s->bounded ? cc->lo : -INFINITY;
+		hi[k] = s->bounded ? cc->hi : INFINITY;
+	}
 	if (!c->solved)
 		for (k = 0; k < n; k++) s->qw[c->c[k]] = s->qcal[c->c[k]];
+	for (k = 0; k < n; k++) s->qw[c->c[k]] = fmin(fmax(s->qw[c->c[k]], lo[k]), hi[k]);
 	residual(s, c, Rm, r);
 	cost = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
 	for (it = 0; it < 50; it++) {
@@ -508,17 +511,41 @@ static int solve_chain(msk_imu *s, struct chain *c, const double Rm[9])
 			for (a = 0; a < 3; a++) J[a * n + k] = (rp[a] - rn[a]) / (2 * h);
 		}
 		for (;;) {
-			for (a = 0; a < n; a++) {
-				g[a] = 0;
-				for (k = 0; k < 3; k++) g[a] -= J[k * n + a] * r[k];
-				for (b = 0; b < n; b++) {
-					A[a * n + b] = 0;
-					for (k = 0; k < 3; k++) A[a * n + b] += J[k * n + a] * J[k * n + b];
+			int pass, more = 1;
+			for (k = 0; k < n; k++) held[k] = 0;
+			for (pass = 0; pass <= n && more; pass++) {
+				for (a = 0; a < n; a++) {
+					g[a] = 0;
+					for (k = 0; k < 3; k++) g[a] -= J[k * n + a] * r[k];
+					for (b = 0; b < n; b++) {
+						A[a * n + b] = 0;
+						for (k = 0; k < 3; k++) A[a * n + b] += J[k * n + a] * J[k * n + b];
+					}
+					A[a * n + a] += lambda * (1 + A[a * n + a]);
 				}
-				A[a * n + a] += lambda * (1 + A[a * n + a]);
+				for (a = 0; a < n; a++)          /* held coordinates: step 0 */
+					if (held[a]) {
+						for (b = 0; b < n; b++) A[a * n + b] = A[b * n + a] = 0;
+						A[a * n + a] = 1;
+						g[a] = 0;
+					}
+				if (msk_linalg_chol_solve(A, g, n)) break;
+				more = 0;
+				for (k = 0; k < n; k++) {
+					double v = s->qw[c->c[k]];
+					if (held[k]) continue;
+					if ((v <= lo[k] && g[k] < 0) || (v >= hi[k] && g[k] > 0)) { held[k] = 1; more = 1; }
+				}
 			}
-			if (chol_solve(A, g, n)) { lambda = lambda * 100 + 1e-9; if (lambda > 1e6) return MSK_ECONVERGE; continue; }
-			for (k = 0; k < n; k++) { x0[k] = s->qw[c->c[k]]; s->qw[c->c[k]] += g[k]; }
+			if (more) { lambda = lambda * 100 + 1e-9; if (lambda > 1e6) return MSK_ECONVERGE; continue; }
+			for (k = 0; k < n; k++) {
+				x0[k] = s->qw[c->c[k]];
+				s->qw[c->c[k]] = x0[k] + g[k];
+				if (s->qw[c->c[k]] < lo[k] || s->qw[c->c[k]] > hi[k]) {   /* clamped: the step taken */
+					s->qw[c->c[k]] = fmin(fmax(s->qw[c->c[k]], lo[k]), hi[k]);
+					g[k] = s->qw[c->c[k]] - x0[k];
+				}
+			}
 			residual(s, c, Rm, rp);
 			ncost = rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2];
 			if (ncost <= cost || !(lambda < 1e6)) break;
@@ -534,6 +561,11 @@ static int solve_chain(msk_imu *s, struct chain *c, const double Rm[9])
 	}
 	c->solved = 1;
 	return it < 50 ? 0 : MSK_ECONVERGE;
+}
+
+void msk_imu_set_bounded(msk_imu *s, int on)
+{
+	if (s) s->bounded = on != 0;
 }
 
 int msk_imu_solve(msk_imu *s, const double *qs, double *q)
@@ -559,6 +591,90 @@ int msk_imu_solve(msk_imu *s, const double *qs, double *q)
 		if (solve_chain(s, c, Rm)) rc = MSK_ECONVERGE;
 		for (k = 0; k < c->nq; k++) q[c->c[k]] = s->qw[c->c[k]];
 	}
+	return rc;
+}
+
+int msk_imu_sagittal_rate(const double *t, const double *R, long n, double *w)
+{
+	long k;
+	if (!t || !R || !w || n < 1) return MSK_EINVAL;
+	for (k = 0; k < n; k++) {
+		long a = k > 0 ? k - 1 : 0, b = k + 1 < n ? k + 1 : n - 1;
+		double E[9], v[3];
+		const double *Ra = R + 9 * a, *Rb = R + 9 * b;
+		int i, j;
+		for (i = 0; i < 3; i++)
+			for (j = 0; j < 3; j++)
+				E[3 * i + j] = Ra[i] * Rb[j] + Ra[3 + i] * Rb[3 + j] + Ra[6 + i] * Rb[6 + j];
+		msk_rot_log(E, v);
+		w[k] = b > a ? v[2] / (t[b] - t[a]) : 0;
+	}
+	return 0;
+}
+
+int msk_imu_quat_cell(const char *c, double q[4])
+{
+	char *end;
+	int k;
+	if (!c) return MSK_EPARSE;
+	for (k = 0; k < 4; k++) {
+		q[k] = strtod(c, &end);
+		if (end == c) return MSK_EPARSE;
+		c = end;
+		if (k < 3) { if (*c != ',') return MSK_EPARSE; c++; }
+	}
+	while (*c == ' ') c++;
+	return *c ? MSK_EPARSE : 0;
+}
+
+int msk_imu_read_placement(const char *path, int ns, const char *const *names, double *qs,
+                           msk_msgs *warn, msk_err *err)
+{
+	msk_tab *t = NULL;
+	double *qv = NULL;
+	int i, c, rc, tc;
+	long r;
+	if (!path || ns < 1 || !names || !qs) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "placement: bad arguments");
+	if ((rc = msk_tab_read(path, &t, err))) return rc;
+	if (t->nrow < 1) { rc = msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, 0, "no orientation rows"); goto out; }
+	tc = msk_tab_col(t, "time");
+	for (c = 0; c < t->ncol; c++) {          /* columns that name no sensor of the trial */
+		int used = c == tc;
+		for (i = 0; i < ns && !used; i++) used = !strcmp(t->name[c], names[i]);
+		if (!used) msk_msgs_add(warn, "%s:%ld:%d: column '%s': no such sensor in the trial, ignored",
+		                        t->file, t->hdr_line, c + 1, t->name[c]);
+	}
+	if (!(qv = malloc(sizeof *qv * 4 * (size_t)t->nrow))) { rc = msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory"); goto out; }
+	for (i = 0; i < ns; i++) {
+		if ((c = msk_tab_col(t, names[i])) < 0 || c == tc) {
+			rc = msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, 0,
+			                 "no orientation for sensor '%s' of the trial (the calibration needs every sensor)", names[i]);
+			goto out;
+		}
+		for (r = 0; r < t->nrow; r++) {
+			double *q = qv + 4 * r, n;
+			const char *cell = msk_tab_str(t, r, c);
+			if (msk_imu_quat_cell(cell, q)) {
+				rc = msk_err_set(err, MSK_EPARSE, t->file, t->line[r], c + 1,
+				                 "column '%s': expected a quaternion 'w,x,y,z', found '%s'", names[i], cell ? cell : "");
+				goto out;
+			}
+			n = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+			if (!(fabs(n - 1) <= 1e-3)) {
+				rc = msk_err_set(err, MSK_ERANGE, t->file, t->line[r], c + 1,
+				                 "sensor '%s': quaternion norm %.6g is not 1 (off by more than 1e-3)", names[i], n);
+				goto out;
+			}
+		}
+		if ((rc = msk_quat_mean(qv, t->nrow, qs + 4 * i))) {
+			rc = msk_err_set(err, MSK_EINVAL, t->file, t->hdr_line, c + 1, "sensor '%s': no mean orientation", names[i]);
+			goto out;
+		}
+	}
+	rc = 0;
+out:
+	free(qv);
+	msk_tab_free(t);
 	return rc;
 }
 

@@ -64,6 +64,13 @@ int msk_gait_strikes(const double *t, const double *f, long n, double thr,
  * (MSK_ERANGE otherwise); MSK_EINVAL for n < 2, nhs < 2, npts < 2. */
 int msk_gait_cycles(const double *t, const double *y, long n, const double *hs, int nhs,
                     int npts, double *out);
+/* The same cycles, linear in time between samples (for dense, noisy records
+ * such as IMU angles, where a spline would overshoot): ny curves stored row
+ * by row, y[k*ny + j] at t[k]; out[(c*npts + k)*ny + j]; tau[c*npts + k]
+ * (may be NULL) gets the time of each phase, hs[c] + k/(npts-1) (hs[c+1] -
+ * hs[c]).  Errors as msk_gait_cycles. */
+int msk_gait_cycles_linear(const double *t, const double *y, long n, int ny, const double *hs, int nhs,
+                           int npts, double *tau, double *out);
 /* Resample a curve given at phases x[0..n) (strictly increasing, covering
  * [x0, x1]) onto npts equally spaced phases x0 .. x1 (same spline). */
 int msk_gait_regrid(const double *x, const double *y, long n, double x0, double x1,

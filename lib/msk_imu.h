@@ -100,6 +100,26 @@ int msk_imu_coord(const msk_imu *s, int k);
  * points forward in the calibration pose (OpenSense's base heading axis);
  * the heading is set so that fwd, made horizontal, lies along ground +x. */
 void msk_imu_heading(const double qs[4], const double fwd[3], const double up[3], double Wg[9]);
+/* The same from a given world -> ground rotation S (instead of the shortest
+ * one taking up to y): Wg = R_y(heading) S.  OpenSense's IMUPlacer does this
+ * with S from its sensor_to_opensim_rotations (msk_rot_space_xyz) and the
+ * heading of its base IMU's base_heading_axis. */
+void msk_imu_heading_from(const double qs[4], const double fwd[3], const double S[9], double Wg[9]);
+/* Space-fixed X-Y-Z Euler angles e (rad) to R = R_z(e2) R_y(e1) R_x(e0):
+ * OpenSim's sensor_to_opensim_rotations ("-1.5707963 0 0": the IMU world's
+ * z up becomes the ground's y). */
+void msk_rot_space_xyz(const double e[3], double R[9]);
+/* Calibration orientations from a file: OpenSense's placement_orientations.sto
+ * (or any table with one "w,x,y,z" cell per sensor column, one row or more;
+ * the mean of the rows, msk_quat_mean).  qs[4 i] gets sensor names[i]'s.
+ * A sensor of the trial missing from the file: MSK_ENOTFOUND naming the
+ * file and its header line; a bad cell or a norm off 1 by more than 1e-3:
+ * MSK_EPARSE / MSK_ERANGE with file:line:column; a column that names no
+ * sensor of the trial goes to warn (may be NULL). */
+int msk_imu_read_placement(const char *path, int ns, const char *const *names, double *qs,
+                           msk_msgs *warn, msk_err *err);
+/* Parse an OpenSense quaternion cell "w,x,y,z"; 0 or MSK_EPARSE. */
+int msk_imu_quat_cell(const char *cell, double q[4]);
 /* Calibrate: qs[4*i] sensor orientations in the static pose, qcal the
  * model coordinates of that pose (NULL: the defaults), Wg ground from
  * world (NULL: identity).  R_off = (Wg R_sensor)' G_body(qcal). */
@@ -113,6 +133,10 @@ void msk_imu_segment(const msk_imu *s, int i, const double qs[4], double R[9]);
  * depend on it.  Returns 0, or MSK_ECONVERGE if a chain did not converge
  * (q is still the best found). */
 int msk_imu_solve(msk_imu *s, const double *qs, double *q);
+/* Bounds (default on): every output coordinate stays in the model's range
+ * [lo, hi] (a knee never below its lower limit), by an active-set
+ * Levenberg-Marquardt; off: unbounded least squares. */
+void msk_imu_set_bounded(msk_imu *s, int on);
 
 /* ---- gait events ----
  * Heel strikes from the sagittal angular velocity w[k] (rad/s, positive
@@ -125,6 +149,11 @@ int msk_imu_solve(msk_imu *s, const double *qs, double *q);
  * minimum after the crossing (Aminian 2002) came 75-80 ms after it on
  * those smoothed kinematics.  Writes up to max strike times to hs and
  * returns their count (or MSK_EINVAL). */
+/* Sagittal angular velocity of a segment from its orientations R[9 k]
+ * (ground, row-major) at times t[k]: the z component of
+ * log(R_{k-1}' R_{k+1}) / (t_{k+1} - t_{k-1}) (one-sided at the ends), the
+ * input of msk_imu_heel_strikes.  0 or MSK_EINVAL. */
+int msk_imu_sagittal_rate(const double *t, const double *R, long n, double *w);
 long msk_imu_heel_strikes(const double *t, const double *w, long n, double min_gap,
                           double *hs, long max);
 

@@ -43,15 +43,17 @@
 struct opts {
 	const char *model, *win, *pose, *heading, *up, *events, *lcm_out, *out, *in;
 	const char *lcm_in, *chan, *chan_out, *lcm_pub;
+	const char *calfile;   /* -S: calibration orientations (OpenSense placement .sto) */
 	double beta, zeta, tend, idle;
+	double rot[3];         /* -R: sensor-to-model rotation, space-fixed XYZ, rad */
 	char side;
-	int norm, flush, verbose;
+	int norm, flush, verbose, has_rot, unbounded;
 };
 
 static void usage(FILE *fp)
 {
-	fputs("usage: imu2angles [-m MODEL] [-s T0:T1] [-p C=V,..] [-b BETA] [-z ZETA] [-H SENSOR:AXIS]\n"
-	      "                  [-w UP] [-S r|l] [-n] [-e SENSOR] [-t END] [-l URL [-c CHAN] [-W SEC]]\n"
+	fputs("usage: imu2angles [-m MODEL] [-s T0:T1 | -S FILE] [-p C=V,..] [-b BETA] [-z ZETA] [-H SENSOR:AXIS]\n"
+	      "                  [-w UP | -R X,Y,Z] [-d r|l] [-U] [-n] [-e SENSOR] [-t END] [-l URL [-c CHAN] [-W SEC]]\n"
 	      "                  [-P URL] [-L URL [-C CHAN]] [-o FILE] [-u] [FILE]\n", fp);
 }
 
@@ -62,13 +64,18 @@ static void help(void)
 	      ".sto quaternion tables, or raw gyroscope/accelerometer/magnetometer samples).\n\n"
 	      "  -m MODEL    model name, .msk file, table folder or .osim file [default]\n"
 	      "  -s T0:T1    still calibration window, s [the first second]\n"
+	      "  -S FILE     calibration orientations from FILE instead of a window (OpenSense's\n"
+	      "              placement_orientations.sto: one \"w,x,y,z\" cell per sensor, one row or more)\n"
 	      "  -p C=V,..   coordinates of the calibration pose, deg [the model's defaults: 0]\n"
 	      "  -b BETA     Madgwick filter gain, rad/s [0.01]\n"
 	      "  -z ZETA     gyroscope bias gain, rad/s^2 [0]\n"
 	      "  -H S:AXIS   sensor S's axis (x, -x, y, -y, z, -z) points forward at calibration\n"
 	      "              [the pelvis sensor, else the first sensor: x]\n"
 	      "  -w UP       the sensors' world up axis: z, y, -z, -y [z]\n"
-	      "  -S r|l      side of sensor names without _r/_l (thigh, shank, foot) [r]\n"
+	      "  -R X,Y,Z    sensor-to-model rotation as OpenSense's sensor_to_opensim_rotations\n"
+	      "              (space-fixed XYZ Euler angles, rad; e.g. -1.5708,0,0), instead of -w\n"
+	      "  -d r|l      side of sensor names without _r/_l (thigh, shank, foot) [r]\n"
+	      "  -U          unbounded: let angles leave the model's coordinate ranges [bounded]\n"
 	      "  -n          gait-cycle normalise: 101 rows per cycle between heel strikes\n"
 	      "  -e SENSOR   sensor for heel strikes [the tibia sensor of side -S]\n"
 	      "  -t END      stop after the sample at END s [the end of the input]\n"
@@ -83,6 +90,7 @@ static void help(void)
 	      "  -o FILE     write to FILE (atomically; .mot/.sto: OpenSim, inDegrees=yes) [stdout]\n"
 	      "  -u          flush every row;  -v  verbose;  -h  help;  -V  version\n\n"
 	      "examples:\n  imu2angles -s 0:2 -n walk_imu.tsv > cycles.tsv\n"
+	      "  imu2angles -S placement_orientations.sto -H torso_imu:z -R -1.5708,0,0 walking_orientations.sto\n"
 	      "  imu2angles -s 0:2 -l file://walk.lcmlog > angles.tsv\n", stdout);
 }
 
@@ -99,7 +107,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->chan_out = "MSK_STATE";
 	o->tend = NAN;
 	o->idle = 2;
-	while ((ch = getopt(argc, argv, "m:s:p:b:z:H:w:S:ne:t:l:c:W:P:L:C:o:uvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:s:S:p:b:z:H:w:R:d:Une:t:l:c:W:P:L:C:o:uvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 's': o->win = optarg; break;
@@ -115,12 +123,30 @@ static int parse(int argc, char **argv, struct opts *o)
 			break;
 		case 'H': o->heading = optarg; break;
 		case 'w': o->up = optarg; break;
-		case 'S':
+		case 'S': o->calfile = optarg; break;
+		case 'd':
 			if (strcmp(optarg, "r") && strcmp(optarg, "l")) {
-				fprintf(stderr, PROG ": -S: expected r or l\n"); usage(stderr); return 2;
+				fprintf(stderr, PROG ": -d: expected r or l\n"); usage(stderr); return 2;
 			}
 			o->side = optarg[0];
 			break;
+		case 'U': o->unbounded = 1; break;
+		case 'R': {
+			const char *p = optarg;
+			int k;
+			for (k = 0; k < 3; k++) {
+				errno = 0;
+				o->rot[k] = strtod(p, &end);
+				if (end == p || errno || !isfinite(o->rot[k]) || (k < 2 && *end != ',' && *end != ' ') || (k == 2 && *end)) {
+					fprintf(stderr, PROG ": -R: expected three angles X,Y,Z in rad, found '%s'\n", optarg);
+					usage(stderr);
+					return 2;
+				}
+				p = end + 1;
+			}
+			o->has_rot = 1;
+			break;
+		}
 		case 'n': o->norm = 1; break;
 		case 'e': o->events = optarg; break;
 		case 't': case 'W': {
@@ -170,6 +196,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		}
 	}
 	if (!*o->chan || !*o->chan_out) { fprintf(stderr, PROG ": -c/-C: empty channel name\n"); usage(stderr); return 2; }
+	if (o->calfile && o->win) { fprintf(stderr, PROG ": give either -s T0:T1 or -S FILE\n"); usage(stderr); return 2; }
 	o->in = optind < argc ? argv[optind] : "-";
 	return 0;
 }
@@ -569,22 +596,6 @@ static void src_close(struct src *s)
 	free(s->rowbuf);
 }
 
-/* parse "w,x,y,z" */
-static int quat_cell(const char *c, double q[4])
-{
-	char *end;
-	int k;
-	for (k = 0; k < 4; k++) {
-		errno = 0;
-		q[k] = strtod(c, &end);
-		if (end == c) return -1;
-		c = end;
-		if (k < 3) { if (*c != ',') return -1; c++; }
-	}
-	while (*c == ' ') c++;
-	return *c ? -1 : 0;
-}
-
 /* next sample: 1, 0 at end, or MSK_E*; checks unit quaternions */
 static int src_next(struct src *s, struct sample *x, msk_err *err)
 {
@@ -600,7 +611,7 @@ static int src_next(struct src *s, struct sample *x, msk_err *err)
 		x->t = v;
 		for (i = 0; i < s->ns; i++) {
 			const char *c = msk_tab_str(s->tab, s->row, s->col[i][0]);
-			if (!c || quat_cell(c, x->v[i]))
+			if (msk_imu_quat_cell(c, x->v[i]))
 				return msk_err_set(err, MSK_EPARSE, s->file, x->line, s->col[i][0] + 1,
 				                   "column '%s': expected a quaternion 'w,x,y,z', found '%s'", s->name[i], c ? c : "");
 		}
@@ -712,43 +723,35 @@ static int handle(struct outp *o, msk_imu *im, const struct sample *x, int ns, d
 }
 
 /* -n: heel strikes from the event segment's sagittal angular velocity
- * (about its z: central difference of the segment orientation), then 101
- * rows per cycle, angles interpolated linearly in time */
+ * (msk_imu_sagittal_rate), then 101 rows per cycle, angles linear in time
+ * (msk_gait_cycles_linear) */
 static int cycles(struct outp *o, int verbose)
 {
-	long n = o->nall, k, j, nh, r = 0;
+	long n = o->nall, nh, j;
 	double *w = malloc(sizeof *w * (size_t)(n + 1)), *hs = malloc(sizeof *hs * (size_t)(n + 1));
-	double *row = malloc(sizeof *row * (size_t)(o->nc + 3));
+	double *row = malloc(sizeof *row * (size_t)(o->nc + 3)), *tau = NULL, *y = NULL;
 	int rc = 0, c, p;
-	if (!w || !hs || !row) { free(w); free(hs); free(row); return MSK_ENOMEM; }
-	for (k = 0; k < n; k++) {
-		long a = k > 0 ? k - 1 : 0, b = k + 1 < n ? k + 1 : n - 1;
-		double E[9], v[3], *Ra = o->allR + 9 * a, *Rb = o->allR + 9 * b;
-		int i2, j2;
-		for (i2 = 0; i2 < 3; i2++)
-			for (j2 = 0; j2 < 3; j2++)
-				E[3 * i2 + j2] = Ra[i2] * Rb[j2] + Ra[3 + i2] * Rb[3 + j2] + Ra[6 + i2] * Rb[6 + j2];
-		msk_rot_log(E, v);
-		w[k] = b > a ? v[2] / (o->allt[b] - o->allt[a]) : 0;
-	}
+	if (!w || !hs || !row) { rc = MSK_ENOMEM; goto done; }
+	if ((rc = msk_imu_sagittal_rate(o->allt, o->allR, n, w))) goto done;
 	nh = msk_imu_heel_strikes(o->allt, w, n, 0.5, hs, n);
 	if (nh < 0) { rc = (int)nh; goto done; }
 	if (verbose) fprintf(stderr, PROG ": %ld heel strikes\n", nh);
 	if (nh < 2) { rc = MSK_ENOTFOUND; goto done; }
+	tau = malloc(sizeof *tau * (size_t)(nh - 1) * 101);
+	y = malloc(sizeof *y * (size_t)(nh - 1) * 101 * (size_t)o->nc);
+	if (!tau || !y) { rc = MSK_ENOMEM; goto done; }
+	if ((rc = msk_gait_cycles_linear(o->allt, o->allq, n, o->nc, hs, (int)nh, 101, tau, y))) goto done;
 	for (j = 0; j + 1 < nh; j++)
 		for (p = 0; p <= 100; p++) {
-			double tau = hs[j] + p / 100.0 * (hs[j + 1] - hs[j]), u;
-			while (r + 2 < n && o->allt[r + 1] <= tau) r++;
-			u = (tau - o->allt[r]) / (o->allt[r + 1] - o->allt[r]);
+			size_t k = (size_t)j * 101 + (size_t)p;
 			row[0] = (double)(j + 1);
 			row[1] = p;
-			row[2] = tau;
-			for (c = 0; c < o->nc; c++)
-				row[3 + c] = ((1 - u) * o->allq[r * o->nc + c] + u * o->allq[(r + 1) * o->nc + c]) / DEG;
+			row[2] = tau[k];
+			for (c = 0; c < o->nc; c++) row[3 + c] = y[k * (size_t)o->nc + (size_t)c] / DEG;
 			if (msk_wr_row(o->w, row)) { rc = MSK_EIO; goto done; }
 		}
 done:
-	free(w); free(hs); free(row);
+	free(w); free(hs); free(row); free(tau); free(y);
 	return rc;
 }
 
@@ -760,6 +763,28 @@ static int calibrate(const struct opts *o, struct src *in, msk_imu *im, const ms
 	double qs[4 * MAXS], Wg[9], up[3], fwd[3] = { 1, 0, 0 };
 	long nw = 0, k;
 	int i, hs = 0, ns = in->ns;
+	if (o->calfile) {              /* -S: the orientations of a calibration file */
+		const char *names[MAXS];
+		msk_msgs w = { 0 };
+		msk_err e;
+		int rc;
+		if (in->mode == MODE_RAW) {
+			fprintf(stderr, PROG ": -S %s: a calibration file needs orientation input (quaternions); "
+			        "raw samples calibrate on a still window (-s)\n", o->calfile);
+			return 1;
+		}
+		for (i = 0; i < ns; i++) names[i] = in->name[i];
+		memset(&e, 0, sizeof e);
+		rc = msk_imu_read_placement(o->calfile, ns, names, qs, &w, &e);
+		tool_warnings(&w);
+		if (rc) {
+			char msg[1400];
+			msk_err_format(&e, msg, sizeof msg);
+			fprintf(stderr, PROG ": %s\n", msg);
+			return 1;
+		}
+		goto heading;
+	}
 	for (k = 0; k < nbuf; k++) if (buf[k].t >= t0 && buf[k].t <= t1) nw++;
 	if (nw == 0) { fprintf(stderr, PROG ": %s: no samples in the calibration window %g:%g s\n", in->file, t0, t1); return 1; }
 	for (i = 0; i < ns; i++) {
@@ -794,6 +819,7 @@ static int calibrate(const struct opts *o, struct src *in, msk_imu *im, const ms
 		}
 		free(qw);
 	}
+heading:
 	axis_vec(o->up, up);
 	for (i = 0; i < ns; i++) if (msk_imu_body(im, i) == msk_model_body(m, "pelvis")) hs = i;
 	if (o->heading) {
@@ -811,8 +837,15 @@ static int calibrate(const struct opts *o, struct src *in, msk_imu *im, const ms
 			return 1;
 		}
 	}
-	msk_imu_heading(qs + 4 * hs, fwd, up, Wg);
-	msk_imu_calibrate(im, qs, qcal, Wg);
+	if (o->has_rot) {              /* -R: OpenSense's sensor_to_opensim_rotations */
+		double S[9];
+		msk_rot_space_xyz(o->rot, S);
+		msk_imu_heading_from(qs + 4 * hs, fwd, S, Wg);
+	} else msk_imu_heading(qs + 4 * hs, fwd, up, Wg);
+	if (msk_imu_calibrate(im, qs, qcal, Wg)) {
+		fprintf(stderr, PROG ": %s: calibration failed (a zero orientation)\n", o->calfile ? o->calfile : in->file);
+		return 1;
+	}
 	return 0;
 }
 
@@ -862,6 +895,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, PROG ": %s: %s\n", in.file, msg);
 		goto out;
 	}
+	msk_imu_set_bounded(im, !o.unbounded);
 	q = calloc((size_t)m->ncoord, sizeof *q);
 	qcal = calloc((size_t)m->ncoord, sizeof *qcal);
 	if (!q || !qcal) goto out;
