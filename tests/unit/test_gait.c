@@ -507,8 +507,28 @@ static void fit_known(void)
 	msk_model_free(m);
 }
 
+/* linear cycle cutting: exact on a linear record, tau and two columns */
+static void cycles_linear(void)
+{
+	double t[11], y[22], hs[3] = { 1.0, 4.0, 9.0 }, tau[2 * 5], out[2 * 5 * 2];
+	int k, c, bad = 0;
+	for (k = 0; k <= 10; k++) { t[k] = k; y[2 * k] = 2 * t[k] + 1; y[2 * k + 1] = -t[k]; }
+	ok(msk_gait_cycles_linear(t, y, 11, 2, hs, 3, 5, tau, out) == 0, "cycles_linear: two cycles of 5 points");
+	for (c = 0; c < 2; c++)
+		for (k = 0; k < 5; k++) {
+			double tt = hs[c] + k / 4.0 * (hs[c + 1] - hs[c]), *o = out + (c * 5 + k) * 2;
+			if (fabs(tau[c * 5 + k] - tt) > 1e-15 || fabs(o[0] - (2 * tt + 1)) > 1e-13 || fabs(o[1] + tt) > 1e-13) bad = 1;
+		}
+	ok(!bad, "cycles_linear: tau = hs + k/4 (hs' - hs), y = 2 tau + 1 and -tau exactly");
+	hs[2] = 10.5;
+	ok(msk_gait_cycles_linear(t, y, 11, 2, hs, 3, 5, tau, out) == MSK_ERANGE, "cycles_linear: a strike after the record: MSK_ERANGE");
+	hs[2] = 3.0;
+	ok(msk_gait_cycles_linear(t, y, 11, 2, hs, 3, 5, NULL, out) == MSK_ERANGE, "cycles_linear: strikes not increasing: MSK_ERANGE");
+}
+
 int main(void)
 {
+	cycles_linear();
 	closed_forms();
 	cycles();
 	bands();

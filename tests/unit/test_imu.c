@@ -631,6 +631,102 @@ int main(void)
 		}
 		free(t); free(q); free(out); free(want);
 	}
+	/* ---- OpenSense's set-up: sensor_to_opensim_rotations, heading from a
+	 * base sensor, calibration from a file ---- */
+	{
+		double e[3] = { 0.3, -0.5, 1.1 }, R[9], z[3] = { 0, 0, 1 }, v[3], S[9], W1[9], W2[9], md = 0;
+		double ca = cos(e[0]), sa = sin(e[0]), cb = cos(e[1]), sb = sin(e[1]), cc = cos(e[2]), sc = sin(e[2]);
+		msk_rot_space_xyz(e, R);
+		/* R = Rz(c) Ry(b) Rx(a) written out */
+		near(R[0], cc * cb, 1e-15, "space XYZ: R00 = cos c cos b");
+		near(R[3], sc * cb, 1e-15, "space XYZ: R10 = sin c cos b");
+		near(R[6], -sb, 1e-15, "space XYZ: R20 = -sin b");
+		near(R[7], cb * sa, 1e-15, "space XYZ: R21 = cos b sin a");
+		near(R[8], cb * ca, 1e-15, "space XYZ: R22 = cos b cos a");
+		near(R[1], cc * sb * sa - sc * ca, 1e-15, "space XYZ: R01 = cos c sin b sin a - sin c cos a");
+		msk_rot_space_xyz((double[3]){ -PI / 2, 0, 0 }, S);
+		msk_m3_vec(S, z, v);
+		near(fabs(v[0]) + fabs(v[1] - 1) + fabs(v[2]), 0, 1e-15, "OpenSense's -90 deg about X takes the IMU world's z up to the ground's y");
+		/* the heading from S = that rotation equals msk_imu_heading with z up */
+		{
+			double u[3] = { 0.2, -1, 0.4 }, q[4], fwd[3] = { 0, 0, 1 };
+			msk_rot_axis(u, 1.3, R);
+			msk_quat_from_R(R, q);
+			msk_imu_heading(q, fwd, z, W1);
+			msk_imu_heading_from(q, fwd, S, W2);
+			for (i = 0; i < 9; i++) md = fmax(md, fabs(W1[i] - W2[i]));
+			near(md, 0, 1e-14, "heading from S = Rx(-90 deg) = heading with up z");
+			/* and the base sensor's forward axis ends on the ground's +x, horizontal */
+			msk_quat_rotate(q, fwd, v);
+			{
+				double g[3];
+				msk_m3_vec(W2, v, g);
+				near(fabs(g[2]) + fabs(atan2(g[2], g[0])), 0, 1e-14, "base heading axis along ground +x after the heading");
+			}
+		}
+	}
+	{
+		const char *nm[2] = { "pelvis_imu", "femur_r_imu" };
+		double qs[8];
+		msk_msgs w = { 0 };
+		FILE *fp = fopen("placement_test.sto", "w");
+		fputs("DataType=Quaternion\nendheader\ntime\tfemur_r_imu\tpelvis_imu\textra_imu\n"
+		      "0\t1,0,0,0\t0.7071067811865476,0.7071067811865476,0,0\t1,0,0,0\n"
+		      "0.01\t0.9998476951563913,0.01745240643728351,0,0\t0.7071067811865476,0.7071067811865476,0,0\t1,0,0,0\n", fp);
+		fclose(fp);
+		memset(&err, 0, sizeof err);
+		rc = msk_imu_read_placement("placement_test.sto", 2, nm, qs, &w, &err);
+		ok(rc == 0, "placement file read: %s", rc ? err.msg : "");
+		near(qs[0], sqrt(0.5), 1e-12, "pelvis_imu: its one orientation (90 deg about x)");
+		near(2 * atan2(qs[5], qs[4]) / DEG, 1.0, 1e-9, "femur_r_imu: the mean of 0 and 2 deg about x = 1 deg");
+		ok(w.n == 1 && strstr(w.line[0], "extra_imu"), "a column of no sensor is reported: %s", w.n ? w.line[0] : "");
+		msk_msgs_clear(&w);
+		nm[1] = "tibia_r_imu";
+		rc = msk_imu_read_placement("placement_test.sto", 2, nm, qs, NULL, &err);
+		ok(rc == MSK_ENOTFOUND && err.line == 3 && strstr(err.msg, "tibia_r_imu"),
+		   "a sensor missing from the file: %s:%ld: %s", err.file, err.line, err.msg);
+		fp = fopen("placement_test.sto", "w");
+		fputs("endheader\ntime\tpelvis_imu\n0\t1,0,0\n", fp);
+		fclose(fp);
+		rc = msk_imu_read_placement("placement_test.sto", 1, nm, qs, NULL, &err);
+		ok(rc == MSK_EPARSE && err.line == 3 && err.col == 2, "a bad cell: %s:%ld:%d: %s", err.file, err.line, err.col, err.msg);
+		remove("placement_test.sto");
+	}
+	/* ---- bounds: a knee 15 deg past its lower limit (hyperextended) is
+	 * held at the limit; unbounded it is recovered; inside its range the
+	 * bounds change nothing ---- */
+	{
+		int body[NS], kn = msk_model_coord(m, "knee_angle_r");
+		double pos[3 * NS] = { 0.05, 0.1, 0, 0.02, -0.2, 0.06, 0.03, -0.15, 0.05, 0.08, 0.04, 0 };
+		double mount[4 * NS], t[3] = { 0, 0.01, 0.02 }, *q = calloc((size_t)m->ncoord * 3, sizeof *q);
+		double out[3 * NS * MSK_IMU_SYNTH_STRIDE], qs[4 * NS], qc[4 * NS], qo[64], Wg[9], fwd[3] = { 1, 0, 0 }, up[3] = { 0, 0, 1 };
+		static const double kv[2] = { -15, 40 };
+		msk_imu *s = NULL;
+		int b2;
+		for (i = 0; i < NS; i++) { body[i] = msk_imu_sensor_body(m, names[i], 'r'); mount[4 * i] = 1; mount[4 * i + 1] = mount[4 * i + 2] = mount[4 * i + 3] = 0; }
+		for (k = 0; k < 3; k++) msk_model_default_q(m, q + k * m->ncoord);
+		msk_imu_synth(m, NS, body, pos, mount, 0, t, q, 3, out);
+		for (i = 0; i < NS; i++) memcpy(qc + 4 * i, out + MSK_IMU_SYNTH_STRIDE * (NS + i), 4 * sizeof(double));
+		msk_imu_new(m, NS, names, 'r', &s, &err);
+		msk_imu_heading(qc, fwd, up, Wg);
+		msk_imu_calibrate(s, qc, NULL, Wg);
+		for (k = 0; k < 2; k++) {
+			int j;
+			for (j = 0; j < 3; j++) q[j * m->ncoord + kn] = kv[k] * DEG;
+			msk_imu_synth(m, NS, body, pos, mount, 0, t, q, 3, out);
+			for (i = 0; i < NS; i++) memcpy(qs + 4 * i, out + MSK_IMU_SYNTH_STRIDE * (NS + i), 4 * sizeof(double));
+			for (b2 = 1; b2 >= 0; b2--) {
+				msk_imu_set_bounded(s, b2);
+				msk_imu_calibrate(s, qc, NULL, Wg);       /* (resets the chains' warm start) */
+				msk_model_default_q(m, qo);
+				msk_imu_solve(s, qs, qo);
+				if (kv[k] < 0 && b2) near(qo[kn] / DEG, 0, 1e-12, "knee at %g deg, bounded: held at its lower limit 0", kv[k]);
+				else near(qo[kn] / DEG, kv[k], 1e-6, "knee at %g deg, %s: recovered", kv[k], b2 ? "bounded" : "unbounded");
+			}
+		}
+		msk_imu_free(s);
+		free(q);
+	}
 	for (i = 0; i < 6; i++) msk_fn_clear(&fk[i]);
 	msk_model_free(m);
 	return tap_done();
