@@ -22,6 +22,7 @@
 #include <time.h>
 
 #define PROG "fesgen"
+#include "tool.h"
 
 enum { RC_NONE = -1, RC_MODEL = -2 };   /* -k: off, per-muscle model field */
 
@@ -385,7 +386,7 @@ static int curves_main(struct gen *g)
 	const msk_model *m = g->m;
 	msk_wr *w;
 	char lab[3 * MSK_NAME], path[1200];
-	int nc = 1 + 3 * g->nout, j, k, bad = 0, rc;
+	int nc = 1 + 3 * g->nout, j, k, bad = 0;
 	char **cn = calloc((size_t)nc, sizeof *cn);
 	double *r2;
 	if (!cn) return 1;
@@ -420,9 +421,7 @@ static int curves_main(struct gen *g)
 		if (msk_wr_row(w, r2)) break;
 	}
 	free(r2);
-	rc = msk_wr_close(w);
-	if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); return 1; }
-	return 0;
+	return tool_close_table(w);
 }
 
 /* the excitation of output column k at time t: the profile (-G) or the
@@ -525,9 +524,9 @@ static int series_main(struct gen *g)
 		}
 	}
 	if (w) {
-		rc = msk_wr_close(w);
+		rc = tool_close_table(w);
 		w = NULL;
-		if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
+		if (rc) goto out;
 	}
 	ret = 0;
 out:

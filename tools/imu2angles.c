@@ -849,6 +849,64 @@ heading:
 	return 0;
 }
 
+/* the sensor for heel strikes (-e, or the tibia sensor of side -d); -1 for
+ * none, -2 (message printed) when -n needs one and there is none */
+static int event_sensor(const struct opts *o, const msk_model *m, const msk_imu *im, int ns)
+{
+	char tb[16];
+	int want, i, evs = -1;
+	snprintf(tb, sizeof tb, "tibia_%c", o->side);
+	want = o->events ? msk_imu_sensor_body(m, o->events, o->side) : msk_model_body(m, tb);
+	for (i = 0; i < ns; i++) if (msk_imu_body(im, i) == want && want >= 0) evs = i;
+	if (o->norm && evs < 0) {
+		fprintf(stderr, PROG ": -n: no %s sensor for heel strikes%s\n", o->events ? o->events : tb,
+		        o->events ? "" : " (use -e SENSOR)");
+		return -2;
+	}
+	return evs;
+}
+
+/* the output table: labels, format by the -o name, provenance; 0 or 1 */
+static int out_table(const struct opts *o, struct outp *op, const struct src *in, FILE *out)
+{
+	int fmt, nc = op->nc + 1 + (o->norm ? 2 : 0), j = 0, k;
+	const char **lab = calloc((size_t)nc, sizeof *lab);
+	char (*lb)[MSK_NAME + 16] = calloc((size_t)nc, sizeof *lb), msg[1400];
+	if (!lab || !lb) { free(lab); free(lb); return 1; }
+	fmt = msk_table_format_for_name(o->out);
+	if (o->norm) { snprintf(lb[j++], sizeof lb[0], "cycle"); snprintf(lb[j++], sizeof lb[0], "gait_cycle[%%]"); }
+	snprintf(lb[j++], sizeof lb[0], "time[s]");
+	for (k = 0; k < op->nc; k++) snprintf(lb[j++], sizeof lb[0], "%s[deg]", op->cname[k]);
+	for (j = 0; j < nc; j++) lab[j] = lb[j];
+	op->w = msk_wr_new(out, fmt, nc, lab, 1);
+	free(lab); free(lb);
+	if (!op->w) return 1;
+	if (o->flush) msk_wr_flush_each(op->w, 1);
+	snprintf(msg, sizeof msg, "imu2angles -m %s: %s input, %d sensors; joint angles by least squares on the model's joints",
+	         o->model, in->mode == MODE_RAW ? "raw 9-axis (Madgwick MARG)" : "quaternion", in->ns);
+	msk_wr_comment(op->w, msg);
+	if (o->norm) msk_wr_comment(op->w, "cycles between heel strikes (shank sagittal angular velocity, terminal-swing zero crossing)");
+	return 0;
+}
+
+/* the median of the first NDT sample intervals of the buffer, and no gap of
+ * more than 5 of them in it; 0 or MSK_ERANGE (err: the place) */
+static int median_dt(const struct src *in, const struct sample *buf, long nbuf, double *mdt, msk_err *err)
+{
+	double d[NDT];
+	int nd = 0;
+	long k;
+	for (k = 1; k < nbuf && nd < NDT; k++) d[nd++] = buf[k].t - buf[k - 1].t;
+	qsort(d, (size_t)nd, sizeof *d, cmpd);
+	*mdt = d[nd / 2];
+	for (k = 1; k < nbuf; k++)
+		if (buf[k].t - buf[k - 1].t > 5 * *mdt)
+			return msk_err_set(err, MSK_ERANGE, in->file, buf[k].line, in->tcol + 1,
+			                   "time gap of %.6g s after %.10g (more than 5 x the median interval %.6g s)",
+			                   buf[k].t - buf[k - 1].t, buf[k - 1].t, *mdt);
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	struct opts o;
@@ -901,19 +959,7 @@ int main(int argc, char **argv)
 	if (!q || !qcal) goto out;
 	msk_model_default_q(m, qcal);
 	if (o.pose && (rc = tool_pose(m, o.pose, qcal, 0, 'p'))) { ret = rc; goto out; }
-	/* event sensor */
-	{
-		char tb[16];
-		int want;
-		snprintf(tb, sizeof tb, "tibia_%c", o.side);
-		want = o.events ? msk_imu_sensor_body(m, o.events, o.side) : msk_model_body(m, tb);
-		for (i = 0; i < ns; i++) if (msk_imu_body(im, i) == want && want >= 0) evs = i;
-		if (o.norm && evs < 0) {
-			fprintf(stderr, PROG ": -n: no %s sensor for heel strikes%s\n", o.events ? o.events : tb,
-			        o.events ? "" : " (use -e SENSOR)");
-			goto out;
-		}
-	}
+	if ((evs = event_sensor(&o, m, im, ns)) == -2) goto out;
 	for (i = 0; i < ns; i++) msk_ahrs_init(&f[i], o.beta, o.zeta);
 	/* output */
 	op.m = m;
@@ -938,25 +984,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, PROG ": -P %s: cannot open LCM\n", o.lcm_pub);
 		goto out;
 	}
-	{
-		int fmt = MSK_FMT_TSV, nc = op.nc + 1 + (o.norm ? 2 : 0), j = 0;
-		const char **lab = calloc((size_t)nc, sizeof *lab);
-		char (*lb)[MSK_NAME + 16] = calloc((size_t)nc, sizeof *lb);
-		if (!lab || !lb) { free(lab); free(lb); goto out; }
-		fmt = msk_table_format_for_name(o.out);
-		if (o.norm) { snprintf(lb[j++], sizeof lb[0], "cycle"); snprintf(lb[j++], sizeof lb[0], "gait_cycle[%%]"); }
-		snprintf(lb[j++], sizeof lb[0], "time[s]");
-		for (k = 0; k < op.nc; k++) snprintf(lb[j++], sizeof lb[0], "%s[deg]", op.cname[k]);
-		for (j = 0; j < nc; j++) lab[j] = lb[j];
-		op.w = msk_wr_new(out, fmt, nc, lab, 1);
-		free(lab); free(lb);
-		if (!op.w) goto out;
-		if (o.flush) msk_wr_flush_each(op.w, 1);
-		snprintf(msg, sizeof msg, "imu2angles -m %s: %s input, %d sensors; joint angles by least squares on the model's joints",
-		         o.model, in.mode == MODE_RAW ? "raw 9-axis (Madgwick MARG)" : "quaternion", ns);
-		msk_wr_comment(op.w, msg);
-		if (o.norm) msk_wr_comment(op.w, "cycles between heel strikes (shank sagittal angular velocity, terminal-swing zero crossing)");
-	}
+	if (out_table(&o, &op, &in, out)) goto out;
 
 	/* ---- the loop: buffer the calibration window, then stream ---- */
 	for (;;) {
@@ -1007,20 +1035,7 @@ int main(int argc, char **argv)
 		}
 		/* median dt, gap check on the buffer */
 		if (nbuf < 2) { fprintf(stderr, PROG ": %s: fewer than 2 samples\n", in.file); goto out; }
-		{
-			double d[NDT];
-			int nd = 0;
-			for (k = 1; k < nbuf && nd < NDT; k++) d[nd++] = buf[k].t - buf[k - 1].t;
-			qsort(d, (size_t)nd, sizeof *d, cmpd);
-			mdt = d[nd / 2];
-			for (k = 1; k < nbuf; k++)
-				if (buf[k].t - buf[k - 1].t > 5 * mdt) {
-					msk_err_set(&err, MSK_ERANGE, in.file, buf[k].line, in.tcol + 1,
-					            "time gap of %.6g s after %.10g (more than 5 x the median interval %.6g s)",
-					            buf[k].t - buf[k - 1].t, buf[k - 1].t, mdt);
-					goto fail;
-				}
-		}
+		if (median_dt(&in, buf, nbuf, &mdt, &err)) goto fail;
 		if (calibrate(&o, &in, im, m, f, buf, nbuf, t0, t1, qcal, &ret)) goto out;
 		calibrated = 1;
 		for (k = 0; k < nbuf; k++) {

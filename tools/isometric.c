@@ -184,6 +184,43 @@ static int group_coord(const msk_model *m, const char *gname)
 }
 
 
+/* the muscles (-g, -M) and the coordinate (-c, or the group's joint) to
+ * sweep; 0, or 1 with the message printed */
+static int select_work(const struct opts *o, const msk_model *m, int **mus, int *nm, int *skipped, int *c, int *g)
+{
+	const msk_coord *cc;
+	int i;
+	if (o->group) {
+		if ((*g = find_group(m, o->group)) < 0) {
+			fprintf(stderr, PROG ": unknown group '%s' in model %s (groups:", o->group, m->name);
+			for (i = 0; i < m->ngroup; i++) fprintf(stderr, " %s", m->group[i].name);
+			fprintf(stderr, ")\n");
+			return 1;
+		}
+		if (add_group(m, *g, mus, nm, skipped)) return 1;
+	}
+	if (o->list && parse_list(m, o->list, mus, nm, skipped)) return 1;
+	if (o->coord) {
+		if ((*c = msk_model_coord(m, o->coord)) < 0) {
+			fprintf(stderr, PROG ": unknown coordinate '%s' in model %s\n", o->coord, m->name);
+			return 1;
+		}
+	} else if ((*c = group_coord(m, m->group[*g].name)) < 0) {
+		fprintf(stderr, PROG ": group '%s' names no joint I know: give -c COORD\n", m->group[*g].name);
+		return 1;
+	}
+	cc = &m->coord[*c];
+	if (cc->indep >= 0) {
+		fprintf(stderr, PROG ": coordinate '%s' follows '%s': sweep that one\n", cc->name, m->coord[cc->indep].name);
+		return 1;
+	}
+	if (cc->type != MSK_COORD_ROT) {
+		fprintf(stderr, PROG ": coordinate '%s' is a translation: joint moments need a rotation\n", cc->name);
+		return 1;
+	}
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	struct opts o;
@@ -211,34 +248,8 @@ int main(int argc, char **argv)
 	if (!q) goto out;
 	msk_model_default_q(m, q);
 	if (o.pose && (rc = tool_pose(m, o.pose, q, 0, 'p'))) { ret = rc; goto out; }
-	if (o.group) {
-		if ((g = find_group(m, o.group)) < 0) {
-			fprintf(stderr, PROG ": unknown group '%s' in model %s (groups:", o.group, m->name);
-			for (i = 0; i < m->ngroup; i++) fprintf(stderr, " %s", m->group[i].name);
-			fprintf(stderr, ")\n");
-			goto out;
-		}
-		if (add_group(m, g, &mus, &nm, &skipped)) goto out;
-	}
-	if (o.list && parse_list(m, o.list, &mus, &nm, &skipped)) goto out;
-	if (o.coord) {
-		if ((c = msk_model_coord(m, o.coord)) < 0) {
-			fprintf(stderr, PROG ": unknown coordinate '%s' in model %s\n", o.coord, m->name);
-			goto out;
-		}
-	} else if ((c = group_coord(m, m->group[g].name)) < 0) {
-		fprintf(stderr, PROG ": group '%s' names no joint I know: give -c COORD\n", m->group[g].name);
-		goto out;
-	}
+	if ((rc = select_work(&o, m, &mus, &nm, &skipped, &c, &g))) goto out;
 	cc = &m->coord[c];
-	if (cc->indep >= 0) {
-		fprintf(stderr, PROG ": coordinate '%s' follows '%s': sweep that one\n", cc->name, m->coord[cc->indep].name);
-		goto out;
-	}
-	if (cc->type != MSK_COORD_ROT) {
-		fprintf(stderr, PROG ": coordinate '%s' is a translation: joint moments need a rotation\n", cc->name);
-		goto out;
-	}
 	{
 		msk_msgs w = { 0 };
 		msk_err e;
@@ -315,9 +326,9 @@ int main(int argc, char **argv)
 		if (o.verbose && (k % 20 == 0 || k == nk - 1))
 			fprintf(stderr, PROG ": %d/%d angles\n", k + 1, nk);
 	}
-	rc = msk_wr_close(w);
+	rc = tool_close_table(w);
 	w = NULL;
-	if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
+	if (rc) goto out;
 	if (opened) {
 		opened = 0;
 		if (msk_afile_commit(&af, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }

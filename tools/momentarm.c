@@ -321,9 +321,9 @@ static int sweep_main(struct run *x)
 		}
 		if (msk_wr_row(w, row)) break;
 	}
-	rc = msk_wr_close(w);
+	rc = tool_close_table(w);
 	w = NULL;
-	if (rc) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO)); goto out; }
+	if (rc) goto out;
 	ret = 0;
 out:
 	if (w) msk_wr_close(w);

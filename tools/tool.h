@@ -24,4 +24,12 @@ static inline int tool_pose(const msk_model *m, const char *s, double *q, int fl
 	return rc == 0 ? 0 : rc == MSK_EPARSE ? 2 : 1;
 }
 
+/* Finish an output table (msk_wr_close); 0, or 1 after "PROG: write error". */
+static inline int tool_close_table(msk_wr *w)
+{
+	if (!msk_wr_close(w)) return 0;
+	fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO));
+	return 1;
+}
+
 #endif
