@@ -37,7 +37,14 @@
 #define MIN_GAP 0.4     /* s between detected heel strikes */
 #define DEG_PER_RAD (180 / PI)
 
+#define MAXT10 16
+
+/* one row of the paper's Table 10 (share/data/paper_table10.tsv) */
+struct t10 { char mov[16], base[MSK_NAME]; double rmse, nmse; };
+
 struct opts {
+	struct t10 t10[MAXT10];   /* -T: the rows of that case */
+	int nt10;
 	const char *ref, *joints, *hs_sim, *hs_ref, *hs_col, *band, *out, *table10, *flip, *model;
 	double thr, k;
 	int nmse, fit, verbose;
@@ -233,6 +240,10 @@ static int parse(int argc, char **argv, struct opts *o)
 		o->fo.groups = o->groups;
 	} else if (nfit) {
 		fprintf(stderr, PROG ": -%c applies to the fit mode only (-F)\n", nfit);
+		usage(stderr); return 2;
+	}
+	if (!o->fit && (o->ref || o->table10) && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
+		fprintf(stderr, PROG ": -o %s: the report has text columns, TSV only (not OpenSim .mot/.sto)\n", o->out);
 		usage(stderr); return 2;
 	}
 	if (!o->ref && !o->table10 && o->band) {
@@ -456,52 +467,104 @@ out:
 	return rc;
 }
 
-/* paper's Table 10 (Cardona & Garcia Cena 2019): RMSE [deg], NMSE [%]; NaN = not given */
-static const struct { const char *mov, *base; double rmse[2], nmse[2]; } table10[] = {
-	{ "HFE", "hip_flexion", { 2.222, 2.542 }, { 2.743, 3.650 } },
-	{ "KFE", "knee_angle", { 2.793, 3.685 }, { 0.752, 1.733 } },
-	{ "AFE", "ankle_angle", { 0.9619, NAN }, { 1.7361, 0.5765 } },
-};
+/* The paper's Table 10 rows of case o->table10 (RMSE [deg], NMSE [%]; NaN =
+ * not given), from $MSK_SHAREDIR/data/paper_table10.tsv; 0 or 1 (message
+ * printed). */
+static int t10_load(struct opts *o)
+{
+	msk_tab *t = NULL;
+	msk_err e;
+	char path[1100];
+	int cc, cm, cj, cr, cn, rc = 1;
+	long r;
+	memset(&e, 0, sizeof e);
+	snprintf(path, sizeof path, "%s/data/paper_table10.tsv", msk_sharedir());
+	if (msk_tab_read(path, &t, &e) || msk_tab_need(t, "case", &cc, &e) || msk_tab_need(t, "movement", &cm, &e) ||
+	    msk_tab_need(t, "joint", &cj, &e) || msk_tab_need(t, "rmse", &cr, &e) || msk_tab_need(t, "nmse", &cn, &e)) {
+		err_out(&e);
+		goto out;
+	}
+	o->nt10 = 0;
+	for (r = 0; r < t->nrow; r++) {
+		struct t10 *x = &o->t10[o->nt10];
+		if (strcmp(msk_tab_str(t, r, cc), o->table10)) continue;
+		if (o->nt10 == MAXT10) {
+			fprintf(stderr, PROG ": %s:%ld: more than %d rows for case '%s'\n", t->file, t->line[r], MAXT10, o->table10);
+			goto out;
+		}
+		if (msk_tab_num(t, r, cr, 1, &x->rmse, &e) || msk_tab_num(t, r, cn, 1, &x->nmse, &e)) { err_out(&e); goto out; }
+		snprintf(x->mov, sizeof x->mov, "%s", msk_tab_str(t, r, cm));
+		snprintf(x->base, sizeof x->base, "%s", msk_tab_str(t, r, cj));
+		o->nt10++;
+	}
+	if (o->nt10 == 0) { fprintf(stderr, PROG ": %s: no rows for case '%s'\n", t->file, o->table10); goto out; }
+	rc = 0;
+out:
+	msk_tab_free(t);
+	return rc;
+}
 
-static int t10_row(const char *joint)
+/* the Table 10 row of a joint (its name without the side suffix), -1 when none */
+static int t10_row(const struct opts *o, const char *joint)
 {
 	int i;
 	size_t l;
-	for (i = 0; i < 3; i++) {
-		l = strlen(table10[i].base);
-		if (!strncmp(joint, table10[i].base, l) && (joint[l] == 0 || joint[l] == '_')) return i;
+	for (i = 0; i < o->nt10; i++) {
+		l = strlen(o->t10[i].base);
+		if (!strncmp(joint, o->t10[i].base, l) && (joint[l] == 0 || joint[l] == '_')) return i;
 	}
 	return -1;
 }
 
 static void num(FILE *fp, double v) { fputc('\t', fp); msk_print_num(fp, v); }
 
-static int write_band(FILE *fp, const struct opts *o, char **joint, int nj, const double *all, int ncyc, int nfile)
+/* The band over the pooled cycles: TSV, or OpenSim storage when the name
+ * ends in .mot/.sto (msk_table_format_for_name). */
+static int write_band(FILE *fp, const char *name, const struct opts *o, char **joint, int nj, const double *all,
+                      int ncyc, int nfile)
 {
 	double *mean = malloc(sizeof(double) * NP), *sd = malloc(sizeof(double) * NP * (size_t)nj);
-	double *mn = malloc(sizeof(double) * NP * (size_t)nj);
-	int j, k;
-	if (!mean || !sd || !mn) { free(mean); free(sd); free(mn); fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	double *mn = malloc(sizeof(double) * NP * (size_t)nj), *row = malloc(sizeof(double) * (size_t)(1 + 4 * nj));
+	char **lab = calloc((size_t)(1 + 4 * nj), sizeof *lab), line[400];
+	int j, k, rc = 1, nc = 1 + 4 * nj;
+	msk_wr *w = NULL;
+	if (!mean || !sd || !mn || !row || !lab) goto nomem;
+	for (j = 0; j < nc; j++) if (!(lab[j] = malloc(MSK_NAME + 16))) goto nomem;
 	for (j = 0; j < nj; j++) {
 		msk_gait_band(all + (size_t)j * (size_t)ncyc * NP, ncyc, NP, mean, sd + (size_t)j * NP);
 		memcpy(mn + (size_t)j * NP, mean, sizeof(double) * NP);
 	}
-	fprintf(fp, "## gaitfit band: mean and sample SD (n-1) over %d cycle%s from %d table%s; lo, hi = mean -+ %g SD\n",
-	        ncyc, ncyc == 1 ? "" : "s", nfile, nfile == 1 ? "" : "s", o->k);
-	fputs("# cycle[%]", fp);
-	for (j = 0; j < nj; j++)
-		fprintf(fp, "\t%s[deg]\t%s.sd[deg]\t%s.lo[deg]\t%s.hi[deg]", joint[j], joint[j], joint[j], joint[j]);
-	fputc('\n', fp);
+	snprintf(lab[0], MSK_NAME + 16, "cycle[%%]");
+	for (j = 0; j < nj; j++) {
+		snprintf(lab[1 + 4 * j], MSK_NAME + 16, "%s[deg]", joint[j]);
+		snprintf(lab[2 + 4 * j], MSK_NAME + 16, "%s.sd[deg]", joint[j]);
+		snprintf(lab[3 + 4 * j], MSK_NAME + 16, "%s.lo[deg]", joint[j]);
+		snprintf(lab[4 + 4 * j], MSK_NAME + 16, "%s.hi[deg]", joint[j]);
+	}
+	if (!(w = msk_wr_new(fp, msk_table_format_for_name(name), nc, (const char *const *)lab, 1))) {
+		fprintf(stderr, PROG ": cannot set up the band table (a joint named twice in -j?)\n");
+		goto out;
+	}
+	snprintf(line, sizeof line, "gaitfit band: mean and sample SD (n-1) over %d cycle%s from %d table%s; lo, hi = mean -+ %g SD",
+	         ncyc, ncyc == 1 ? "" : "s", nfile, nfile == 1 ? "" : "s", o->k);
+	msk_wr_comment(w, line);
 	for (k = 0; k < NP; k++) {
-		msk_print_num(fp, 100.0 * k / (NP - 1));
+		row[0] = 100.0 * k / (NP - 1);
 		for (j = 0; j < nj; j++) {
 			double m = mn[(size_t)j * NP + (size_t)k], s = sd[(size_t)j * NP + (size_t)k];
-			num(fp, m); num(fp, s); num(fp, m - o->k * s); num(fp, m + o->k * s);
+			row[1 + 4 * j] = m; row[2 + 4 * j] = s; row[3 + 4 * j] = m - o->k * s; row[4 + 4 * j] = m + o->k * s;
 		}
-		fputc('\n', fp);
+		if (msk_wr_row(w, row)) break;
 	}
-	free(mean); free(sd); free(mn);
-	return 0;
+	rc = msk_wr_close(w) ? 1 : 0;
+	if (rc) fprintf(stderr, PROG ": write error\n");
+	goto out;
+nomem:
+	fprintf(stderr, PROG ": out of memory\n");
+out:
+	if (lab) for (j = 0; j < nc; j++) free(lab[j]);
+	free(lab); free(row); free(mean); free(sd); free(mn);
+	return rc;
 }
 
 /* The report of the pooled simulated curves all[(j ncyc + c) n + i] against
@@ -557,16 +620,16 @@ static int write_report(FILE *out, const struct opts *o, char **joint, int nj, c
 			free(refc); return 1;
 		}
 		if (o->table10) {
-			int r = t10_row(joint[j]), cs = !strcmp(o->table10, "ms");
-			fprintf(out, "%s\t%s", r >= 0 ? table10[r].mov : "-", joint[j]);
-			num(out, r >= 0 ? table10[r].rmse[cs] : NAN); num(out, f.rmse);
-			num(out, r >= 0 ? table10[r].nmse[cs] : NAN);
+			int r = t10_row(o, joint[j]);
+			fprintf(out, "%s\t%s", r >= 0 ? o->t10[r].mov : "-", joint[j]);
+			num(out, r >= 0 ? o->t10[r].rmse : NAN); num(out, f.rmse);
+			num(out, r >= 0 ? o->t10[r].nmse : NAN);
 			for (i = 0; i < MSK_NMSE_N; i++) num(out, f.nmse[i]);
 			num(out, f.r2);
 			fprintf(out, "\t%d", ncyc);
 			{
 				msk_gait_fit g;
-				double pr = r >= 0 ? table10[r].rmse[cs] : NAN;
+				double pr = r >= 0 ? o->t10[r].rmse : NAN;
 				long q;
 				for (q = 0; q < n; q++) phase[q] = refc[q] + (isfinite(pr) ? pr : 0);
 				msk_gait_compare(refc, phase, n, 1, NULL, &g);
@@ -656,47 +719,24 @@ out:
 	return rc;
 }
 
-static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, int nhs_ref)
+/* -F: the reference as the fit wants it: refr[f nj + j] the mean of its
+ * cycles in rad, qfix[c] the locked coordinates at its 0 % where it has them
+ * (NaN otherwise); 0 or 1 (message printed) */
+static int fit_reference(const struct opts *o, const msk_model *m, const char *path, char **joint, int nj,
+                         const double *hs_ref, int nhs_ref, const struct curves *ref, double *refr, double *qfix)
 {
-	msk_model *m = NULL;
-	msk_fit *F = NULL;
-	msk_err err;
-	msk_afile af, cf;
-	msk_wr *wr = NULL;
 	msk_tab *rt = NULL;
-	struct curves ref, fixc;
-	msk_fit_result res;
-	char path[1100], what[2048], line[4096], **fix = NULL, **labels = NULL;
-	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, *row = NULL, phase[NP], T;
-	int ret = 1, rc, j, i, f, nfix = 0, np, nm, ncol, aopen = 0, copen = 0, nuse;
-	const double *q0, *qd0;
-	const int *use;
-	size_t len;
-
-	memset(&ref, 0, sizeof ref);
+	struct curves fixc;
+	msk_err err;
+	char **fix = malloc(sizeof(char *) * (size_t)(m->ncoord + 1));
+	int i, j, f, nfix = 0, ret = 1;
 	memset(&fixc, 0, sizeof fixc);
-	memset(&err, 0, sizeof err);
-	memset(&res, 0, sizeof res);
-	ref_path(o->ref ? o->ref : o->table10, path, sizeof path);
-	if (load(path, joint, nj, hs_ref, nhs_ref, o, NULL, 0, &ref)) goto out;
-	if (!ref.cyc) {
-		fprintf(stderr, PROG ": %s: the fit needs the reference over one gait cycle: a cycle[%%] column, or a time[s] "
-		        "column with heel strikes (-E, -H)\n", ref.file);
-		goto out;
-	}
-	if ((rc = msk_model_open(o->model, &m, &err))) { err_out(&err); goto out; }
-	T = o->fo.cycle;
-	/* reference curves (mean of its cycles) in rad */
-	refr = malloc(sizeof(double) * NP * (size_t)nj);
-	qfix = malloc(sizeof(double) * (size_t)m->ncoord);
-	fix = malloc(sizeof(char *) * (size_t)(m->ncoord + 1));
-	if (!refr || !qfix || !fix) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (!fix) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
 	for (j = 0; j < nj; j++) {
 		double mean[NP];
-		msk_gait_band(ref.y + (size_t)j * ref.ncyc * NP, ref.ncyc, NP, mean, NULL);
+		msk_gait_band(ref->y + (size_t)j * ref->ncyc * NP, ref->ncyc, NP, mean, NULL);
 		for (f = 0; f < NP; f++) refr[f * nj + j] = mean[f] / DEG_PER_RAD;
 	}
-	/* locked coordinates at the reference's 0 % where it has them */
 	for (i = 0; i < m->ncoord; i++) qfix[i] = NAN;
 	memset(&err, 0, sizeof err);
 	if (msk_tab_read(path, &rt, &err)) { err_out(&err); goto out; }
@@ -714,6 +754,160 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 			qfix[msk_model_coord(m, fix[j])] = v / fixc.ncyc / DEG_PER_RAD;
 		}
 	}
+	ret = 0;
+out:
+	msk_tab_free(rt);
+	free(fixc.y); free(fix);
+	return ret;
+}
+
+/* -F -o FILE: the fitted excitation table with its provenance; rc the fit's
+ * status (nonzero: not converged); 0 or 1 (message printed) */
+static int write_excitation(const struct opts *o, const msk_model *m, const msk_fit *F, char **joint, int nj,
+                            const msk_fit_result *res, int rc, const double *u)
+{
+	msk_afile af;
+	msk_wr *wr = NULL;
+	char line[4096], **labels = NULL;
+	double *row = NULL, T = o->fo.cycle;
+	const double *q0, *qd0;
+	const int *use;
+	int i, j, f, nm = m->nmus, ncol = 1, nuse, aopen = 0, ret = 1;
+	size_t len;
+	msk_err err;
+	memset(&err, 0, sizeof err);
+	msk_fit_initial(F, &q0, &qd0, &nuse, &use);
+	for (i = 0; i < nm; i++) if (!m->mus[i].placeholder) ncol++;
+	labels = calloc((size_t)ncol, sizeof(char *));
+	row = malloc(sizeof(double) * (size_t)ncol);
+	if (!labels || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	labels[0] = strdup("time[s]");
+	for (i = 0, j = 1; i < nm; i++)
+		if (!m->mus[i].placeholder) {
+			char b[MSK_NAME + 16];
+			snprintf(b, sizeof b, "%s.excitation", m->mus[i].name);
+			labels[j++] = strdup(b);
+		}
+	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
+	aopen = 1;
+	if (!(wr = msk_wr_new(af.fp, msk_table_format_for_name(o->out), ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
+	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
+	         "frames (1 %% of the cycle), linear in time between rows", o->model, o->ref ? o->ref : o->table10, T, o->fo.step, o->fo.nodes,
+	         o->fo.bound, o->fo.maxeval, o->fo.global, o->fo.starts, o->fo.seed,
+	         strstr(joint[0], "_l") ? "left" : "right");
+	msk_wr_comment(wr, line);
+	len = (size_t)snprintf(line, sizeof line, "initial state (the smoothed reference at 0 %%):");
+	for (j = 0; j < nj && len < sizeof line; j++) {
+		int c = msk_model_coord(m, joint[j]);
+		len += (size_t)snprintf(line + len, sizeof line - len, " %s=%.6g deg, %.6g deg/s;", joint[j], q0[c] * DEG_PER_RAD, qd0[c] * DEG_PER_RAD);
+	}
+	if (len < sizeof line) snprintf(line + len, sizeof line - len, " all other coordinates locked (reference's values at 0 %% where it has them, else defaults)");
+	msk_wr_comment(wr, line);
+	len = (size_t)snprintf(line, sizeof line, "base excitation: %s; %d muscles fitted (the others 0)",
+	                       o->init ? o->init : o->zero ? "zero" : "static optimisation (minimum sum of squared activations, activation dynamics inverted)", nuse);
+	msk_wr_comment(wr, line);
+	len = (size_t)snprintf(line, sizeof line, "result: cost %.6g deg^2 (start %.6g), rmse", res->cost, res->cost0);
+	for (j = 0; j < nj && j < 8 && len < sizeof line; j++)
+		len += (size_t)snprintf(line + len, sizeof line - len, " %s %.4f deg%s", joint[j], res->rmse[j], j + 1 < nj ? "," : "");
+	if (len < sizeof line)
+		snprintf(line + len, sizeof line - len, "; %d simulations, %.1f s; %s", res->nevals, res->seconds,
+		         rc ? "NOT CONVERGED (best result found)" : "converged");
+	msk_wr_comment(wr, line);
+	for (f = 0; f < NP; f++) {
+		row[0] = msk_fit_time(F, f);
+		for (i = 0, j = 1; i < nm; i++) if (!m->mus[i].placeholder) row[j++] = u[f * nm + i];
+		if (msk_wr_row(wr, row)) break;
+	}
+	i = msk_wr_close(wr);
+	wr = NULL;
+	if (i) { fprintf(stderr, PROG ": %s: write error\n", o->out); goto out; }
+	aopen = 0;
+	if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
+	ret = 0;
+out:
+	if (wr) msk_wr_close(wr);
+	if (aopen) msk_afile_abort(&af);
+	if (labels) for (j = 0; j < ncol; j++) free(labels[j]);
+	free(labels); free(row);
+	return ret;
+}
+
+/* -F -c FILE: the fitted simulation's angles all[j NP + f] in deg; 0 or 1 */
+static int write_fit_angles(const struct opts *o, char **joint, int nj, const double *all)
+{
+	msk_afile cf;
+	msk_wr *wr = NULL;
+	msk_err err;
+	char line[400], **clab = NULL;
+	double *crow = NULL;
+	int j, f, copen = 0, ret = 1;
+	memset(&err, 0, sizeof err);
+	if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); return 1; }
+	copen = 1;
+	if (!(clab = calloc((size_t)nj + 1, sizeof *clab)) || !(crow = malloc(sizeof(double) * ((size_t)nj + 1)))) {
+		fprintf(stderr, PROG ": out of memory\n");
+		goto out;
+	}
+	for (j = 0; j <= nj; j++) {
+		char b[MSK_NAME + 16];
+		if (j == 0) snprintf(b, sizeof b, "cycle[%%]");
+		else snprintf(b, sizeof b, "%s[deg]", joint[j - 1]);
+		if (!(clab[j] = strdup(b))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	}
+	if (!(wr = msk_wr_new(cf.fp, msk_table_format_for_name(o->curves_out), nj + 1, (const char *const *)clab, 1))) {
+		fprintf(stderr, PROG ": cannot set up the -c table (a joint named twice in -j?)\n");
+		goto out;
+	}
+	snprintf(line, sizeof line, "gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle", o->fo.cycle);
+	msk_wr_comment(wr, line);
+	for (f = 0; f < NP; f++) {
+		crow[0] = 100.0 * f / (NP - 1);
+		for (j = 0; j < nj; j++) crow[1 + j] = all[(size_t)j * NP + f];
+		if (msk_wr_row(wr, crow)) break;
+	}
+	j = msk_wr_close(wr);
+	wr = NULL;
+	if (j) { fprintf(stderr, PROG ": %s: write error\n", o->curves_out); goto out; }
+	copen = 0;
+	if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
+	ret = 0;
+out:
+	if (wr) msk_wr_close(wr);
+	if (copen) msk_afile_abort(&cf);
+	if (clab) for (j = 0; j <= nj; j++) free(clab[j]);
+	free(clab); free(crow);
+	return ret;
+}
+
+static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, int nhs_ref)
+{
+	msk_model *m = NULL;
+	msk_fit *F = NULL;
+	msk_err err;
+	struct curves ref;
+	msk_fit_result res;
+	char path[1100], what[2048];
+	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, phase[NP], T;
+	int ret = 1, rc, j, f, np, nm;
+
+	memset(&ref, 0, sizeof ref);
+	memset(&err, 0, sizeof err);
+	memset(&res, 0, sizeof res);
+	ref_path(o->ref ? o->ref : o->table10, path, sizeof path);
+	if (load(path, joint, nj, hs_ref, nhs_ref, o, NULL, 0, &ref)) goto out;
+	if (!ref.cyc) {
+		fprintf(stderr, PROG ": %s: the fit needs the reference over one gait cycle: a cycle[%%] column, or a time[s] "
+		        "column with heel strikes (-E, -H)\n", ref.file);
+		goto out;
+	}
+	if ((rc = msk_model_open(o->model, &m, &err))) { err_out(&err); goto out; }
+	T = o->fo.cycle;
+	refr = malloc(sizeof(double) * NP * (size_t)nj);
+	qfix = malloc(sizeof(double) * (size_t)m->ncoord);
+	if (!refr || !qfix) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (fit_reference(o, m, path, joint, nj, hs_ref, nhs_ref, &ref, refr, qfix)) goto out;
 	o->fo.so = !o->init && !o->zero;
 	if (o->verbose) { o->fo.progress = progress; o->fo.ctx = NULL; }
 	if ((rc = msk_fit_new(m, nj, (const char *const *)joint, NP, refr, qfix, &o->fo, &F, &err))) {
@@ -751,73 +945,8 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 			for (f = 0; f < NP; f++) all[(size_t)j * NP + f] = failed ? 0 : sim[f * nj + j] * DEG_PER_RAD;
 	}
 	msk_fit_excitation(F, x, u);
-	msk_fit_initial(F, &q0, &qd0, &nuse, &use);
-	/* excitation table */
-	ncol = 1;
-	for (i = 0; i < nm; i++) if (!m->mus[i].placeholder) ncol++;
-	labels = calloc((size_t)ncol, sizeof(char *));
-	row = malloc(sizeof(double) * (size_t)ncol);
-	if (!labels || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	labels[0] = strdup("time[s]");
-	for (i = 0, j = 1; i < nm; i++)
-		if (!m->mus[i].placeholder) {
-			char b[MSK_NAME + 16];
-			snprintf(b, sizeof b, "%s.excitation", m->mus[i].name);
-			labels[j++] = strdup(b);
-		}
-	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
-	aopen = 1;
-	if (!(wr = msk_wr_new(af.fp, MSK_FMT_TSV, ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
-	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
-	         "frames (1 %% of the cycle), linear in time between rows", o->model, o->ref ? o->ref : o->table10, T, o->fo.step, o->fo.nodes,
-	         o->fo.bound, o->fo.maxeval, o->fo.global, o->fo.starts, o->fo.seed,
-	         strstr(joint[0], "_l") ? "left" : "right");
-	msk_wr_comment(wr, line);
-	len = (size_t)snprintf(line, sizeof line, "initial state (the smoothed reference at 0 %%):");
-	for (j = 0; j < nj && len < sizeof line; j++) {
-		int c = msk_model_coord(m, joint[j]);
-		len += (size_t)snprintf(line + len, sizeof line - len, " %s=%.6g deg, %.6g deg/s;", joint[j], q0[c] * DEG_PER_RAD, qd0[c] * DEG_PER_RAD);
-	}
-	if (len < sizeof line) snprintf(line + len, sizeof line - len, " all other coordinates locked (reference's values at 0 %% where it has them, else defaults)");
-	msk_wr_comment(wr, line);
-	len = (size_t)snprintf(line, sizeof line, "base excitation: %s; %d muscles fitted (the others 0)",
-	                       o->init ? o->init : o->zero ? "zero" : "static optimisation (minimum sum of squared activations, activation dynamics inverted)", nuse);
-	msk_wr_comment(wr, line);
-	len = (size_t)snprintf(line, sizeof line, "result: cost %.6g deg^2 (start %.6g), rmse", res.cost, res.cost0);
-	for (j = 0; j < nj && j < 8 && len < sizeof line; j++)
-		len += (size_t)snprintf(line + len, sizeof line - len, " %s %.4f deg%s", joint[j], res.rmse[j], j + 1 < nj ? "," : "");
-	if (len < sizeof line)
-		snprintf(line + len, sizeof line - len, "; %d simulations, %.1f s; %s", res.nevals, res.seconds,
-		         rc ? "NOT CONVERGED (best result found)" : "converged");
-	msk_wr_comment(wr, line);
-	for (f = 0; f < NP; f++) {
-		row[0] = msk_fit_time(F, f);
-		for (i = 0, j = 1; i < nm; i++) if (!m->mus[i].placeholder) row[j++] = u[f * nm + i];
-		if (msk_wr_row(wr, row)) break;
-	}
-	rc = msk_wr_close(wr) ? MSK_EIO : rc;
-	wr = NULL;
-	if (rc == MSK_EIO) { fprintf(stderr, PROG ": %s: write error\n", o->out); goto out; }
-	aopen = 0;
-	if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
-	/* fitted angles */
-	if (o->curves_out) {
-		if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); goto out; }
-		copen = 1;
-		fprintf(cf.fp, "## gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle\n", T);
-		fputs("# cycle[%]", cf.fp);
-		for (j = 0; j < nj; j++) fprintf(cf.fp, "\t%s[deg]", joint[j]);
-		fputc('\n', cf.fp);
-		for (f = 0; f < NP; f++) {
-			msk_print_num(cf.fp, 100.0 * f / (NP - 1));
-			for (j = 0; j < nj; j++) num(cf.fp, all[(size_t)j * NP + f]);
-			fputc('\n', cf.fp);
-		}
-		copen = 0;
-		if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
-	}
+	if (write_excitation(o, m, F, joint, nj, &res, rc, u)) goto out;
+	if (o->curves_out && write_fit_angles(o, joint, nj, all)) goto out;
 	/* report */
 	for (f = 0; f < NP; f++) phase[f] = 100.0 * f / (NP - 1);
 	snprintf(what, sizeof what, "## gaitfit -F -r %s: the fitted simulation (msk forward dynamics, pelvis fixed, %s) "
@@ -830,15 +959,9 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	ret = 0;
 out:
-	if (wr) msk_wr_close(wr);
-	if (aopen) msk_afile_abort(&af);
-	if (copen) msk_afile_abort(&cf);
-	if (labels) for (j = 0; j < ncol; j++) free(labels[j]);
-	free(labels); free(row);
 	msk_fit_free(F);
 	msk_model_free(m);
-	msk_tab_free(rt);
-	free(ref.y); free(fixc.y); free(refr); free(qfix); free(fix); free(x); free(sim); free(all); free(u);
+	free(ref.y); free(refr); free(qfix); free(x); free(sim); free(all); free(u);
 	return ret;
 }
 
@@ -862,6 +985,7 @@ int main(int argc, char **argv)
 	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }
 	if (o.hs_ref && (rc = parse_times("-E", o.hs_ref, hs_ref, &nhs_ref))) { usage(stderr); return rc; }
 	if (split(o.joints, &joint, &nj) || !nj) { fprintf(stderr, PROG ": -j: no joints\n"); usage(stderr); return 2; }
+	if (o.table10 && t10_load(&o)) goto out;
 	if (o.fit) { ret = fit_main(&o, joint, nj, hs_ref, nhs_ref); goto out; }
 	if (o.flip && split(o.flip, &flip, &nflip)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	if (o.nsim == 0) { stdin_only[0] = defsim; o.sim = stdin_only; o.nsim = 1; }
@@ -918,7 +1042,7 @@ int main(int argc, char **argv)
 		out = af.fp; opened = 1;
 	}
 	if (!refarg) {
-		if (write_band(out, &o, joint, nj, all, ncyc, o.nsim)) goto out;
+		if (write_band(out, o.out, &o, joint, nj, all, ncyc, o.nsim)) goto out;
 	} else {
 		char what[1400];
 		snprintf(what, sizeof what, "## gaitfit -r %s: %d simulated cycle%s from %d table%s, %s", ref.file, ncyc,
@@ -929,7 +1053,7 @@ int main(int argc, char **argv)
 			if (!sim[0].cyc) { fprintf(stderr, PROG ": -b: a band needs cycle-normalised tables (-e, -H or cycle[%%])\n"); goto out; }
 			if (msk_afile_open(&bf, o.band, &err)) { err_out(&err); goto out; }
 			bopened = 1;
-			if (write_band(bf.fp, &o, joint, nj, all, ncyc, o.nsim)) goto out;
+			if (write_band(bf.fp, o.band, &o, joint, nj, all, ncyc, o.nsim)) goto out;
 			bopened = 0;
 			if (msk_afile_commit(&bf, &err)) { err_out(&err); goto out; }
 		}
