@@ -19,9 +19,7 @@
 #include <string.h>
 #include <time.h>
 
-#include <lcm/lcm.h>
-#include "msk_excitation_t.h"
-#include "msk_state_t.h"
+#include "msk_lcmio.h"
 
 #define PROG "simulate"
 #include "tool.h"
@@ -128,6 +126,10 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (optind < argc - 1) { usage(stderr); return 2; }
 	if (optind == argc - 1) o->in = argv[optind];
 	if (o->in && o->lcm_in) { fprintf(stderr, PROG ": give either FILE or -l URL\n"); usage(stderr); return 2; }
+	if (o->lcm_in) {
+		msk_err e;
+		if (msk_lcmio_check_input_url(o->lcm_in, &e)) { fprintf(stderr, PROG ": -l %s\n", e.msg); usage(stderr); return 2; }
+	}
 	if (o->fast && o->exact) { fprintf(stderr, PROG ": -f and -x exclude each other\n"); usage(stderr); return 2; }
 	if (o->fast && !o->step_set) o->step = MSK_SIM_FAST_STEP;
 	{
@@ -291,14 +293,11 @@ typedef struct input {
 	double t0, t1;          /* times of the two rows held */
 	double *u0, *u1;        /* excitations of those rows [nmus] */
 	int have1, eof;
-	/* LCM */
-	lcm_t *lcm;
-	msk_excitation_t_subscription_t *sub;
+	/* LCM: the newest message's time and excitations */
+	msk_lcmio_rx *rx;
 	int got;
 	double lt;
 	double *lu;
-	int lerr;
-	char lmsg[256];
 	const msk_model *m;
 } input;
 
@@ -385,22 +384,37 @@ static int open_table(input *in, FILE *fp, const msk_model *m, int zero, msk_err
 	return 0;
 }
 
-/* LCM input: messages give (t, names, u) */
-static void on_exc(const lcm_recv_buf_t *rb, const char *ch, const msk_excitation_t *msg, void *user)
+/* LCM input: the next message (its time and the excitations it names) into
+ * (lt, lu); 1, 0 at the end of the input, or MSK_E* with err at the message */
+static int lcm_take(input *in, double idle, msk_err *err)
 {
-	input *in = user;
-	int i;
-	(void)rb; (void)ch;
-	if (in->lerr) return;
-	for (i = 0; i < msg->n; i++) {
-		int mi = msk_model_muscle(in->m, msg->name[i]);
-		if (mi < 0 || in->m->mus[mi].placeholder) { in->lerr = 1; snprintf(in->lmsg, sizeof in->lmsg, "LCM message at t = %g: no muscle '%s' in model %s", msg->t, msg->name[i], in->m->name); return; }
-		if (!(msg->u[i] >= 0 && msg->u[i] <= 1)) { in->lerr = 1; snprintf(in->lmsg, sizeof in->lmsg, "LCM message at t = %g: %s excitation %g outside [0, 1]", msg->t, msg->name[i], msg->u[i]); return; }
-		in->lu[mi] = msg->u[i];
+	msk_excitation_t msg;
+	const void *d;
+	size_t n;
+	const char *w;
+	long no;
+	double t;
+	int i, rc = msk_lcmio_rx_next(in->rx, idle, &d, &n, err);
+	if (rc <= 0) return rc;
+	if ((rc = msk_lcmio_decode_excitation(d, n, in->m->nmus, &msg, err))) { msk_lcmio_rx_place(in->rx, err); return rc; }
+	w = msk_lcmio_rx_label(in->rx);
+	no = msk_lcmio_rx_number(in->rx);
+	t = msg.t;
+	for (i = 0; i < msg.n && !rc; i++) {
+		int mi = msk_model_muscle(in->m, msg.name[i]);
+		if (mi < 0 || in->m->mus[mi].placeholder)
+			rc = msk_err_set(err, MSK_ENOTFOUND, w, no, 0, "no muscle '%s' in model %s (t = %.10g s)", msg.name[i], in->m->name, t);
+		else if (!(msg.u[i] >= 0 && msg.u[i] <= 1))
+			rc = msk_err_set(err, MSK_ERANGE, w, no, 0, "%s excitation %.10g outside [0, 1] (t = %.10g s)", msg.name[i], msg.u[i], t);
+		else in->lu[mi] = msg.u[i];
 	}
-	if (!isfinite(msg->t) || (in->got && !(msg->t > in->lt))) { in->lerr = 1; snprintf(in->lmsg, sizeof in->lmsg, "LCM message: time %g does not increase", msg->t); return; }
-	in->lt = msg->t;
+	if (!rc && !isfinite(t)) rc = msk_err_set(err, MSK_EPARSE, w, no, 0, "time %g is not a number", t);
+	if (!rc && in->got && !(t > in->lt)) rc = msk_err_set(err, MSK_EPARSE, w, no, 0, "time %.10g does not increase (previous message %.10g)", t, in->lt);
+	msk_lcmio_free_excitation(&msg);
+	if (rc) return rc;
+	in->lt = t;
 	in->got++;
+	return 1;
 }
 
 static double wall(void)
@@ -421,29 +435,25 @@ static void pace(double start, double simt)
 	}
 }
 
+/* -L: the free coordinates and the muscles as msk_state_t */
 static int publish(lcm_t *lc, const char *chan, const msk_model *m, const msk_sim *s, double t)
 {
-	msk_state_t st;
-	int c, i, nq = 0, nm = 0, rc;
-	char **cn = malloc(sizeof(char *) * (size_t)(m->ncoord + 1)), **mn = malloc(sizeof(char *) * (size_t)(m->nmus + 1));
+	int c, i, nq = 0, nm = 0, rc = MSK_ENOMEM;
+	int *ci = malloc(sizeof(int) * (size_t)(m->ncoord + 1)), *mi = malloc(sizeof(int) * (size_t)(m->nmus + 1));
 	double *q = malloc(sizeof(double) * (size_t)(m->ncoord + 1)), *qd = malloc(sizeof(double) * (size_t)(m->ncoord + 1));
 	double *a = malloc(sizeof(double) * (size_t)(m->nmus + 1)), *f = malloc(sizeof(double) * (size_t)(m->nmus + 1));
-	if (!cn || !mn || !q || !qd || !a || !f) { rc = -1; goto out; }
+	if (!ci || !mi || !q || !qd || !a || !f) goto out;
 	for (c = 0; c < m->ncoord; c++)
-		if (msk_sim_coord_free(s, c)) { cn[nq] = (char *)m->coord[c].name; q[nq] = msk_sim_q(s)[c]; qd[nq] = msk_sim_qd(s)[c]; nq++; }
+		if (msk_sim_coord_free(s, c)) { ci[nq] = c; q[nq] = msk_sim_q(s)[c]; qd[nq] = msk_sim_qd(s)[c]; nq++; }
 	for (i = 0; i < m->nmus; i++) {
 		msk_sim_mus mu;
 		if (m->mus[i].placeholder) continue;
 		msk_sim_muscle(s, i, &mu);
-		mn[nm] = (char *)m->mus[i].name; a[nm] = mu.a; f[nm] = mu.ft; nm++;
+		mi[nm] = i; a[nm] = mu.a; f[nm] = mu.ft; nm++;
 	}
-	st.utime = (int64_t)(wall() * 1e6);
-	st.t = t;
-	st.nq = nq; st.coord = cn; st.q = q; st.qd = qd;
-	st.nm = nm; st.muscle = mn; st.activation = a; st.force = f;
-	rc = msk_state_t_publish(lc, chan, &st);
+	rc = msk_lcmio_publish_state(lc, chan, m, t, nq, ci, q, qd, nm, mi, a, f);
 out:
-	free(cn); free(mn); free(q); free(qd); free(a); free(f);
+	free(ci); free(mi); free(q); free(qd); free(a); free(f);
 	return rc;
 }
 
@@ -491,14 +501,11 @@ int main(int argc, char **argv)
 
 	/* input */
 	if (o.lcm_in) {
-		if (!(in.lcm = lcm_create(o.lcm_in))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_in); goto out; }
-		in.sub = msk_excitation_t_subscribe(in.lcm, o.chan_in, on_exc, &in);
 		/* the first message starts the run */
-		while (!in.got && !in.lerr) {
-			int r = lcm_handle_timeout(in.lcm, 2000);
-			if (r <= 0) { fprintf(stderr, PROG ": no message on LCM channel %s within 2 s\n", o.chan_in); goto out; }
+		if ((rc = msk_lcmio_rx_open(o.lcm_in, o.chan_in, &in.rx, &err)) || (rc = lcm_take(&in, 2, &err)) < 0) {
+			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
 		}
-		if (in.lerr) { fprintf(stderr, PROG ": %s\n", in.lmsg); goto out; }
+		if (rc == 0) { fprintf(stderr, PROG ": no message on LCM channel %s within 2 s\n", o.chan_in); goto out; }
 		t0 = in.lt;
 		memcpy(u, in.lu, sizeof(double) * (size_t)m->nmus);
 	} else {
@@ -569,12 +576,12 @@ int main(int argc, char **argv)
 		/* excitations over the step [t - h, t]: the input at its midpoint
 		 * (the step holds it; the midpoint keeps the step second order in
 		 * the input, msk_sim_set_excitation); LCM: the newest up to t */
-		if (in.lcm) {
-			while (in.lt < t - 1e-12 && !in.lerr) {
-				int r = lcm_handle_timeout(in.lcm, o.realtime ? 1000 : 200);
-				if (r <= 0) break;
+		if (in.rx) {
+			while (in.lt < t - 1e-12) {
+				rc = lcm_take(&in, o.realtime ? 1 : 0.2, &err);
+				if (rc < 0) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
+				if (rc == 0) break;
 			}
-			if (in.lerr) { fprintf(stderr, PROG ": %s\n", in.lmsg); goto out; }
 			if (in.lt < t - 1e-12) {
 				if (nstep >= 0) fprintf(stderr, PROG ": LCM input stopped at t = %g s before -t %g\n", in.lt, o.tend);
 				break;
@@ -631,10 +638,7 @@ out:
 		ret = 1;
 	}
 	if (fin) fclose(fin);
-	if (in.lcm) {
-		if (in.sub) msk_excitation_t_unsubscribe(in.lcm, in.sub);
-		lcm_destroy(in.lcm);
-	}
+	msk_lcmio_rx_free(in.rx);
 	if (lout) lcm_destroy(lout);
 	msk_rd_free(in.rd);
 	free(in.map); free(in.row); free(in.u0); free(in.u1); free(in.lu);
