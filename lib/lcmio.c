@@ -188,8 +188,8 @@ static int start(rd *r, const void *buf, size_t n, const char *type, int64_t has
 	if (n < 8) return msk_err_set(err, MSK_EPARSE, "", 0, 0, "%s: a message of %zu bytes, shorter than its 8-byte fingerprint", type, n);
 	h = be64(r->b);
 	if (h != (uint64_t)hash)
-		return msk_err_set(err, MSK_EPARSE, "", 0, 0, "fingerprint 0x%016llx is not %s's 0x%016llx (another message type, or damaged)",
-		                   (unsigned long long)h, type, (unsigned long long)(uint64_t)hash);
+		return msk_err_set(err, MSK_EPARSE, "", 0, 0, "not an %s message: fingerprint 0x%016llx, not 0x%016llx (another message type, or damaged)",
+		                   type, (unsigned long long)h, (unsigned long long)(uint64_t)hash);
 	r->pos = 8;
 	return 0;
 }
@@ -383,12 +383,12 @@ static int scan_log(const char *path, const char *chan, long *nch, msk_err *err)
 		int32_t cl, dl;
 		size_t got = fread(h, 1, sizeof h, fp);
 		if (ferror(fp)) { rc = msk_err_set(err, MSK_EIO, path, 0, 0, "%s", strerror(errno)); goto out; }
-		if (got >= 4 && be32(h) != 0xEDA1DA01u) {
+		if (got < sizeof h) break;                   /* truncated (below) */
+		if (be32(h) != 0xEDA1DA01u) {
 			rc = msk_err_set(err, MSK_EPARSE, path, 0, 0, nev ? "damaged LCM log: byte %lld, after event %ld, is not the start of an event (sync word 0xEDA1DA01)"
 			                                                : "not an LCM log: it does not start with the sync word 0xEDA1DA01 (byte %lld)", off, nev);
 			goto out;
 		}
-		if (got < sizeof h) break;                   /* truncated (below) */
 		cl = (int32_t)be32(h + 20);
 		dl = (int32_t)be32(h + 24);
 		if (cl < 1 || cl > 999 || dl < 0) {

@@ -18,20 +18,15 @@
  */
 #include "msk.h"
 #include "msk_imu.h"
-#include "msk_imu_t.h"
-#include "msk_state_t.h"
+#include "msk_lcmio.h"
 
 #include <errno.h>
 #include <getopt.h>
-#include <lcm/eventlog.h>
-#include <lcm/lcm.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/stat.h>
 #include <sys/time.h>
-#include <time.h>
 
 #define PROG "imu2angles"
 #include "tool.h"
@@ -156,18 +151,9 @@ static int parse(int argc, char **argv, struct opts *o)
 		usage(stderr);
 		return 2;
 	}
-	if (o->lcm_in && strncmp(o->lcm_in, "file://", 7) == 0) {
-		const char *a = strchr(o->lcm_in, '?');
-		if (a == o->lcm_in + 7 || o->lcm_in[7] == 0) {
-			fprintf(stderr, PROG ": -l %s: no log file in the URL\n", o->lcm_in);
-			usage(stderr);
-			return 2;
-		}
-		if (a && strstr(a, "mode=")) {
-			fprintf(stderr, PROG ": -l %s: an input log takes no mode= (mode=w would overwrite it)\n", o->lcm_in);
-			usage(stderr);
-			return 2;
-		}
+	if (o->lcm_in) {
+		msk_err e;
+		if (msk_lcmio_check_input_url(o->lcm_in, &e)) { fprintf(stderr, PROG ": -l %s\n", e.msg); usage(stderr); return 2; }
 	}
 	if (!*o->chan || !*o->chan_out) { fprintf(stderr, PROG ": -c/-C: empty channel name\n"); usage(stderr); return 2; }
 	o->in = optind < argc ? argv[optind] : "-";
@@ -199,28 +185,14 @@ struct src {
 	double gscale[MAXS];   /* deg/s -> rad/s */
 	double *rowbuf;
 	long line;
-	/* -l: msk_imu_t messages on LCM; x.line = the message's number */
-	lcm_t *lcm;
-	lcm_subscription_t *sub;
-	char label[MSK_NAME + 8];  /* "LCM <channel>": the place in messages */
-	int is_file;               /* a file:// log: its end is the input's end */
-	int end;                   /* 1 end of the log, 2 -W idle */
-	long nmsg, nexpect;        /* messages taken; events on the channel (file://) */
-	double idle, tmsg;         /* -W; monotonic time of the last message */
-	struct sample *fifo;       /* decoded, not yet taken */
-	long fh, fn, fcap;
-	int lerr;
-	msk_err lerrv;
+	/* -l: msk_imu_t messages on LCM (file = "LCM <channel>", x.line = the
+	 * message's number); the first is read at open to learn the sensors */
+	msk_lcmio_rx *rx;
+	double idle;               /* -W */
+	struct sample *first;
 };
 
 struct sample { double t; double v[MAXS][9]; long line; };
-
-static double mono(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 static int finite_n(const double *v, int n)
 {
@@ -318,68 +290,42 @@ static int src_open(struct src *s, const char *path, msk_err *err)
 
 /* ---- -l: msk_imu_t messages ---- */
 
-/* the message: check it against the first one, queue the sample */
-static void take_imu(struct src *s, const msk_imu_t *msg, long no)
+/* the message: check it against the first one, the sample into x */
+static int take_imu(struct src *s, const msk_imu_t *msg, long no, struct sample *x, msk_err *err)
 {
-	struct sample *x;
 	int i, k;
-	if (msg->n < 1 || msg->n > MAXS) {
-		s->lerr = msk_err_set(&s->lerrv, MSK_ERANGE, s->file, no, 0, "%d sensors (expected 1 to %d)", (int)msg->n, MAXS);
-		return;
-	}
+	if (msg->n < 1 || msg->n > MAXS)
+		return msk_err_set(err, MSK_ERANGE, s->file, no, 0, "%d sensors (expected 1 to %d)", (int)msg->n, MAXS);
 	if (s->ns == 0) {           /* the first message: the sensors and the kind of input */
 		int hq = 0, hr = 0;
 		for (i = 0; i < msg->n; i++) {
 			const char *nm = msg->name[i] ? msg->name[i] : "";
-			if (!*nm || strlen(nm) >= MSK_NAME) {
-				s->lerr = msk_err_set(&s->lerrv, MSK_EPARSE, s->file, no, 0, "sensor %d: bad name '%.40s'", i + 1, nm);
-				return;
-			}
+			if (!*nm || strlen(nm) >= MSK_NAME)
+				return msk_err_set(err, MSK_EPARSE, s->file, no, 0, "sensor %d: bad name '%.40s'", i + 1, nm);
 			for (k = 0; k < i; k++)
-				if (!strcmp(s->name[k], nm)) {
-					s->lerr = msk_err_set(&s->lerrv, MSK_EPARSE, s->file, no, 0, "sensor '%s' appears twice", nm);
-					return;
-				}
+				if (!strcmp(s->name[k], nm))
+					return msk_err_set(err, MSK_EPARSE, s->file, no, 0, "sensor '%s' appears twice", nm);
 			snprintf(s->name[i], MSK_NAME, "%s", nm);
 			for (k = 0; k < 9; k++) s->col[i][k] = -1;
 			s->gscale[i] = 1;
 			hq |= finite_n(msg->q[i], 4);
 			hr |= finite_n(msg->gyro[i], 3) && finite_n(msg->accel[i], 3);
 		}
-		if (!hq && !hr) {
-			s->lerr = msk_err_set(&s->lerrv, MSK_EPARSE, s->file, no, 0,
-			                      "the first message has no sensor with an orientation q or with gyro and accel");
-			return;
-		}
+		if (!hq && !hr)
+			return msk_err_set(err, MSK_EPARSE, s->file, no, 0,
+			                   "the first message has no sensor with an orientation q or with gyro and accel");
 		s->mode = hq ? MODE_QUAT : MODE_RAW;
 		s->ns = msg->n;
 	} else {
-		if (msg->n != s->ns) {
-			s->lerr = msk_err_set(&s->lerrv, MSK_EPARSE, s->file, no, 0, "%d sensors; the first message had %d",
-			                      (int)msg->n, s->ns);
-			return;
-		}
+		if (msg->n != s->ns)
+			return msk_err_set(err, MSK_EPARSE, s->file, no, 0, "%d sensors; the first message had %d",
+			                   (int)msg->n, s->ns);
 		for (i = 0; i < s->ns; i++)
-			if (!msg->name[i] || strcmp(msg->name[i], s->name[i])) {
-				s->lerr = msk_err_set(&s->lerrv, MSK_EPARSE, s->file, no, 0,
-				                      "sensor %d is '%.40s'; the first message had '%s'", i + 1,
-				                      msg->name[i] ? msg->name[i] : "", s->name[i]);
-				return;
-			}
+			if (!msg->name[i] || strcmp(msg->name[i], s->name[i]))
+				return msk_err_set(err, MSK_EPARSE, s->file, no, 0,
+				                   "sensor %d is '%.40s'; the first message had '%s'", i + 1,
+				                   msg->name[i] ? msg->name[i] : "", s->name[i]);
 	}
-	if (s->fh + s->fn == s->fcap) {
-		if (s->fh > 0) {
-			memmove(s->fifo, s->fifo + s->fh, sizeof *s->fifo * (size_t)s->fn);
-			s->fh = 0;
-		} else {
-			long c2 = s->fcap ? 2 * s->fcap : 16;
-			struct sample *nb = realloc(s->fifo, sizeof *nb * (size_t)c2);
-			if (!nb) { s->lerr = msk_err_set(&s->lerrv, MSK_ENOMEM, "", 0, 0, "out of memory"); return; }
-			s->fifo = nb;
-			s->fcap = c2;
-		}
-	}
-	x = &s->fifo[s->fh + s->fn++];
 	x->t = msg->t;
 	x->line = no;
 	for (i = 0; i < s->ns; i++) {
@@ -394,134 +340,50 @@ static void take_imu(struct src *s, const msk_imu_t *msg, long no)
 				v[6 + k] = msg->mag[i][k];
 			}
 	}
+	return 0;
 }
 
-/* the handler: decode here (not through msk_imu_t_subscribe) so that a
- * message of another type is an error with its place */
-static void on_msg(const lcm_recv_buf_t *rb, const char *ch, void *user)
+/* -l: the next message, decoded and checked, into x: 1, 0 at the end of the
+ * input (the log's end, or -W s without a message), or MSK_E* */
+static int lcm_read(struct src *s, struct sample *x, msk_err *err)
 {
-	struct src *s = user;
 	msk_imu_t msg;
-	long no;
-	(void)ch;
-	if (s->lerr) return;
-	no = ++s->nmsg;
-	s->tmsg = mono();
-	memset(&msg, 0, sizeof msg);
-	if (msk_imu_t_decode(rb->data, 0, (int)rb->data_size, &msg) < 0) {
-		s->lerr = msk_err_set(&s->lerrv, MSK_EPARSE, s->file, no, 0,
-		                      "not an msk_imu_t message (%u bytes: another type, or damaged)", (unsigned)rb->data_size);
-		return;
-	}
-	take_imu(s, &msg, no);
-	msk_imu_t_decode_cleanup(&msg);
+	const void *d;
+	size_t n;
+	int rc = msk_lcmio_rx_next(s->rx, s->idle, &d, &n, err);
+	if (rc <= 0) return rc;
+	if ((rc = msk_lcmio_decode_imu(d, n, MAXS, &msg, err))) { msk_lcmio_rx_place(s->rx, err); return rc; }
+	rc = take_imu(s, &msg, msk_lcmio_rx_number(s->rx), x, err);
+	msk_lcmio_free_imu(&msg);
+	return rc ? rc : 1;
 }
 
-/* handle LCM until a sample is queued, the log ends or -W passes without a
- * message; 0 or MSK_E* */
-static int lcm_wait(struct src *s, msk_err *err)
-{
-	while (s->fn == 0 && !s->lerr && !s->end) {
-		double left = s->idle - (mono() - s->tmsg);
-		int r;
-		if (left <= 0) { s->end = 2; break; }
-		r = lcm_handle_timeout(s->lcm, (int)ceil(left * 1000));
-		if (r < 0) {
-			if (!s->is_file) return msk_err_set(err, MSK_EIO, s->file, 0, 0, "LCM receive failed");
-			s->end = 1;        /* the file provider's end of the log */
-		}
-	}
-	if (s->lerr) { *err = s->lerrv; return s->lerrv.msg[0] ? MSK_EPARSE : MSK_ENOMEM; }
-	return 0;
-}
-
-/* a file:// log before reading it: not empty, no truncated last event, some
- * events on the channel (their count goes to *nch) */
-static int scan_log(const char *path, const char *chan, long *nch, msk_err *err)
-{
-	struct stat st;
-	lcm_eventlog_t *lg;
-	lcm_eventlog_event_t *ev;
-	long nev = 0;
-	off_t end = 0;
-	*nch = 0;
-	if (stat(path, &st)) return msk_err_set(err, MSK_EIO, path, 0, 0, "%s", strerror(errno));
-	if (st.st_size == 0) return msk_err_set(err, MSK_EPARSE, path, 0, 0, "empty LCM log (no events)");
-	if (!(lg = lcm_eventlog_create(path, "r"))) return msk_err_set(err, MSK_EIO, path, 0, 0, "%s", strerror(errno));
-	while ((ev = lcm_eventlog_read_next_event(lg))) {
-		nev++;
-		if (!strcmp(ev->channel, chan)) ++*nch;
-		end = ftello(lg->f);
-		lcm_eventlog_free_event(ev);
-	}
-	lcm_eventlog_destroy(lg);
-	if (end < st.st_size)
-		return msk_err_set(err, MSK_EPARSE, path, 0, 0,
-		                   nev ? "truncated LCM log: the %lld bytes after event %ld are not a complete event"
-		                       : "not an LCM log, or truncated: %lld bytes without a complete event",
-		                   (long long)(st.st_size - end), nev);
-	if (*nch == 0)
-		return msk_err_set(err, MSK_ENOTFOUND, path, 0, 0, "no event on channel %s (%ld events on other channels; -c CHAN)",
-		                   chan, nev);
-	return 0;
-}
-
-/* -l: open the URL and wait for the first message (it names the sensors) */
+/* -l: open the URL and read the first message (it names the sensors) */
 static int src_open_lcm(struct src *s, const struct opts *o, msk_err *err)
 {
-	char *url = NULL;
 	int rc;
 	memset(s, 0, sizeof *s);
-	snprintf(s->label, sizeof s->label, "LCM %s", o->chan);
-	s->file = s->label;
 	s->tcol = -1;
 	s->idle = o->idle;
-	s->is_file = strncmp(o->lcm_in, "file://", 7) == 0;
-	if (!(url = malloc(strlen(o->lcm_in) + 16))) return MSK_ENOMEM;
-	strcpy(url, o->lcm_in);
-	if (s->is_file) {
-		const char *q = strchr(o->lcm_in, '?');
-		size_t n = q ? (size_t)(q - o->lcm_in - 7) : strlen(o->lcm_in + 7);
-		char *path = malloc(n + 1);
-		if (!path) { free(url); return MSK_ENOMEM; }
-		memcpy(path, o->lcm_in + 7, n);
-		path[n] = 0;
-		rc = scan_log(path, o->chan, &s->nexpect, err);
-		free(path);
-		if (rc) { free(url); return rc; }
-		/* a log reads as fast as it can unless the URL asks for a speed */
-		if (!q || !strstr(q, "speed=")) strcat(url, q ? "&speed=0" : "?speed=0");
-	}
-	s->lcm = lcm_create(url);
-	free(url);
-	if (!s->lcm) return msk_err_set(err, MSK_EIO, "", 0, 0, "-l %s: cannot open LCM", o->lcm_in);
-	s->sub = lcm_subscribe(s->lcm, o->chan, on_msg, s);
-	if (!s->sub) return msk_err_set(err, MSK_EIO, "", 0, 0, "-l %s: cannot subscribe to %s", o->lcm_in, o->chan);
-	lcm_subscription_set_queue_capacity(s->sub, 1000);
-	s->tmsg = mono();
-	if ((rc = lcm_wait(s, err))) return rc;
-	if (s->fn == 0) {
-		if (s->is_file)    /* (the scan saw events on the channel) */
-			return msk_err_set(err, MSK_EIO, s->file, 0, 0, "the log's %ld events on the channel did not arrive", s->nexpect);
-		return msk_err_set(err, MSK_ENOTFOUND, s->file, 0, 0, "no msk_imu_t message within %g s (-W)", s->idle);
-	}
+	s->file = "LCM";
+	if ((rc = msk_lcmio_rx_open(o->lcm_in, o->chan, &s->rx, err))) return rc;
+	s->file = msk_lcmio_rx_label(s->rx);
+	if (!(s->first = malloc(sizeof *s->first))) return MSK_ENOMEM;
+	if ((rc = lcm_read(s, s->first, err)) < 0) return rc;
+	if (rc == 0) return msk_err_set(err, MSK_ENOTFOUND, s->file, 0, 0, "no msk_imu_t message within %g s (-W)", s->idle);
 	return 0;
 }
 
 /* -l: the next sample: 1, 0 at the end, or MSK_E* */
 static int lcm_next(struct src *s, struct sample *x, msk_err *err)
 {
-	int rc = lcm_wait(s, err);
-	if (rc) return rc;
-	if (s->fn == 0) {
-		if (s->end == 1 && s->nmsg < s->nexpect)
-			return msk_err_set(err, MSK_EIO, s->file, 0, 0, "%ld of the log's %ld events on the channel did not arrive",
-			                   s->nexpect - s->nmsg, s->nexpect);
-		return 0;
+	if (s->first) {
+		*x = *s->first;
+		free(s->first);
+		s->first = NULL;
+		return 1;
 	}
-	*x = s->fifo[s->fh++];
-	if (--s->fn == 0) s->fh = 0;
-	return 1;
+	return lcm_read(s, x, err);
 }
 
 /* -P: one input sample as msk_imu_t (raw gyroscope in rad/s) */
@@ -559,11 +421,8 @@ static int publish_sample(lcm_t *l, const char *chan, const struct src *s, const
 
 static void src_close(struct src *s)
 {
-	if (s->lcm) {
-		if (s->sub) lcm_unsubscribe(s->lcm, s->sub);
-		lcm_destroy(s->lcm);
-	}
-	free(s->fifo);
+	msk_lcmio_rx_free(s->rx);
+	free(s->first);
 	msk_rd_free(s->rd);
 	msk_tab_free(s->tab);
 	if (s->fp && s->fp != stdin) fclose(s->fp);
@@ -590,7 +449,7 @@ static int quat_cell(const char *c, double q[4])
 static int src_next(struct src *s, struct sample *x, msk_err *err)
 {
 	int i, k;
-	if (s->lcm) {
+	if (s->rx) {
 		int rc = lcm_next(s, x, err);
 		if (rc <= 0) return rc;
 	} else if (s->tab) {
@@ -640,7 +499,7 @@ struct outp {
 	const msk_model *m;
 	int nc, *coord;
 	double *row, *qprev, tprev;
-	int have_prev;
+	int have_prev, pubfail;   /* pubfail: -L publishing failed at tprev */
 	char **cname;
 	/* -n: the whole record */
 	double *allt, *allq, *allR;
@@ -654,28 +513,19 @@ static int emit(struct outp *o, double t, const double *q)
 	for (k = 0; k < o->nc; k++) o->row[1 + k] = q[o->coord[k]] / DEG;
 	if (msk_wr_row(o->w, o->row)) return MSK_EIO;
 	if (o->lcm) {
-		msk_state_t st;
-		struct timeval tv;
 		double *qq = malloc(sizeof *qq * (size_t)o->nc), *qd = malloc(sizeof *qd * (size_t)o->nc);
+		int rc;
 		if (!qq || !qd) { free(qq); free(qd); return MSK_ENOMEM; }
 		for (k = 0; k < o->nc; k++) {
 			qq[k] = q[o->coord[k]];
 			qd[k] = o->have_prev && t > o->tprev ? (qq[k] - o->qprev[k]) / (t - o->tprev) : 0;
 		}
-		gettimeofday(&tv, NULL);
-		memset(&st, 0, sizeof st);
-		st.utime = (int64_t)tv.tv_sec * 1000000 + tv.tv_usec;
-		st.t = t;
-		st.nq = o->nc;
-		st.coord = o->cname;
-		st.q = qq;
-		st.qd = qd;
-		st.nm = 0;
-		msk_state_t_publish(o->lcm, o->chan, &st);
+		rc = msk_lcmio_publish_state(o->lcm, o->chan, o->m, t, o->nc, o->coord, qq, qd, 0, NULL, NULL, NULL);
 		memcpy(o->qprev, qq, sizeof *qq * (size_t)o->nc);
 		o->tprev = t;
 		o->have_prev = 1;
 		free(qq); free(qd);
+		if (rc) { o->pubfail = 1; return rc; }
 	}
 	return 0;
 }
@@ -1002,14 +852,15 @@ int main(int argc, char **argv)
 		nbuf = 0;
 		if (rc == 0) break;
 	}
-	if (o.verbose && in.lcm)
-		fprintf(stderr, PROG ": %s: %ld messages, %s\n", in.file, in.nmsg,
-		        stop ? "-t reached" : in.end == 1 ? "end of the log" : "no message for -W s");
+	if (o.verbose && in.rx)
+		fprintf(stderr, PROG ": %s: %ld messages, %s\n", in.file, msk_lcmio_rx_number(in.rx),
+		        stop ? "-t reached" : msk_lcmio_rx_end(in.rx) == MSK_LCMIO_LOG_END ? "end of the log" : "no message for -W s");
 	if (o.norm && (rc = cycles(&op, o.verbose))) goto hfail;
 	ret = 0;
 	goto out;
 hfail:
-	if (rc == MSK_EIO) fprintf(stderr, PROG ": write error\n");
+	if (op.pubfail) fprintf(stderr, PROG ": -L %s: LCM publish failed at t = %.10g s\n", o.lcm_out, op.tprev);
+	else if (rc == MSK_EIO) fprintf(stderr, PROG ": write error\n");
 	else if (rc == MSK_ENOTFOUND) fprintf(stderr, PROG ": %s: -n: fewer than two heel strikes found on sensor '%s'\n", in.file, in.name[evs]);
 	else fprintf(stderr, PROG ": %s\n", msk_strerror(rc));
 	goto out;

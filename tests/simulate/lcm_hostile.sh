@@ -45,7 +45,7 @@ log long long.lcm
 expect_fail 1 "LCM $C:3: msk_excitation_t: 1 bytes after its last field at byte 47" simulate -z -l "file://$PWD/long.lcm"
 { oct 1; tail -c +2 m3; } > fpx
 log fpx fpx.lcm
-expect_fail 1 "LCM $C:3: fingerprint 0x.* is not msk_excitation_t's 0x.* (another message type, or damaged)" simulate -z -l "file://$PWD/fpx.lcm"
+expect_fail 1 "LCM $C:3: not an msk_excitation_t message: fingerprint 0x01.*, not 0x.* (another message type, or damaged)" simulate -z -l "file://$PWD/fpx.lcm"
 # the message right, its content not: an unknown muscle
 { oct $FP; be64 0; dbl 0x3F60624DD2F1A9FC; be32 1; str no_such_muscle; dbl 0; } > unk
 log unk unk.lcm

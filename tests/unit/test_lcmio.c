@@ -273,14 +273,19 @@ static void hostile(void)
 	rc = damaged(T_EXC, b, n, 24, 4, 3, &err);
 	ok(rc == MSK_EPARSE && strstr(err.msg, "msk_excitation_t name[2] at byte 52:"), "count 3: the third name runs into u: %s", err.msg);
 	rc = damaged(T_EXC, b, n, 0, 1, b[0] ^ 1, &err);
-	ok(rc == MSK_EPARSE && strstr(err.msg, "is not msk_excitation_t's 0x") && strstr(err.msg, "another message type, or damaged"),
-	   "fingerprint off by one bit: %s", err.msg);
+	{
+		char want[160];
+		uint64_t h = (uint64_t)__msk_excitation_t_get_hash();
+		snprintf(want, sizeof want, "not an msk_excitation_t message: fingerprint 0x%016llx, not 0x%016llx (another message type, or damaged)",
+		         (unsigned long long)(h ^ 1ULL << 56), (unsigned long long)h);
+		ok(rc == MSK_EPARSE && !strcmp(err.msg, want), "fingerprint off by one bit: %s", err.msg);
+	}
 	free(b);
 
 	b = enc_imu(&n);
 	{
 		msk_excitation_t m;
-		ok(msk_lcmio_decode_excitation(b, n, 80, &m, &err) == MSK_EPARSE && strstr(err.msg, "is not msk_excitation_t's"),
+		ok(msk_lcmio_decode_excitation(b, n, 80, &m, &err) == MSK_EPARSE && strstr(err.msg, "not an msk_excitation_t message: fingerprint 0x"),
 		   "an msk_imu_t message read as msk_excitation_t: %s", err.msg);
 	}
 	/* imu: n 24, name[0] 28 (len 7) 32..38, name[1] 39 (len 8) 43..50, q 51 */
