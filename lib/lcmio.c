@@ -359,12 +359,8 @@ static double mono(void)
 static uint32_t be32(const unsigned char *p) { return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3]; }
 
 /* a file:// log before LCM reads it (LCM's own reader skips bytes until
- * the next sync word and allocates what an event's length says): events
- * one after another to the end of the file, each a sync word 0xEDA1DA01,
- * event number and timestamp (int64), channel length in 1..999 and data
- * length >= 0 (int32, all big-endian), the channel and the data; the events
- * on chan are counted into *nch, and there must be one */
-static int scan_log(const char *path, const char *chan, long *nch, msk_err *err)
+ * the next sync word and allocates what an event's length says) */
+int msk_lcmio_check_log(const char *path, const char *chan, long *nch, msk_err *err)
 {
 	FILE *fp;
 	unsigned char h[28];
@@ -461,7 +457,7 @@ int msk_lcmio_rx_open(const char *url, const char *chan, msk_lcmio_rx **out, msk
 		if (!path) { free(u); free(rx); return MSK_ENOMEM; }
 		memcpy(path, url + 7, n);
 		path[n] = 0;
-		rc = scan_log(path, chan, &rx->nexpect, err);
+		rc = msk_lcmio_check_log(path, chan, &rx->nexpect, err);
 		free(path);
 		if (rc) { free(u); free(rx); return rc; }
 		/* a log reads as fast as it can unless the URL asks for a speed */

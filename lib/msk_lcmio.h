@@ -58,6 +58,16 @@ int msk_lcmio_publish_state(lcm_t *lc, const char *chan, const msk_model *m, dou
  * reason in err. */
 int msk_lcmio_check_input_url(const char *url, msk_err *err);
 
+/* An LCM log file as it must be before LCM's reader sees it (that reader
+ * skips bytes to the next sync word and allocates what an event's length
+ * says): events one after another to the end of the file, each the sync word
+ * 0xEDA1DA01, event number and timestamp (int64), channel length in 1..999
+ * and data length >= 0 (int32, all big-endian), the channel, the data.  The
+ * events on chan are counted into *nch; there must be one.  0, MSK_EPARSE
+ * (empty, damaged, truncated), MSK_ENOTFOUND (none on chan) or MSK_EIO, with
+ * err->file = path. */
+int msk_lcmio_check_log(const char *path, const char *chan, long *nch, msk_err *err);
+
 /* A receiver of the messages on one channel, kept in arrival order.
  * file://LOG: the log is read once first (not empty, no truncated last event,
  * at least one event on chan) and is read as fast as it can unless the URL
