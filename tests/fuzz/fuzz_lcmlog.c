@@ -20,7 +20,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 	msk_err err;
 	long nch = 0;
 	int rc;
-	if (!path[0]) snprintf(path, sizeof path, "/tmp/fuzz_lcmlog.%ld", (long)getpid());
+	if (!path[0])   /* in memory where there is a tmpfs: a file per input is the cost of this harness */
+		snprintf(path, sizeof path, "%s/fuzz_lcmlog.%ld", access("/dev/shm", W_OK) ? "/tmp" : "/dev/shm", (long)getpid());
 	if (!(fp = fopen(path, "wb"))) return 0;
 	if (size && fwrite(data, 1, size, fp) != size) { fclose(fp); return 0; }
 	if (fclose(fp)) return 0;
