@@ -8,20 +8,26 @@
 #include <lcm/eventlog.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
 #define CHAN "MSK_IMU"
 
+static char path[64];
+
+static void remove_file(void) { if (path[0]) unlink(path); }
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-	static char path[64];
 	FILE *fp;
 	msk_err err;
 	long nch = 0;
 	int rc;
-	if (!path[0])   /* in memory where there is a tmpfs: a file per input is the cost of this harness */
+	if (!path[0]) {   /* in memory where there is a tmpfs: a file per input is the cost of this harness */
 		snprintf(path, sizeof path, "%s/fuzz_lcmlog.%ld", access("/dev/shm", W_OK) ? "/tmp" : "/dev/shm", (long)getpid());
+		atexit(remove_file);
+	}
 	if (!(fp = fopen(path, "wb"))) return 0;
 	if (size && fwrite(data, 1, size, fp) != size) { fclose(fp); return 0; }
 	if (fclose(fp)) return 0;
