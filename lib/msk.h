@@ -67,6 +67,7 @@ int msk_print_num(FILE *fp, double v);
 
 #include "msk_table.h"
 #include "msk_model.h"
+#include "msk_motion.h"
 #include "msk_muscle.h"
 #include "msk_wrap.h"
 #include "msk_kin.h"
@@ -76,6 +77,7 @@ int msk_print_num(FILE *fp, double v);
 #include "msk_imu.h"
 #include "msk_gait.h"
 #include "msk_iso.h"
+#include "msk_invdyn.h"
 #include "msk_surrogate.h"
 #include "msk_fit.h"
 
