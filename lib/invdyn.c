@@ -500,3 +500,428 @@ double msk_invdyn_spline_eval(const msk_invdyn_spline *s, double x, double *d1, 
 	if (d2) *d2 = s->s[i] + u * (6 * a3 + u * (12 * a4 + u * 20 * a5));
 	return s->y[i] + u * (s->d[i] + u * (0.5 * s->s[i] + u * (a3 + u * (a4 + u * a5))));
 }
+
+/* ------------------------------------------------------------------ */
+/* external loads */
+
+#include <libxml/parser.h>
+#include <libxml/tree.h>
+
+void msk_invdyn_loads_free(msk_invdyn_loads *L)
+{
+	int i;
+	if (!L) return;
+	for (i = 0; i < L->ncol; i++) msk_fn_clear(&L->col[i]);
+	free(L->col);
+	free(L->f);
+	free(L);
+}
+
+static int add_force(msk_invdyn_loads *L, const msk_invdyn_force *f)
+{
+	msk_invdyn_force *p = realloc(L->f, (size_t)(L->n + 1) * sizeof *p);
+	if (!p) return MSK_ENOMEM;
+	L->f = p;
+	L->f[L->n++] = *f;
+	return 0;
+}
+
+/* the columns id+"x", +"y", +"z" of t into c[3]; an empty id leaves -1 */
+static int id_cols(const msk_tab *t, const char *id, int c[3], const char *what, const char *fname,
+                   const char *decl, long dline, msk_err *err)
+{
+	static const char xyz[3] = { 'x', 'y', 'z' };
+	char nm[256];
+	int k;
+	for (k = 0; k < 3; k++) c[k] = -1;
+	if (!id || !*id) return 0;
+	for (k = 0; k < 3; k++) {
+		snprintf(nm, sizeof nm, "%s%c", id, xyz[k]);
+		if ((c[k] = msk_tab_col(t, nm)) < 0)
+			return msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, 0,
+			                   "missing column '%s' (the %s of %s, %s:%ld)", nm, what, fname, decl, dline);
+	}
+	return 0;
+}
+
+/* read the data table and spline every column the forces use */
+static int loads_data(msk_invdyn_loads *L, const msk_tab *t, msk_err *err)
+{
+	double *x = NULL, *y = NULL;
+	int c, k, i, rc = 0, tc = msk_tab_col(t, "time");
+	unsigned char *used;
+	long r;
+	if (tc < 0) return msk_tab_need(t, "time", NULL, err);
+	if (t->nrow < 2) return msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, 0, "fewer than 2 rows of loads");
+	snprintf(L->file, sizeof L->file, "%s", t->file);
+	if (!(used = calloc((size_t)t->ncol, 1)) || !(L->col = calloc((size_t)t->ncol, sizeof *L->col)) ||
+	    !(x = malloc((size_t)t->nrow * sizeof *x)) || !(y = malloc((size_t)t->nrow * sizeof *y))) {
+		free(used); free(x); free(y);
+		return msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory");
+	}
+	L->ncol = t->ncol;
+	for (i = 0; i < L->n; i++)
+		for (k = 0; k < 3; k++) {
+			if (L->f[i].fc[k] >= 0) used[L->f[i].fc[k]] = 1;
+			if (L->f[i].pc[k] >= 0) used[L->f[i].pc[k]] = 1;
+			if (L->f[i].tc[k] >= 0) used[L->f[i].tc[k]] = 1;
+		}
+	for (r = 0; r < t->nrow; r++) {
+		if ((rc = msk_tab_num(t, r, tc, 0, &x[r], err)) < 0) goto out;
+		if (r > 0 && !(x[r] > x[r - 1])) {
+			rc = msk_err_set(err, MSK_EPARSE, t->file, t->line[r], tc + 1, "time %.10g does not increase (previous row %.10g)", x[r], x[r - 1]);
+			goto out;
+		}
+	}
+	L->t0 = x[0]; L->t1 = x[t->nrow - 1];
+	L->line0 = t->line[0]; L->line1 = t->line[t->nrow - 1];
+	for (c = 0; c < t->ncol; c++) {
+		if (!used[c]) continue;
+		for (r = 0; r < t->nrow; r++)
+			if ((rc = msk_tab_num(t, r, c, 0, &y[r], err)) < 0) goto out;
+		if (msk_fn_set(&L->col[c], MSK_FN_SPLINE, (int)t->nrow, x, y) < 0) { rc = msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory"); goto out; }
+	}
+out:
+	free(used); free(x); free(y);
+	return rc;
+}
+
+static const char *xtext(xmlNode *n, const char *name, char *buf, size_t len, long *line)
+{
+	xmlNode *c;
+	for (c = n ? n->children : NULL; c; c = c->next) {
+		if (c->type != XML_ELEMENT_NODE || strcmp((const char *)c->name, name)) continue;
+		{
+			xmlChar *s = xmlNodeGetContent(c);
+			const char *p = s ? (const char *)s : "";
+			size_t k;
+			while (*p == ' ' || *p == '\t' || *p == '\n' || *p == '\r') p++;
+			snprintf(buf, len, "%s", p);
+			k = strlen(buf);
+			while (k && (buf[k - 1] == ' ' || buf[k - 1] == '\t' || buf[k - 1] == '\n' || buf[k - 1] == '\r')) buf[--k] = 0;
+			xmlFree(s);
+			if (line) *line = xmlGetLineNo(c);
+			return buf;
+		}
+	}
+	if (line) *line = n ? xmlGetLineNo(n) : 0;
+	return NULL;
+}
+
+static xmlNode *find_elem(xmlNode *n, const char *name)
+{
+	for (; n; n = n->next) {
+		xmlNode *r;
+		if (n->type == XML_ELEMENT_NODE && !strcmp((const char *)n->name, name)) return n;
+		if ((r = find_elem(n->children, name))) return r;
+	}
+	return NULL;
+}
+
+static int body_of(const msk_model *m, const char *name, const char *file, long line, const char *what, const char *fname, int *b, msk_err *err)
+{
+	*b = msk_model_body(m, name);
+	if (*b < 0)
+		return msk_err_set(err, MSK_ENOTFOUND, file, line, 0, "%s '%s': %s '%s' is not a body of model '%s'",
+		                   "ExternalForce", fname, what, name, m->name);
+	return 0;
+}
+
+int msk_invdyn_loads_xml(const char *xml, const char *data, const msk_model *m,
+                         msk_invdyn_loads **out, msk_err *err)
+{
+	xmlParserCtxtPtr px;
+	xmlDocPtr doc;
+	xmlNode *root, *el, *objs;
+	msk_invdyn_loads *L;
+	msk_tab *t = NULL;
+	char buf[1024], path[1280], decl[256];
+	const char *dfile = data;
+	int rc = 0;
+
+	*out = NULL;
+	if (!(px = xmlNewParserCtxt())) return msk_err_set(err, MSK_ENOMEM, xml, 0, 0, "out of memory");
+	doc = xmlCtxtReadFile(px, xml, NULL, XML_PARSE_NONET | XML_PARSE_NOWARNING | XML_PARSE_NOERROR | XML_PARSE_BIG_LINES);
+	if (!doc) {
+		const xmlError *e = xmlCtxtGetLastError(px);
+		rc = msk_err_set(err, e && e->domain == XML_FROM_IO ? MSK_EIO : MSK_EPARSE, xml, e ? e->line : 0, e ? e->int2 : 0,
+		                 "%s", e && e->message ? e->message : "cannot read XML");
+		{ size_t k = strlen(err ? err->msg : ""); if (err && k && err->msg[k - 1] == '\n') err->msg[k - 1] = 0; }
+		xmlFreeParserCtxt(px);
+		return rc;
+	}
+	if (!(L = calloc(1, sizeof *L))) { rc = msk_err_set(err, MSK_ENOMEM, xml, 0, 0, "out of memory"); goto out; }
+	root = xmlDocGetRootElement(doc);
+	el = find_elem(root, "ExternalLoads");
+	if (!el) { rc = msk_err_set(err, MSK_EPARSE, xml, root ? xmlGetLineNo(root) : 0, 0, "no <ExternalLoads> element"); goto out; }
+	snprintf(decl, sizeof decl, "%s", xml);
+	if (!dfile) {
+		long dl;
+		if (!xtext(el, "datafile", buf, sizeof buf, &dl) || !*buf) {
+			rc = msk_err_set(err, MSK_EPARSE, xml, xmlGetLineNo(el), 0, "<ExternalLoads> names no <datafile> (give the data file)");
+			goto out;
+		}
+		if (buf[0] == '/') snprintf(path, sizeof path, "%s", buf);
+		else {
+			const char *sl = strrchr(xml, '/');
+			if (sl) snprintf(path, sizeof path, "%.*s/%s", (int)(sl - xml), xml, buf);
+			else snprintf(path, sizeof path, "%s", buf);
+		}
+		dfile = path;
+	}
+	if ((rc = msk_tab_read(dfile, &t, err)) < 0) goto out;
+	objs = find_elem(el->children, "objects");
+	for (el = objs ? objs->children : NULL; el; el = el->next) {
+		msk_invdyn_force f;
+		char fid[256], pid[256], tid[256], nm[256];
+		xmlChar *name;
+		long ln;
+		if (el->type != XML_ELEMENT_NODE || strcmp((const char *)el->name, "ExternalForce")) continue;
+		memset(&f, 0, sizeof f);
+		name = xmlGetProp(el, (const xmlChar *)"name");
+		snprintf(f.name, sizeof f.name, "%s", name ? (const char *)name : "");
+		xmlFree(name);
+		f.line = xmlGetLineNo(el);
+		if (xtext(el, "isDisabled", buf, sizeof buf, NULL) && !strcmp(buf, "true")) continue;
+		if (!xtext(el, "applied_to_body", nm, sizeof nm, &ln) || !*nm) {
+			rc = msk_err_set(err, MSK_EPARSE, xml, f.line, 0, "ExternalForce '%s' has no <applied_to_body>", f.name);
+			goto out;
+		}
+		if ((rc = body_of(m, nm, xml, ln, "applied_to_body", f.name, &f.body, err)) < 0) goto out;
+		if (f.body == 0) { rc = msk_err_set(err, MSK_EINVAL, xml, ln, 0, "ExternalForce '%s': applied to ground", f.name); goto out; }
+		f.f_in = f.p_in = 0;
+		if (xtext(el, "force_expressed_in_body", nm, sizeof nm, &ln) && *nm && (rc = body_of(m, nm, xml, ln, "force_expressed_in_body", f.name, &f.f_in, err)) < 0) goto out;
+		if (xtext(el, "point_expressed_in_body", nm, sizeof nm, &ln) && *nm && (rc = body_of(m, nm, xml, ln, "point_expressed_in_body", f.name, &f.p_in, err)) < 0) goto out;
+		if (!xtext(el, "force_identifier", fid, sizeof fid, NULL)) fid[0] = 0;
+		if (!xtext(el, "point_identifier", pid, sizeof pid, NULL)) pid[0] = 0;
+		if (!xtext(el, "torque_identifier", tid, sizeof tid, NULL)) tid[0] = 0;
+		{
+			char fn[MSK_NAME + 32];
+			snprintf(fn, sizeof fn, "ExternalForce '%s'", f.name);
+			if ((rc = id_cols(t, fid, f.fc, "force", fn, xml, f.line, err)) < 0) goto out;
+			if ((rc = id_cols(t, pid, f.pc, "point", fn, xml, f.line, err)) < 0) goto out;
+			if ((rc = id_cols(t, tid, f.tc, "torque", fn, xml, f.line, err)) < 0) goto out;
+		}
+		if (f.fc[0] < 0 && f.tc[0] < 0) { rc = msk_err_set(err, MSK_EPARSE, xml, f.line, 0, "ExternalForce '%s' names neither a force nor a torque", f.name); goto out; }
+		if ((rc = add_force(L, &f)) < 0) { rc = msk_err_set(err, MSK_ENOMEM, xml, 0, 0, "out of memory"); goto out; }
+	}
+	if (!L->n) { rc = msk_err_set(err, MSK_EPARSE, xml, xmlGetLineNo(root), 0, "no enabled ExternalForce"); goto out; }
+	if ((rc = loads_data(L, t, err)) < 0) goto out;
+out:
+	msk_tab_free(t);
+	xmlFreeDoc(doc);
+	xmlFreeParserCtxt(px);
+	if (rc < 0) msk_invdyn_loads_free(L);
+	else *out = L;
+	return rc;
+}
+
+int msk_invdyn_loads_table(const char *data, const char *map, const msk_model *m,
+                           msk_invdyn_loads **out, msk_err *err)
+{
+	static const char *rp[] = { "", "r_", "R_", "right_", NULL }, *lp[] = { "l_", "L_", "1_", "left_", NULL };
+	msk_invdyn_loads *L;
+	msk_tab *t = NULL;
+	int c, rc = 0, k;
+	*out = NULL;
+	if ((rc = msk_tab_read(data, &t, err)) < 0) return rc;
+	if (!(L = calloc(1, sizeof *L))) { msk_tab_free(t); return msk_err_set(err, MSK_ENOMEM, data, 0, 0, "out of memory"); }
+	for (c = 0; c < t->ncol; c++) {
+		const char *nm = t->name[c], *e = strstr(nm, "ground_force_vx");
+		char pre[48], id[256], body[MSK_NAME] = "";
+		msk_invdyn_force f;
+		if (!e || strcmp(e, "ground_force_vx")) continue;
+		if (e - nm >= (long)sizeof pre) continue;
+		snprintf(pre, sizeof pre, "%.*s", (int)(e - nm), nm);
+		memset(&f, 0, sizeof f);
+		snprintf(f.name, sizeof f.name, "%s", *pre ? pre : "-");
+		f.line = t->hdr_line;
+		if (map) {
+			const char *p = map;
+			size_t pl = *pre ? strlen(pre) : 1;
+			while (*p) {
+				const char *eq = strchr(p, '='), *cm = strchr(p, ',');
+				if (!cm) cm = p + strlen(p);
+				if (eq && eq < cm && (size_t)(eq - p) == pl && !strncmp(p, *pre ? pre : "-", pl)) {
+					snprintf(body, sizeof body, "%.*s", (int)(cm - eq - 1), eq + 1);
+					break;
+				}
+				p = *cm ? cm + 1 : cm;
+			}
+		} else {
+			for (k = 0; rp[k] && !*body; k++) if (!strcmp(pre, rp[k])) snprintf(body, sizeof body, "calcn_r");
+			for (k = 0; lp[k] && !*body; k++) if (!strcmp(pre, lp[k])) snprintf(body, sizeof body, "calcn_l");
+		}
+		if (!*body) {
+			rc = msk_err_set(err, MSK_ENOTFOUND, data, t->hdr_line, c + 1,
+			                 "column '%s': which body does prefix '%s' load? (name it: PREFIX=BODY)", nm, *pre ? pre : "-");
+			goto out;
+		}
+		if ((f.body = msk_model_body(m, body)) <= 0) {
+			rc = msk_err_set(err, MSK_ENOTFOUND, data, t->hdr_line, c + 1, "column '%s': body '%s' is not in model '%s'", nm, body, m->name);
+			goto out;
+		}
+		snprintf(id, sizeof id, "%sground_force_v", pre);
+		if ((rc = id_cols(t, id, f.fc, "force", f.name, data, t->hdr_line, err)) < 0) goto out;
+		snprintf(id, sizeof id, "%sground_force_px", pre);
+		if (msk_tab_col(t, id) >= 0) {
+			snprintf(id, sizeof id, "%sground_force_p", pre);
+			if ((rc = id_cols(t, id, f.pc, "point", f.name, data, t->hdr_line, err)) < 0) goto out;
+		} else for (k = 0; k < 3; k++) f.pc[k] = -1;
+		snprintf(id, sizeof id, "%sground_torque_x", pre);
+		if (msk_tab_col(t, id) >= 0) {
+			snprintf(id, sizeof id, "%sground_torque_", pre);
+			if ((rc = id_cols(t, id, f.tc, "torque", f.name, data, t->hdr_line, err)) < 0) goto out;
+		} else for (k = 0; k < 3; k++) f.tc[k] = -1;
+		if ((rc = add_force(L, &f)) < 0) { rc = msk_err_set(err, MSK_ENOMEM, data, 0, 0, "out of memory"); goto out; }
+	}
+	if (!L->n) { rc = msk_err_set(err, MSK_ENOTFOUND, data, t->hdr_line, 0, "no column '<prefix>ground_force_vx'"); goto out; }
+	rc = loads_data(L, t, err);
+out:
+	msk_tab_free(t);
+	if (rc < 0) msk_invdyn_loads_free(L);
+	else *out = L;
+	return rc;
+}
+
+void msk_invdyn_loads_eval(const msk_invdyn_loads *L, double t, msk_invdyn_load *out)
+{
+	int i, k;
+	if (t < L->t0) t = L->t0;
+	if (t > L->t1) t = L->t1;
+	for (i = 0; i < L->n; i++) {
+		const msk_invdyn_force *f = &L->f[i];
+		msk_invdyn_load *o = &out[i];
+		o->body = f->body; o->f_in = f->f_in; o->p_in = f->p_in;
+		for (k = 0; k < 3; k++) {
+			o->f[k] = f->fc[k] >= 0 ? msk_fn_eval(&L->col[f->fc[k]], t, NULL, NULL) : 0;
+			o->t[k] = f->tc[k] >= 0 ? msk_fn_eval(&L->col[f->tc[k]], t, NULL, NULL) : 0;
+			o->p[k] = f->pc[k] >= 0 ? msk_fn_eval(&L->col[f->pc[k]], t, NULL, NULL) : 0;
+		}
+		if (f->pc[0] < 0) { o->p_in = f->body; o->p[0] = o->p[1] = o->p[2] = 0; }
+	}
+}
+
+/* ------------------------------------------------------------------ */
+/* the pipeline */
+
+void msk_invdyn_opts_default(msk_invdyn_opts *o)
+{
+	o->fc = 6;
+	o->t0 = 1;
+	o->t1 = 0;
+}
+
+void msk_invdyn_res_free(msk_invdyn_res *r)
+{
+	if (!r) return;
+	free(r->t); free(r->q); free(r->qd); free(r->qdd); free(r->tau); free(r->root);
+	free(r);
+}
+
+int msk_invdyn_run(const msk_model *m, const msk_motion *mo, const msk_invdyn_loads *L,
+                   const msk_invdyn_opts *o, msk_invdyn_res **out, msk_err *err)
+{
+	long n = mo->n, i, i0 = 0, i1 = n - 1, k;
+	int nc = m->ncoord, c, np = (int)(n / 2), rc = 0;
+	double dt, *x = NULL, *y = NULL, *tp = NULL, eps;
+	msk_invdyn_res *r = NULL;
+	msk_invdyn_load *ld = NULL;
+
+	*out = NULL;
+	if (mo->ncoord != nc) return msk_err_set(err, MSK_EINVAL, mo->file, 0, 0, "motion mapped onto another model");
+	if (n < 6) return msk_err_set(err, MSK_EPARSE, mo->file, n ? mo->line[n - 1] : 0, 0, "%ld samples: at least 6 needed to filter and differentiate", n);
+	dt = (mo->t[n - 1] - mo->t[0]) / (double)(n - 1);
+	for (i = 1; i < n; i++)
+		if (fabs(mo->t[i] - mo->t[i - 1] - dt) > 1e-3 * dt)
+			return msk_err_set(err, MSK_EPARSE, mo->file, mo->line[i], 1, "time step %.6g s differs from the mean %.6g s: the motion must be evenly sampled",
+			                   mo->t[i] - mo->t[i - 1], dt);
+	if (o->fc > 0 && o->fc >= 0.5 / dt)
+		return msk_err_set(err, MSK_ERANGE, mo->file, 0, 0, "cut-off %.6g Hz is not below the Nyquist frequency %.6g Hz of the motion (step %.6g s)",
+		                   o->fc, 0.5 / dt, dt);
+	eps = 1e-6 * dt;
+	if (o->t0 <= o->t1) {
+		while (i0 < n && mo->t[i0] < o->t0 - eps) i0++;
+		while (i1 >= 0 && mo->t[i1] > o->t1 + eps) i1--;
+		if (i1 < i0) return msk_err_set(err, MSK_ERANGE, mo->file, 0, 0, "no sample of the motion (%.6g-%.6g s) inside the time range %.6g-%.6g s",
+		                                mo->t[0], mo->t[n - 1], o->t0, o->t1);
+	}
+	if (L && (L->t0 > mo->t[i0] + eps || L->t1 < mo->t[i1] - eps))
+		return msk_err_set(err, MSK_ERANGE, L->file, L->t0 > mo->t[i0] + eps ? L->line0 : L->line1, 0,
+		                   "the loads cover %.6g-%.6g s, not the motion's %.6g-%.6g s (%s)", L->t0, L->t1, mo->t[i0], mo->t[i1], mo->file);
+	if (!(r = calloc(1, sizeof *r))) return msk_err_set(err, MSK_ENOMEM, mo->file, 0, 0, "out of memory");
+	r->n = i1 - i0 + 1;
+	r->ncoord = nc;
+	{
+		size_t sz = (size_t)r->n * (size_t)nc;
+		r->t = malloc((size_t)r->n * sizeof *r->t);
+		r->q = malloc(sz * sizeof *r->q); r->qd = malloc(sz * sizeof *r->qd); r->qdd = malloc(sz * sizeof *r->qdd);
+		r->tau = malloc(sz * sizeof *r->tau); r->root = malloc(6 * (size_t)r->n * sizeof *r->root);
+	}
+	x = malloc((size_t)n * sizeof *x);
+	y = malloc((size_t)(n + 2 * np) * sizeof *y);
+	tp = malloc((size_t)(n + 2 * np) * sizeof *tp);
+	ld = calloc((size_t)(L ? L->n : 0) + 1, sizeof *ld);
+	if (!r->t || !r->q || !r->qd || !r->qdd || !r->tau || !r->root || !x || !y || !tp || !ld) { rc = msk_err_set(err, MSK_ENOMEM, mo->file, 0, 0, "out of memory"); goto out; }
+	for (i = i0; i <= i1; i++) r->t[i - i0] = mo->t[i];
+	for (c = 0; c < nc; c++) {
+		msk_invdyn_spline *sp = NULL;
+		int nn;
+		if (m->coord[c].indep >= 0) continue;
+		for (i = 0; i < n; i++) x[i] = mo->q[(size_t)i * nc + c];
+		if (o->fc > 0) {
+			if ((rc = msk_invdyn_lowpass(dt, o->fc, (int)n, x, x, y)) < 0) { rc = msk_err_set(err, rc, mo->file, 0, 0, "filter failed"); goto out; }
+			nn = (int)(n + 2 * np);
+			for (k = 0; k < nn; k++) tp[k] = mo->t[0] + (double)(k - np) * dt;
+			/* OpenSim splines the padded record; its central samples sit at the motion's own times */
+			for (k = 0; k < n; k++) tp[np + k] = mo->t[k];
+		} else {
+			nn = (int)n;
+			memcpy(y, x, (size_t)n * sizeof *y);
+			memcpy(tp, mo->t, (size_t)n * sizeof *tp);
+		}
+		if ((rc = msk_invdyn_spline_new(nn, tp, y, &sp)) < 0) { rc = msk_err_set(err, rc, mo->file, 0, 0, "spline of '%s' failed", m->coord[c].name); goto out; }
+		for (i = i0; i <= i1; i++) {
+			size_t at = (size_t)(i - i0) * nc + c;
+			r->q[at] = msk_invdyn_spline_eval(sp, mo->t[i], &r->qd[at], &r->qdd[at]);
+		}
+		msk_invdyn_spline_free(sp);
+	}
+	for (i = 0; i < r->n; i++) {
+		double *q = r->q + (size_t)i * nc, *qd = r->qd + (size_t)i * nc, *qdd = r->qdd + (size_t)i * nc;
+		for (c = 0; c < nc; c++) if (m->coord[c].indep >= 0) { q[c] = 0; qd[c] = qdd[c] = 0; }
+		msk_model_couple(m, q);
+		if (L) msk_invdyn_loads_eval(L, r->t[i], ld);
+		if ((rc = msk_invdyn_solve(m, q, qd, qdd, L ? L->n : 0, ld, r->tau + (size_t)i * nc, r->root + 6 * (size_t)i)) < 0) {
+			rc = msk_err_set(err, rc, mo->file, mo->line[i0 + i], 0, "inverse dynamics failed");
+			goto out;
+		}
+	}
+out:
+	free(x); free(y); free(tp); free(ld);
+	if (rc < 0) msk_invdyn_res_free(r);
+	else *out = r;
+	return rc;
+}
+
+void msk_invdyn_size(const msk_invdyn_res *r, int c, double frac, double scale, msk_invdyn_sizing *o)
+{
+	long i;
+	int nc = r->ncoord;
+	double s2 = 0, f = frac * scale;
+	memset(o, 0, sizeof *o);
+	for (i = 0; i < r->n; i++) {
+		double tq = f * r->tau[(size_t)i * nc + c], w = r->qd[(size_t)i * nc + c], p = tq * w;
+		if (fabs(tq) > o->tpk) o->tpk = fabs(tq);
+		if (fabs(w) > o->wpk) o->wpk = fabs(w);
+		if (p > o->ppos) o->ppos = p;
+		if (p < o->pneg) o->pneg = p;
+		s2 += tq * tq;
+		if (i > 0) {
+			double tq0 = f * r->tau[(size_t)(i - 1) * nc + c], p0 = tq0 * r->qd[(size_t)(i - 1) * nc + c], h = r->t[i] - r->t[i - 1];
+			o->work_pos += 0.5 * h * ((p0 > 0 ? p0 : 0) + (p > 0 ? p : 0));
+			o->work_neg += 0.5 * h * ((p0 < 0 ? p0 : 0) + (p < 0 ? p : 0));
+		}
+	}
+	o->trms = r->n ? sqrt(s2 / (double)r->n) : 0;
+}

@@ -208,3 +208,39 @@ int msk_motion_read(const char *path, const msk_model *m, int flags,
 	msk_tab_free(t);
 	return rc;
 }
+
+int msk_motion_negate(msk_motion *mo, const msk_model *m, int c)
+{
+	long r;
+	if (c < 0 || c >= m->ncoord || m->coord[c].indep >= 0 || mo->ncoord != m->ncoord) return MSK_EINVAL;
+	for (r = 0; r < mo->n; r++) {
+		double *q = mo->q + (size_t)r * m->ncoord;
+		q[c] = -q[c];
+		if (mo->qd) mo->qd[(size_t)r * m->ncoord + c] *= -1;
+		msk_model_couple(m, q);
+	}
+	return 0;
+}
+
+int msk_motion_check_range(const msk_motion *mo, const msk_model *m, msk_msgs *warn)
+{
+	int c, nbad = 0;
+	long r;
+	for (c = 0; c < m->ncoord && c < mo->ncoord; c++) {
+		const msk_coord *cd = &m->coord[c];
+		long out = 0;
+		double s = cd->type == MSK_COORD_ROT ? 180 / 3.14159265358979323846 : 1;
+		if (mo->col[c] < 0 || cd->indep >= 0) continue;
+		for (r = 0; r < mo->n; r++) {
+			double v = mo->q[(size_t)r * m->ncoord + c];
+			if (v < cd->lo - 1e-9 || v > cd->hi + 1e-9) out++;
+		}
+		if (2 * out > mo->n) {
+			nbad++;
+			if (warn)
+				msk_msgs_add(warn, "%s: '%s' is outside its range %g..%g %s in %ld of %ld frames (another sign convention?)",
+				             mo->file, cd->name, cd->lo * s, cd->hi * s, cd->type == MSK_COORD_ROT ? "deg" : "m", out, mo->n);
+		}
+	}
+	return nbad;
+}

@@ -78,4 +78,88 @@ void msk_invdyn_spline_free(msk_invdyn_spline *s);
  * intervals' polynomials) */
 double msk_invdyn_spline_eval(const msk_invdyn_spline *s, double x, double *d1, double *d2);
 
+/* ---- external loads over time ---- */
+/* One ExternalForce: columns of the data table for force, point and torque
+ * (-1: absent; no point = the body origin, no torque = 0). */
+typedef struct msk_invdyn_force {
+	char name[MSK_NAME];
+	int body, f_in, p_in;
+	int fc[3], pc[3], tc[3];
+	long line;              /* where it was declared (XML line, or the table header) */
+} msk_invdyn_force;
+
+typedef struct msk_invdyn_loads {
+	int n;
+	msk_invdyn_force *f;
+	char file[256];         /* the data table */
+	double t0, t1;          /* its time span */
+	long line0, line1;      /* its first and last data lines */
+	int ncol;
+	msk_fn *col;            /* natural cubic spline of each table column (unused ones constant 0) */
+} msk_invdyn_loads;
+
+/* OpenSim's ExternalLoads document (libxml2; no network, no external
+ * entities, no DTD): its ExternalForce objects (isDisabled ones skipped),
+ * each on a body of m, with the data file its <datafile> names (relative to
+ * the XML's folder) unless data is given.  Identifiers name the columns:
+ * force_identifier "ground_force_v" -> ground_force_vx, _vy, _vz.  Every cell
+ * of the columns used must be a finite number.  Errors name the file and
+ * line (an unknown body: the XML line of its ExternalForce). */
+int msk_invdyn_loads_xml(const char *xml, const char *data, const msk_model *m,
+                         msk_invdyn_loads **out, msk_err *err);
+/* A plain table of foot forces in OpenSim's column convention, all in
+ * ground: for each prefix P with columns P ground_force_vx/vy/vz (and
+ * optionally P ground_force_px/py/pz, P ground_torque_x/y/z), a force on the
+ * body that map names ("P=BODY,..."; "-" for the empty prefix) or, without
+ * map, on calcn_r for the prefixes "", "r_", "R_", "right_" and on calcn_l
+ * for "l_", "L_", "1_", "left_". */
+int msk_invdyn_loads_table(const char *data, const char *map, const msk_model *m,
+                           msk_invdyn_loads **out, msk_err *err);
+/* The loads at time t into out[L->n] (the splines inside the span, the end
+ * values outside). */
+void msk_invdyn_loads_eval(const msk_invdyn_loads *L, double t, msk_invdyn_load *out);
+void msk_invdyn_loads_free(msk_invdyn_loads *L);
+
+/* ---- the inverse dynamics tool's pipeline ---- */
+typedef struct msk_invdyn_opts {
+	double fc;              /* low-pass cut-off, Hz; <= 0: no filter [6] */
+	double t0, t1;          /* time range (t0 > t1: the whole motion) */
+} msk_invdyn_opts;
+
+typedef struct msk_invdyn_res {
+	long n;                 /* frames: the motion's samples inside the range */
+	int ncoord;
+	double *t;              /* [n] */
+	double *q, *qd, *qdd;   /* [n * ncoord]: filtered, from the spline */
+	double *tau;            /* [n * ncoord] generalised forces */
+	double *root;           /* [n * 6] root wrench (msk_invdyn_solve) */
+} msk_invdyn_res;
+
+void msk_invdyn_opts_default(msk_invdyn_opts *o);
+/* Process the motion as OpenSim's InverseDynamicsTool: every independent
+ * coordinate low-pass filtered (msk_invdyn_lowpass; the motion must be
+ * evenly sampled), splined (msk_invdyn_spline) and differentiated; coupled
+ * ones from their drivers; then msk_invdyn_solve at each sample inside the
+ * range with the loads (may be NULL).  Errors: MSK_ERANGE for a cut-off at or
+ * above the Nyquist frequency and for loads that do not cover the range
+ * (err names the data file and its last line), MSK_EPARSE for uneven
+ * sampling (file:line). */
+int msk_invdyn_run(const msk_model *m, const msk_motion *mo, const msk_invdyn_loads *L,
+                   const msk_invdyn_opts *o, msk_invdyn_res **out, msk_err *err);
+void msk_invdyn_res_free(msk_invdyn_res *r);
+
+/* ---- actuator sizing ---- */
+typedef struct msk_invdyn_size {
+	double tpk, trms;       /* peak |torque|, RMS torque (N m or N) */
+	double ppos, pneg;      /* peak positive and negative power (W; pneg <= 0) */
+	double wpk;             /* peak |speed| (rad/s or m/s) */
+	double work_pos, work_neg; /* positive and negative work over the range (J) */
+} msk_invdyn_sizing;
+/* What an actuator on coordinate c must deliver over r's range when it
+ * provides the fraction frac of the net generalised force: torques and
+ * powers times frac * scale (scale: 1, 1/mass for per kg, ...); speeds as
+ * they are.  Work by the trapezoidal rule on the positive and negative parts
+ * of the power. */
+void msk_invdyn_size(const msk_invdyn_res *r, int c, double frac, double scale, msk_invdyn_sizing *out);
+
 #endif

@@ -46,5 +46,13 @@ int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
 int msk_motion_read(const char *path, const msk_model *m, int flags,
                     msk_motion **out, msk_msgs *warn, msk_err *err);
 void msk_motion_free(msk_motion *mo);
+/* Negate coordinate c in every frame (value and speed; a model whose sign
+ * convention differs: gait2392's knee_angle is negative in flexion) and
+ * recompute the coordinates coupled to it.  0 or MSK_EINVAL (coupled c). */
+int msk_motion_negate(msk_motion *mo, const msk_model *m, int c);
+/* A line in warn for every mapped coordinate whose values lie outside its
+ * range in more than half of the frames (a sign convention that differs?).
+ * Returns the number of such coordinates. */
+int msk_motion_check_range(const msk_motion *mo, const msk_model *m, msk_msgs *warn);
 
 #endif
