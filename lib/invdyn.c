@@ -576,9 +576,10 @@ static int loads_data(msk_invdyn_loads *L, const msk_tab *t, msk_err *err)
 	L->t0 = x[0]; L->t1 = x[t->nrow - 1];
 	L->line0 = t->line[0]; L->line1 = t->line[t->nrow - 1];
 	for (c = 0; c < t->ncol; c++) {
-		if (!used[c]) continue;
+		/* every cell a finite number, used or not */
 		for (r = 0; r < t->nrow; r++)
 			if ((rc = msk_tab_num(t, r, c, 0, &y[r], err)) < 0) goto out;
+		if (!used[c]) continue;
 		if (msk_fn_set(&L->col[c], MSK_FN_SPLINE, (int)t->nrow, x, y) < 0) { rc = msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory"); goto out; }
 	}
 out:

@@ -355,9 +355,9 @@ int main(int argc, char **argv)
 	}
 	if ((rc = msk_motion_read(o.motion ? o.motion : "-", m, MSK_MOTION_ALL, &mo, &warn, &err))) {
 		tool_warnings(&warn);
+		report(&err);
 		if (rc == MSK_ENOTFOUND && strstr(err.msg, "missing coordinate"))
 			fprintf(stderr, PROG ": (give the motion that coordinate, or hold it with -p)\n");
-		report(&err);
 		goto out;
 	}
 	if (o.neg) {
