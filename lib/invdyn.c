@@ -260,8 +260,8 @@ static int follows(const msk_model *m, int a, int c)
 	return 0;
 }
 
-int msk_invdyn_solve(const msk_model *m, const double *q, const double *qd, const double *qdd,
-                     int nload, const msk_invdyn_load *load, double *tau, double root[6])
+static int solve(const msk_model *m, const double *q, const double *qd, const double *qdd,
+                 int nload, const msk_invdyn_load *load, double *tau, double root[6], int grav)
 {
 	size_t nb = (size_t)m->nbody;
 	msk_pose *pose = malloc(nb * sizeof *pose);
@@ -285,7 +285,7 @@ int msk_invdyn_solve(const msk_model *m, const double *q, const double *qd, cons
 		msk_m3_vec(Ig, al + 3 * b, Ia);
 		msk_v3_cross(w + 3 * b, Iw, wxIw);
 		msk_pose_apply(&pose[b], bd->com, cg);
-		for (i = 0; i < 3; i++) { F[i] = bd->mass * (ac[3 * b + i] - m->gravity[i]); Mc[i] = Ia[i] + wxIw[i]; }
+		for (i = 0; i < 3; i++) { F[i] = bd->mass * (ac[3 * b + i] - (grav ? m->gravity[i] : 0)); Mc[i] = Ia[i] + wxIw[i]; }
 		msk_v3_cross(cg, F, cxF);
 		for (i = 0; i < 3; i++) { W[6 * b + i] = F[i]; W[6 * b + 3 + i] = cxF[i] + Mc[i]; }
 	}
@@ -333,6 +333,27 @@ int msk_invdyn_solve(const msk_model *m, const double *q, const double *qd, cons
 	}
 out:
 	free(pose); free(w); free(al); free(ac); free(W); free(qc);
+	return rc;
+}
+
+int msk_invdyn_solve(const msk_model *m, const double *q, const double *qd, const double *qdd,
+                     int nload, const msk_invdyn_load *load, double *tau, double root[6])
+{
+	return solve(m, q, qd, qdd, nload, load, tau, root, 1);
+}
+
+int msk_invdyn_mass(const msk_model *m, const double *q, double *M)
+{
+	int n = m->ncoord, j, rc = 0;
+	double *z = calloc(2 * (size_t)n + 1, sizeof *z), *e = z + n;
+	if (!z) return MSK_ENOMEM;
+	for (j = 0; j < n && !rc; j++) {
+		if (m->coord[j].indep >= 0) { memset(M + (size_t)j * n, 0, (size_t)n * sizeof *M); continue; }
+		e[j] = 1;
+		rc = solve(m, q, z, e, 0, NULL, M + (size_t)j * n, NULL, 0);   /* column j (M is symmetric) */
+		e[j] = 0;
+	}
+	free(z);
 	return rc;
 }
 

@@ -47,6 +47,13 @@ typedef struct msk_invdyn_load {
 int msk_invdyn_solve(const msk_model *m, const double *q, const double *qd, const double *qdd,
                      int nload, const msk_invdyn_load *load, double *tau, double root[6]);
 
+/* The mass matrix M[ncoord * ncoord] (row-major, symmetric) over the
+ * independent coordinates at q: column j is the generalised force of a unit
+ * acceleration of coordinate j at rest without gravity (the coupled
+ * coordinates' rows and columns are 0).  tau = M qdd + msk_invdyn_solve(q,
+ * qd, 0); forward dynamics solves it for qdd.  0 or MSK_E*. */
+int msk_invdyn_mass(const msk_model *m, const double *q, double *M);
+
 /* Joint kinematics of every body at (q, qd, qdd): for body b, pose[b],
  * angular velocity w[3b..], angular acceleration al[3b..] and the
  * acceleration of its centre of mass ac[3b..] (all in ground); any output

@@ -418,6 +418,157 @@ static void test_motion(void)
 	msk_model_free(m);
 }
 
+
+/* Cholesky solve of the n x n SPD system A x = b (A overwritten) */
+static int chol_solve(int n, double *A, double *b)
+{
+	int i, j, k;
+	for (j = 0; j < n; j++) {
+		double d = A[j * n + j];
+		for (k = 0; k < j; k++) d -= A[j * n + k] * A[j * n + k];
+		if (!(d > 0)) return -1;
+		A[j * n + j] = sqrt(d);
+		for (i = j + 1; i < n; i++) {
+			double v = A[i * n + j];
+			for (k = 0; k < j; k++) v -= A[i * n + k] * A[j * n + k];
+			A[i * n + j] = v / A[j * n + j];
+		}
+	}
+	for (i = 0; i < n; i++) { double v = b[i]; for (k = 0; k < i; k++) v -= A[i * n + k] * b[k]; b[i] = v / A[i * n + i]; }
+	for (i = n - 1; i >= 0; i--) { double v = b[i]; for (k = i + 1; k < n; k++) v -= A[k * n + i] * b[k]; b[i] = v / A[i * n + i]; }
+	return 0;
+}
+
+struct fwd { const msk_model *m; int nf, *fi; msk_fn *tf; double *M, *A, *bias, *z, *qfull, *qdfull; };
+
+/* qdd of the free coordinates at (q, qd) under the torques at t: M qdd = tau - bias */
+static int accel(struct fwd *F, double t, const double *q, const double *qd, double *qdd)
+{
+	const msk_model *m = F->m;
+	int n = m->ncoord, i, j;
+	msk_model_default_q(m, F->qfull);
+	memset(F->qdfull, 0, n * sizeof *F->qdfull);
+	for (i = 0; i < F->nf; i++) { F->qfull[F->fi[i]] = q[i]; F->qdfull[F->fi[i]] = qd[i]; }
+	msk_model_couple(m, F->qfull);
+	if (msk_invdyn_mass(m, F->qfull, F->M) || msk_invdyn_solve(m, F->qfull, F->qdfull, F->z, 0, NULL, F->bias, NULL)) return -1;
+	for (i = 0; i < F->nf; i++) {
+		for (j = 0; j < F->nf; j++) F->A[i * F->nf + j] = F->M[F->fi[i] * n + F->fi[j]];
+		qdd[i] = msk_fn_eval(&F->tf[i], t, NULL, NULL) - F->bias[F->fi[i]];
+	}
+	return chol_solve(F->nf, F->A, qdd);
+}
+
+/* the round trip invdyn -> forward dynamics: the torques inverse dynamics
+ * computes from a motion, interpolated between its samples and integrated
+ * (RK4 on this module's own mass matrix and bias forces, the default model
+ * with its coupled knee and patella, pelvis fixed), give the motion back.
+ * The same dynamics both ways: this checks the sampling, splining and
+ * coupling of the pipeline, not the equations of motion (the closed-form
+ * tests do); the round trip through msk_sim waits for its torque input. */
+static void test_round_trip(void)
+{
+	msk_model *m = NULL;
+	msk_motion *mo;
+	msk_invdyn_res *r = NULL;
+	msk_invdyn_opts io;
+	msk_err err;
+	struct fwd F;
+	int n, nf = 0, c, i, k, rc;
+	long f, N = 121;
+	double h = 0.002, t, *q, *qd, *k1, *k2, *k3, *k4, *qt, *qdt, worst = 0, tw = 0;
+	if (msk_model_open("default", &m, &err)) { ok(0, "default model: %s", err.msg); return; }
+	n = m->ncoord;
+	mo = calloc(1, sizeof *mo);
+	mo->n = N; mo->ncoord = n; mo->nmus = m->nmus;
+	mo->t = malloc(N * sizeof *mo->t); mo->q = malloc(N * n * sizeof *mo->q); mo->line = calloc(N, sizeof *mo->line);
+	mo->col = malloc(n * sizeof *mo->col); mo->scol = malloc(n * sizeof *mo->scol); mo->acol = calloc(m->nmus + 1, sizeof *mo->acol);
+	snprintf(mo->file, sizeof mo->file, "synthetic");
+	for (c = 0; c < n; c++) { mo->col[c] = c; mo->scol[c] = -1; }
+	for (f = 0; f < N; f++) {
+		double *qq = mo->q + f * n;
+		mo->t[f] = 0.01 * f;
+		msk_model_default_q(m, qq);
+		for (c = 0; c < n; c++) {
+			const char *nm = m->coord[c].name;
+			double w = 2 * M_PI_ * (0.8 + 0.15 * (c % 5)), A = 0.25;
+			if (m->coord[c].indep >= 0 || m->coord[c].locked) continue;
+			if (strstr(nm, "knee")) qq[c] = 0.7 + 0.5 * sin(w * mo->t[f]);
+			else qq[c] = A * sin(w * mo->t[f] + 0.4 * c);
+		}
+		msk_model_couple(m, qq);
+	}
+	msk_invdyn_opts_default(&io);
+	io.fc = -1;
+	rc = msk_invdyn_run(m, mo, NULL, &io, &r, &err);
+	ok(rc == 0, "inverse dynamics of a synthetic motion on the default model (pelvis fixed)");
+	if (rc) { msk_motion_free(mo); msk_model_free(m); return; }
+	memset(&F, 0, sizeof F);
+	F.m = m;
+	F.fi = malloc(n * sizeof *F.fi);
+	for (c = 0; c < n; c++) if (m->coord[c].indep < 0 && !m->coord[c].locked) F.fi[nf++] = c;
+	F.nf = nf;
+	F.tf = calloc(nf, sizeof *F.tf);
+	{
+		double *y = malloc(N * sizeof *y);
+		for (i = 0; i < nf; i++) { for (f = 0; f < N; f++) y[f] = r->tau[f * n + F.fi[i]]; msk_fn_set(&F.tf[i], MSK_FN_SPLINE, (int)N, r->t, y); }
+		free(y);
+	}
+	F.M = malloc(n * n * sizeof *F.M); F.A = malloc(nf * nf * sizeof *F.A); F.bias = malloc(n * sizeof *F.bias);
+	F.z = calloc(n, sizeof *F.z); F.qfull = malloc(n * sizeof *F.qfull); F.qdfull = malloc(n * sizeof *F.qdfull);
+	q = malloc(nf * sizeof *q); qd = malloc(nf * sizeof *qd); qt = malloc(nf * sizeof *qt); qdt = malloc(nf * sizeof *qdt);
+	k1 = malloc(4 * 2 * nf * sizeof *k1); k2 = k1 + 2 * nf; k3 = k2 + 2 * nf; k4 = k3 + 2 * nf;
+	for (i = 0; i < nf; i++) { q[i] = r->q[F.fi[i]]; qd[i] = r->qd[F.fi[i]]; }
+	{
+		/* M symmetric, and tau(q, qd, qdd) = M qdd + tau(q, qd, 0) */
+		double asym = 0, lin = 0, *ta = malloc(n * sizeof *ta), *tb = malloc(n * sizeof *tb);
+		int j;
+		msk_invdyn_mass(m, r->q, F.M);
+		for (i = 0; i < n; i++) for (j = 0; j < n; j++) if (fabs(F.M[i * n + j] - F.M[j * n + i]) > asym) asym = fabs(F.M[i * n + j] - F.M[j * n + i]);
+		msk_invdyn_solve(m, r->q, r->qd, r->qdd, 0, NULL, ta, NULL);
+		msk_invdyn_solve(m, r->q, r->qd, F.z, 0, NULL, tb, NULL);
+		for (i = 0; i < n; i++) {
+			double v = tb[i];
+			for (j = 0; j < n; j++) v += F.M[i * n + j] * r->qdd[j];
+			if (m->coord[i].indep < 0 && fabs(v - ta[i]) > lin) lin = fabs(v - ta[i]);
+		}
+		ok(asym < 1e-12 && lin < 1e-10, "mass matrix symmetric (%.2g) and tau = M qdd + tau(qdd = 0) (%.2g N m)", asym, lin);
+		free(ta); free(tb);
+	}
+	/* RK4 from t = 0 to 1 s; compare at every 10 ms sample */
+	for (k = 0, t = 0; k < 500 && rc == 0; k++) {
+		double *K[4] = { k1, k2, k3, k4 }, cf[4] = { 0, 0.5, 0.5, 1 };
+		int s2;
+		for (s2 = 0; s2 < 4 && rc == 0; s2++) {
+			for (i = 0; i < nf; i++) {
+				qt[i] = q[i] + (s2 ? cf[s2] * h * K[s2 - 1][i] : 0);
+				qdt[i] = qd[i] + (s2 ? cf[s2] * h * K[s2 - 1][nf + i] : 0);
+			}
+			for (i = 0; i < nf; i++) K[s2][i] = qdt[i];
+			rc = accel(&F, t + cf[s2] * h, qt, qdt, K[s2] + nf);
+		}
+		for (i = 0; i < 2 * nf; i++) {
+			double d = h / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+			if (i < nf) q[i] += d; else qd[i - nf] += d;
+		}
+		t = (k + 1) * h;
+		if ((k + 1) % 5 == 0) {
+			long fr = (k + 1) / 5;
+			for (i = 0; i < nf; i++) {
+				double e = fabs(q[i] - r->q[fr * n + F.fi[i]]);
+				if (e > worst) { worst = e; tw = t; }
+			}
+		}
+	}
+	ok(rc == 0 && worst < 0.5 * DEG, "round trip invdyn -> forward dynamics (RK4, 2 ms, torques splined between the 10 ms samples): "
+	   "%d coordinates within %.3g deg of the motion over 1 s (worst at %.2f s; bound 0.5 deg)", nf, worst / DEG, tw);
+	for (i = 0; i < nf; i++) msk_fn_clear(&F.tf[i]);
+	free(F.tf); free(F.fi); free(F.M); free(F.A); free(F.bias); free(F.z); free(F.qfull); free(F.qdfull);
+	free(q); free(qd); free(qt); free(qdt); free(k1);
+	msk_invdyn_res_free(r);
+	msk_motion_free(mo);
+	msk_model_free(m);
+}
+
 int main(void)
 {
 	test_pendulum();
@@ -426,5 +577,6 @@ int main(void)
 	test_free_momentum();
 	test_filter_spline();
 	test_motion();
+	test_round_trip();
 	return tap_done();
 }
