@@ -248,18 +248,6 @@ int msk_invdyn_kin(const msk_model *m, const double *q, const double *qd, const 
 	return rc;
 }
 
-/* does coordinate a follow c (a's chain of drivers reaches c)? */
-static int follows(const msk_model *m, int a, int c)
-{
-	int d;
-	for (d = 0; a >= 0 && d <= m->ncoord; d++) {
-		if (a == c) return 1;
-		if (m->coord[a].indep == a) return 0;
-		a = m->coord[a].indep;
-	}
-	return 0;
-}
-
 static int solve(const msk_model *m, const double *q, const double *qd, const double *qdd,
                  int nload, const msk_invdyn_load *load, double *tau, double root[6], int grav)
 {
@@ -321,7 +309,12 @@ static int solve(const msk_model *m, const double *q, const double *qd, const do
 			msk_pose X;
 			double wr[3], vr[3], wg[3], vg[3], t[3], vO[3];
 			int mv = 0;
-			for (k = 0; k < 6 && !mv; k++) mv = jt->ax[k].coord >= 0 && follows(m, jt->ax[k].coord, c);
+			/* the axes msk_kin_joint_rate moves with c: c's own, and those of
+			 * the coordinates coupled to c */
+			for (k = 0; k < 6 && !mv; k++) {
+				int a = jt->ax[k].coord;
+				mv = a == c || (a >= 0 && m->coord[a].indep == c);
+			}
 			if (!mv) continue;
 			msk_kin_joint_rate(m, j, qc, c, &X, wr, vr);
 			msk_m3_vec(pose[jt->parent].R, wr, wg);
