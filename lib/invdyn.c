@@ -160,6 +160,7 @@ static void joint_jet(const msk_model *m, int j, const double *q, const double *
 		jcomp(&a->fn, x, v);
 		if (n == 0) continue;
 		for (i = 0; i < 3; i++) u[i] = a->axis[i] / n;
+		if (v[0] == 0 && v[1] == 0 && v[2] == 0) continue;   /* the identity, exactly */
 		if (k < 3) {
 			jpose Rk;
 			memset(&Rk, 0, sizeof Rk);
@@ -171,6 +172,18 @@ static void joint_jet(const msk_model *m, int j, const double *q, const double *
 			for (d = 0; d < 3; d++)
 				for (i = 0; i < 3; i++) FM.p[d][i] += v[d] * u[i];
 		}
+	}
+	/* X = PF FM MC; identity factors (zero frames) skipped: exact */
+	if (jt->p_ori[0] == 0 && jt->p_ori[1] == 0 && jt->p_ori[2] == 0 && jt->c_ori[0] == 0 && jt->c_ori[1] == 0 && jt->c_ori[2] == 0) {
+		/* pure offsets: X = (R_FM, p_loc + p_FM - R_FM c_loc) and its rates */
+		int d;
+		*X = FM;
+		for (d = 0; d < 3; d++) {
+			double t[3];
+			msk_m3_vec(FM.R[d], jt->c_loc, t);
+			for (i = 0; i < 3; i++) X->p[d][i] = FM.p[d][i] - t[i] + (d == 0 ? jt->p_loc[i] : 0);
+		}
+		return;
 	}
 	jp_ident(&PF);
 	msk_rot_xyz(jt->p_ori, PF.R[0]);
