@@ -68,6 +68,7 @@ int msk_print_num(FILE *fp, double v);
 #include "msk_linalg.h"
 #include "msk_table.h"
 #include "msk_model.h"
+#include "msk_motion.h"
 #include "msk_muscle.h"
 #include "msk_wrap.h"
 #include "msk_kin.h"
@@ -77,6 +78,7 @@ int msk_print_num(FILE *fp, double v);
 #include "msk_imu.h"
 #include "msk_gait.h"
 #include "msk_iso.h"
+#include "msk_invdyn.h"
 #include "msk_surrogate.h"
 #include "msk_fit.h"
 
