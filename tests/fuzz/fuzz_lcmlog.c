@@ -8,7 +8,6 @@
 #include <lcm/eventlog.h>
 #include <stdint.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -16,21 +15,16 @@
 
 static char path[64];
 
-static void remove_file(void) { if (path[0]) unlink(path); }
-
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
 	FILE *fp;
 	msk_err err;
 	long nch = 0;
 	int rc;
-	if (!path[0]) {   /* in memory where there is a tmpfs: a file per input is the cost of this harness */
+	if (!path[0])   /* in memory where there is a tmpfs: a file per input is this harness's cost */
 		snprintf(path, sizeof path, "%s/fuzz_lcmlog.%ld", access("/dev/shm", W_OK) ? "/tmp" : "/dev/shm", (long)getpid());
-		atexit(remove_file);
-	}
 	if (!(fp = fopen(path, "wb"))) return 0;
-	if (size && fwrite(data, 1, size, fp) != size) { fclose(fp); return 0; }
-	if (fclose(fp)) return 0;
+	if ((size && fwrite(data, 1, size, fp) != size) | fclose(fp)) { unlink(path); return 0; }
 	err.msg[0] = 0;
 	rc = msk_lcmio_check_log(path, CHAN, &nch, &err);
 	if (rc > 0 || (rc < 0 && !err.msg[0])) __builtin_trap();
@@ -46,5 +40,6 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 		if (n != nch || nch < 1 || ftello(lg->f) != (off_t)size) __builtin_trap();
 		lcm_eventlog_destroy(lg);
 	}
+	unlink(path);
 	return 0;
 }
