@@ -166,6 +166,14 @@ static int rowerr(ctx *c, long r, int k, int code, const char *fmt, ...)
 	return msk_err_set(c->err, code, c->t->file, c->t->line[r], k >= 0 ? k + 1 : 0, "%s", buf);
 }
 
+/* a rule of lib/valid.c broken by row r: the message at the column the rule
+ * concerns (when the current table has it) */
+static int rule(ctx *c, long r, const msk_why *w)
+{
+	int k = w->field ? msk_tab_col(c->t, w->field) : -1;
+	return rowerr(c, r, k, MSK_ERANGE, "%s", w->msg);
+}
+
 static int name_cell(ctx *c, long r, int k, char *out, size_t n)
 {
 	const char *s = msk_tab_str(c->t, r, k);
@@ -269,8 +277,10 @@ static int read_model_tsv(ctx *c)
 		double v;
 		if (!strcmp(key, "name")) snprintf(c->m->name, sizeof c->m->name, "%s", msk_tab_str(c->t, r, kv));
 		else if (!strncmp(key, "gravity_", 8) && key[8] >= 'x' && key[8] <= 'z' && !key[9]) {
+			msk_why w;
 			if ((rc = msk_tab_num(c->t, r, kv, 0, &v, c->err))) return rc;
 			c->m->gravity[key[8] - 'x'] = v;
+			if (msk_model_valid_gravity(c->m->gravity, &w)) { w.field = "value"; return rule(c, r, &w); }
 		} else if (!strcmp(key, "wrap_segments")) {
 			const char *v = msk_tab_str(c->t, r, kv);
 			if (!strcmp(v, "first")) c->allseg = 0;
@@ -306,6 +316,7 @@ static int read_bodies(ctx *c)
 		b.mass = v[0];
 		memcpy(b.com, v + 1, sizeof b.com);
 		memcpy(b.inertia, v + 4, sizeof b.inertia);
+		{ msk_why w; if (msk_model_valid_body(&b, &w)) return rule(c, r, &w); }
 		if (msk_model_add_body(c->m, &b) < 0) return MSK_ENOMEM;
 	}
 	return 0;
@@ -391,6 +402,7 @@ static int read_coords2(ctx *c)
 		if ((rc = flag_cell(c, r, kl, &q.locked)) || (rc = flag_cell(c, r, kc, &q.clamped))) return rc;
 		q.couple.type = MSK_FN_CONST;
 		q.couple.scale = 1;
+		{ msk_why w; if (msk_model_valid_coord(&q, &w)) return rule(c, r, &w); }
 		if (msk_model_add_coord(c->m, &q) < 0) return MSK_ENOMEM;
 	}
 	for (r = 0; r < c->t->nrow; r++) {
@@ -400,6 +412,7 @@ static int read_coords2(ctx *c)
 			if (c->m->coord[q->indep].indep >= 0)
 				return rowerr(c, r, kf, MSK_EPARSE, "'%s' follows a coordinate that itself follows another", q->name);
 			if ((rc = parse_fn(c, r, kfn, &q->couple))) return rc;
+			{ msk_why w; if (msk_model_valid_coord(q, &w)) return rule(c, r, &w); }
 		}
 	}
 	return 0;
@@ -435,6 +448,13 @@ static int read_axes(ctx *c)
 		if (ci >= 0 && c->m->coord[ci].joint != j)
 			return rowerr(c, r, kc, MSK_EPARSE, "coordinate '%s' belongs to joint '%s'", c->m->coord[ci].name,
 			              c->m->joint[c->m->coord[ci].joint].name);
+	}
+	for (r = c->t->nrow - 1; r >= 0; r--) {   /* each joint at its last axis row */
+		int j = msk_model_joint(c->m, msk_tab_str(c->t, r, kj));
+		long r2;
+		msk_why w;
+		for (r2 = r + 1; r2 < c->t->nrow; r2++) if (msk_model_joint(c->m, msk_tab_str(c->t, r2, kj)) == j) break;
+		if (r2 == c->t->nrow && msk_model_valid_joint(c->m, &c->m->joint[j], &w)) return rule(c, r, &w);
 	}
 	return 0;
 }
@@ -485,6 +505,7 @@ static int read_wraps(ctx *c)
 			w.quad_axis = *a - 'x';
 		}
 		w.active = 1;
+		{ msk_why y; if (msk_model_valid_wrap(&w, &y)) return rule(c, r, &y); }
 		if (msk_model_add_wrap(c->m, &w) < 0) return MSK_ENOMEM;
 	}
 	return 0;
@@ -515,21 +536,17 @@ static int read_muscles(ctx *c)
 		    (rc = si(c, r, kms, &u.mass)) || (rc = si(c, r, kpc, &u.pcsa)) || (rc = si(c, r, kf, &u.f0)) ||
 		    (rc = si(c, r, kpen, &u.alpha0))) return rc;
 		if (kph >= 0 && (rc = flag_cell(c, r, kph, &u.placeholder))) return rc;
-		if ((rc = positive(c, r, klo, u.lopt, "optimal fibre length")) || (rc = positive(c, r, kls, u.lts, "tendon slack length")) ||
-		    (rc = positive(c, r, kf, u.f0, "maximum isometric force")) || (rc = positive(c, r, kms, u.mass, "mass")) ||
-		    (rc = positive(c, r, kpc, u.pcsa, "PCSA")) || (rc = positive(c, r, klm, u.lmt_max, "maximum MT length"))) return rc;
-		if (u.alpha0 < 0 || u.alpha0 >= PI / 2) return rowerr(c, r, kpen, MSK_ERANGE, "pennation must be in [0, 90) deg");
-		if (kv >= 0 && ((rc = si(c, r, kv, &u.vmax)) || (rc = positive(c, r, kv, u.vmax, "vmax")))) return rc;
-		if (kta >= 0 && ((rc = si(c, r, kta, &u.tau_act)) || (rc = positive(c, r, kta, u.tau_act, "tau_act")))) return rc;
-		if (ktd >= 0 && ((rc = si(c, r, ktd, &u.tau_deact)) || (rc = positive(c, r, ktd, u.tau_deact, "tau_deact")))) return rc;
+		/* the tables give mass, PCSA and the maximum MT length (the
+		 * rules allow 0 = unknown for imported models) */
+		if ((rc = positive(c, r, kms, u.mass, "mass")) || (rc = positive(c, r, kpc, u.pcsa, "PCSA")) ||
+		    (rc = positive(c, r, klm, u.lmt_max, "maximum MT length"))) return rc;
+		if (kv >= 0 && (rc = si(c, r, kv, &u.vmax))) return rc;
+		if (kta >= 0 && (rc = si(c, r, kta, &u.tau_act))) return rc;
+		if (ktd >= 0 && (rc = si(c, r, ktd, &u.tau_deact))) return rc;
 		if (kam >= 0 && (rc = si(c, r, kam, &u.amin))) return rc;
-		if (kam >= 0 && (u.amin < 0 || u.amin >= 1)) return rowerr(c, r, kam, MSK_ERANGE, "amin must be in [0, 1)");
 		if (kdm >= 0 && (rc = si(c, r, kdm, &u.damping))) return rc;
-		if (kdm >= 0 && u.damping < 0) return rowerr(c, r, kdm, MSK_ERANGE, "damping must not be negative");
 		if (ksf >= 0 && (rc = si(c, r, ksf, &u.slow_frac))) return rc;
-		if (ksf >= 0 && (u.slow_frac < 0 || u.slow_frac > 1)) return rowerr(c, r, ksf, MSK_ERANGE, "slow_frac must be in [0, 1]");
 		if (kur >= 0 && (rc = si(c, r, kur, &u.u_rec))) return rc;
-		if (kur >= 0 && (u.u_rec <= 0 || u.u_rec > 1)) return rowerr(c, r, kur, MSK_ERANGE, "u_rec must be in (0, 1]");
 		if (krc >= 0) {
 			const char *s = msk_tab_str(c->t, r, krc);
 			if (!strcmp(s, "natural")) u.recruit = MSK_RECRUIT_NATURAL;
@@ -543,9 +560,7 @@ static int read_muscles(ctx *c)
 				msk_msgs_add(c->warn, "%s:%ld: %s: F0 %.6g N differs from PCSA x %.3g N/cm^2 = %.4g N by %.0f %%",
 				             c->t->file, c->t->line[r], u.name, u.f0, c->sigma * 1e-4, fs, 100 * rel);
 		}
-		if (u.lmt_max < u.lts + u.lopt * cos(u.alpha0))
-			return rowerr(c, r, klm, MSK_ERANGE, "%s: maximum MT length %.4g cm is shorter than slack + fibre length %.4g cm",
-			              u.name, 100 * u.lmt_max, 100 * (u.lts + u.lopt * cos(u.alpha0)));
+		{ msk_why w; if (msk_model_valid_muscle(&u, &w)) return rule(c, r, &w); }
 		u.p0 = u.np = u.w0 = u.nw = 0;
 		if (msk_model_add_muscle(c->m, &u) < 0) return MSK_ENOMEM;
 	}
@@ -572,17 +587,14 @@ static int read_fibres(ctx *c)
 		if (mi < 0) return rowerr(c, r, km, MSK_EPARSE, "fibre row needs a muscle");
 		u = &c->m->mus[mi];
 		if ((rc = si(c, r, ks, &u->slow_frac))) return rc;
-		if (u->slow_frac < 0 || u->slow_frac > 1) return rowerr(c, r, ks, MSK_ERANGE, "slow_frac must be in [0, 1]");
-		if (ku >= 0) {
-			if ((rc = si(c, r, ku, &u->u_rec))) return rc;
-			if (u->u_rec <= 0 || u->u_rec > 1) return rowerr(c, r, ku, MSK_ERANGE, "u_rec must be in (0, 1]");
-		}
+		if (ku >= 0 && (rc = si(c, r, ku, &u->u_rec))) return rc;
 		if (kr >= 0) {
 			const char *s = msk_tab_str(c->t, r, kr);
 			if (!strcmp(s, "natural")) u->recruit = MSK_RECRUIT_NATURAL;
 			else if (!strcmp(s, "fes")) u->recruit = MSK_RECRUIT_FES;
 			else return rowerr(c, r, kr, MSK_EPARSE, "recruit must be natural or fes, found '%s'", s);
 		}
+		{ msk_why w; if (msk_model_valid_muscle(u, &w)) return rule(c, r, &w); }
 	}
 	return 0;
 }
@@ -619,6 +631,7 @@ static int read_ligaments(ctx *c)
 				msk_msgs_add(c->warn, "%s:%ld: %s: force at 5 %% strain %.4g N does not follow eq. 4 (%.4g N)",
 				             c->t->file, c->t->line[r], l.name, f5, f);
 		}
+		{ msk_why w; if (msk_model_valid_ligament(&l, &w)) return rule(c, r, &w); }
 		if (msk_model_add_ligament(c->m, &l) < 0) return MSK_ENOMEM;
 	}
 	return 0;
@@ -711,6 +724,14 @@ static int read_paths(ctx *c, const char *file, int required)
 				any = 1;
 			}
 			if (!any) { rc = rowerr(c, rr, kt, MSK_EPARSE, "moving point needs at least one of fx, fy, fz"); goto out; }
+		}
+		{
+			msk_why w;
+			if (msk_model_valid_point(&p, &w)) {
+				rc = rule(c, rr, &w);
+				for (k = 0; k < 3; k++) msk_fn_clear(&p.mfn[k]);
+				goto out;
+			}
 		}
 		if (*np == 0) *p0 = c->m->npt;
 		rc = msk_model_add_point(c->m, &p);
@@ -1053,11 +1074,12 @@ int msk_model_check(const msk_model *m, int strict, msk_msgs *msgs)
 {
 	int i, k, nerr = 0;
 	char mn[MSK_NAME];
+	msk_why why;
 #define ERR(...) do { nerr++; msk_msgs_add(msgs, "error: " __VA_ARGS__); } while (0)
 #define MIRR(fmt, ...) do { if (strict) nerr++; msk_msgs_add(msgs, "%s" fmt, strict ? "error: " : "warning: ", __VA_ARGS__); } while (0)
 	for (i = 1; i < m->nbody; i++) {
 		int j = m->body[i].joint;
-		if (!(m->body[i].mass >= 0)) ERR("body %s: negative mass", m->body[i].name);
+		if (msk_model_valid_body(&m->body[i], &why)) ERR("%s", why.msg);
 		if (j < 0 || j >= m->njoint || m->joint[j].child != i) ERR("body %s has no joint", m->body[i].name);
 		else if (!(m->joint[j].parent >= 0 && m->joint[j].parent < i))
 			ERR("joint %s: parent body must come before its child %s", m->joint[j].name, m->body[i].name);
@@ -1065,9 +1087,7 @@ int msk_model_check(const msk_model *m, int strict, msk_msgs *msgs)
 	for (i = 0; i < m->nmus; i++) {
 		const msk_muscle *u = &m->mus[i];
 		int j, first = u->np ? m->pt[u->p0].body : 0, last = u->np ? m->pt[u->p0 + u->np - 1].body : 0;
-		if (!(u->f0 > 0) || !(u->lopt > 0) || !(u->lts >= 0)) ERR("muscle %s: F0, l_opt must be positive and l_ts not negative", u->name);
-		if (u->lmt_max > 0 && u->lmt_max < u->lts + u->lopt * cos(u->alpha0))
-			ERR("muscle %s: maximum MT length shorter than slack + fibre length", u->name);
+		if (msk_model_valid_muscle(u, &why)) ERR("%s", why.msg);
 		for (j = u->w0; j < u->w0 + u->nw; j++) {
 			int wb = m->wrap[m->pw[j].wrap].body, ok = 0, p;
 			for (p = u->p0; p < u->p0 + u->np && !ok; p++) ok = m->pt[p].body == wb;
@@ -1097,13 +1117,11 @@ int msk_model_check(const msk_model *m, int strict, msk_msgs *msgs)
 	}
 	for (i = 0; i < m->nlig; i++) {
 		const msk_ligament *l = &m->lig[i];
-		if (!(l->l0 > 0)) ERR("ligament %s: zero-load length must be positive", l->name);
-		if (!(l->k > 0)) ERR("ligament %s: stiffness must be positive", l->name);
+		if (msk_model_valid_ligament(l, &why)) ERR("%s", why.msg);
 	}
 	for (i = 0; i < m->ncoord; i++) {
 		const msk_coord *q = &m->coord[i];
-		if (q->indep < 0 && (q->def < q->lo - 1e-12 || q->def > q->hi + 1e-12))
-			ERR("coordinate %s: default outside its range", q->name);
+		if (msk_model_valid_coord(q, &why)) ERR("%s", why.msg);
 	}
 	for (i = 0; i < m->nbody; i++) {
 		const msk_body *b = &m->body[i];

@@ -232,6 +232,26 @@ static int name(rd *r, char *dst, size_t n)
 	return 0;
 }
 
+/* a rule of lib/valid.c broken by the record on the current line */
+static int why(rd *r, const msk_why *w)
+{
+	return msk_err_set(r->err, MSK_ERANGE, r->name, r->line, 0, "%s", w->msg);
+}
+
+/* line numbers of records, grown as elements are added */
+static int grow_lines(long **v, int *cap, int need)
+{
+	if (need >= *cap) {
+		int nc = *cap ? 2 * *cap : 64;
+		long *p;
+		while (nc <= need) nc *= 2;
+		if (!(p = realloc(*v, sizeof **v * (size_t)nc))) return MSK_ENOMEM;
+		memset(p + *cap, 0, sizeof *p * (size_t)(nc - *cap));
+		*v = p; *cap = nc;
+	}
+	return 0;
+}
+
 static const char *kind_name[] = { "body", "coordinate", "wrap", "joint", "muscle" };
 
 /* A reference by name to an element read before.  what == NULL: '-' (none)
@@ -383,13 +403,33 @@ static int structure(const msk_model *m, const char *fname, const long *bline, m
 	return 0;
 }
 
+/* The model-wide checks of msk_model_check (mkmodel runs them on every
+ * model it writes): the first error, if any. */
+static int model_rules(const msk_model *m, const char *fname, msk_err *err)
+{
+	msk_msgs msgs = { 0 };
+	int i, rc = 0;
+	if (msk_model_check(m, 0, &msgs) > 0)
+		for (i = 0; i < msgs.n; i++)
+			if (!strncmp(msgs.line[i], "error: ", 7)) {
+				rc = msk_err_set(err, MSK_ECHECK, fname, 0, 0, "%s", msgs.line[i] + 7);
+				break;
+			}
+	msk_msgs_clear(&msgs);
+	return rc;
+}
+
 int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 {
 	rd r;
 	char *buf = NULL;
 	size_t cap = 0;
 	long *bline = NULL;     /* line of each body record */
-	int rc = 0, k, got_end = 0, nbl = 0;
+	long *cline = NULL, *crec = NULL, *jline = NULL; /* coordname, coord and joint record lines */
+	int rc = 0, k, got_end = 0, nbl = 0, ncl = 0, ncr = 0, njl = 0;
+	msk_why w;
+	char *vend;
+	long ver;
 	msk_model *m = msk_model_new();
 	memset(&r, 0, sizeof r);
 	r.name = fname;
@@ -401,7 +441,9 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 		rc = rc < 0 ? rc : msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "not an msk model file (no '%s' line)", MSK_MODEL_MAGIC);
 		goto out;
 	}
-	if (atoi(r.otok[1]) != MSK_MODEL_FORMAT) {
+	errno = 0;
+	ver = strtol(r.otok[1], &vend, 10);
+	if (vend == r.otok[1] || *vend || errno || ver != MSK_MODEL_FORMAT) {
 		rc = msk_err_set(err, MSK_EUNSUP, fname, r.line, 0, "model format %s not supported (this msk reads %d)", r.otok[1], MSK_MODEL_FORMAT);
 		goto out;
 	}
@@ -415,7 +457,9 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 		} else if (!strcmp(rec, "source")) {
 			const char *w = word(&r);
 			snprintf(m->source, sizeof m->source, "%s", w ? w : "");
-		} else if (!strcmp(rec, "gravity")) rc = nums(&r, m->gravity, 3);
+		} else if (!strcmp(rec, "gravity")) {
+			if (!(rc = nums(&r, m->gravity, 3)) && msk_model_valid_gravity(m->gravity, &w)) rc = why(&r, &w);
+		}
 		else if (!strcmp(rec, "counts")) continue;
 		else if (!strcmp(rec, "body")) {
 			msk_body b;
@@ -424,7 +468,7 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			if ((rc = name(&r, b.name, sizeof b.name)) || (rc = num(&r, &b.mass)) ||
 			    (rc = nums(&r, b.com, 3)) || (rc = nums(&r, b.inertia, 6))) break;
 			if (msk_model_body(m, b.name) >= 0) { rc = bad(&r, "duplicate body"); break; }
-			if (b.mass < 0) { rc = bad(&r, "negative body mass"); break; }
+			if (msk_model_valid_body(&b, &w)) { rc = why(&r, &w); break; }
 			if (m->nbody >= nbl) {
 				int nc = nbl ? 2 * nbl : 64;
 				long *p = realloc(bline, sizeof *bline * (size_t)nc);
@@ -440,7 +484,8 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			c.indep = -1; c.joint = -1;
 			if (!(rc = name(&r, c.name, sizeof c.name))) {
 				if (msk_model_coord(m, c.name) >= 0) rc = bad(&r, "duplicate coordinate");
-				else if (msk_model_add_coord(m, &c) < 0) rc = MSK_ENOMEM;
+				else if (grow_lines(&cline, &ncl, m->ncoord) || grow_lines(&crec, &ncr, m->ncoord)) rc = MSK_ENOMEM;
+				else if ((cline[m->ncoord] = r.line), msk_model_add_coord(m, &c) < 0) rc = MSK_ENOMEM;
 			}
 		} else if (!strcmp(rec, "joint")) {
 			msk_joint j;
@@ -476,6 +521,8 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 				if ((rc = rfn(&r, &j.ax[k].fn))) break;
 				if (k < 5 && r.pos < r.ntok) rc = bad(&r, "extra words at end of record");
 			}
+			if (!rc && grow_lines(&jline, &njl, m->njoint)) rc = MSK_ENOMEM;
+			if (!rc) jline[m->njoint] = r.line - 6;
 			if (!rc && msk_model_add_joint(m, &j) < 0) rc = MSK_ENOMEM;
 			for (k = 0; k < 6; k++) msk_fn_clear(&j.ax[k].fn);
 		} else if (!strcmp(rec, "coord")) {
@@ -485,6 +532,11 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			if ((rc = name(&r, cn, sizeof cn))) break;
 			if ((ci = msk_model_coord(m, cn)) < 0) { rc = bad(&r, "coordinate not declared"); break; }
 			c = &m->coord[ci];
+			if (crec[ci]) {
+				rc = msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "duplicate 'coord' record for %s (first on line %ld)", cn, crec[ci]);
+				break;
+			}
+			crec[ci] = r.line;
 			if ((rc = ref(&r, m, 3, NULL, &ji)) || (rc = name(&r, type, sizeof type))) break;
 			c->joint = ji;
 			if (!strcmp(type, "trans")) c->type = MSK_COORD_TRANS;
@@ -495,6 +547,8 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			    (rc = ref(&r, m, 1, NULL, &c->indep)) || (rc = rfn(&r, &c->couple))) break;
 			if (c->lo > c->hi) { rc = bad(&r, "coordinate range: lo > hi"); break; }
 			if (c->indep == ci) { rc = bad(&r, "coordinate cannot follow itself"); break; }
+			if (ji < 0) { rc = bad(&r, "coordinate needs a joint"); break; }
+			if (msk_model_valid_coord(c, &w)) { rc = why(&r, &w); break; }
 		} else if (!strcmp(rec, "wrap")) {
 			msk_wrap w;
 			char type[16];
@@ -511,6 +565,7 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			else if (!strcmp(type, "torus")) w.type = MSK_WRAP_TORUS;
 			else { rc = bad(&r, "unknown wrap type"); break; }
 			if (msk_model_wrapobj(m, w.name) >= 0) { rc = bad(&r, "duplicate wrap"); break; }
+			{ msk_why ww; if (msk_model_valid_wrap(&w, &ww)) { rc = why(&r, &ww); break; } }
 			if (msk_model_add_wrap(m, &w) < 0) rc = MSK_ENOMEM;
 		} else if (!strcmp(rec, "muscle")) {
 			msk_muscle u;
@@ -526,9 +581,7 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			    (rc = num(&r, &u.u_rec)) || (rc = inum(&r, &u.np)) || (rc = inum(&r, &u.nw))) break;
 			if (r.pos < r.ntok) { rc = bad(&r, "extra words at end of record"); break; }
 			if (msk_model_muscle(m, u.name) >= 0) { rc = bad(&r, "duplicate muscle"); break; }
-			if (!(u.f0 > 0) || !(u.lopt > 0) || u.lts < 0) { rc = bad(&r, "muscle needs f0 > 0, lopt > 0, lts >= 0"); break; }
-			if (u.alpha0 < 0 || u.alpha0 >= 1.5707963267948966) { rc = bad(&r, "pennation angle must be in [0, pi/2)"); break; }
-			if (!(u.vmax > 0) || !(u.tau_act > 0) || !(u.tau_deact > 0)) { rc = bad(&r, "muscle needs vmax, tau_act, tau_deact > 0"); break; }
+			if (msk_model_valid_muscle(&u, &w)) { rc = why(&r, &w); break; }
 			if (u.np < 2) { rc = bad(&r, "a muscle path needs at least 2 points"); break; }
 			if ((rc = rpath(&r, m, fp, &buf, &cap, u.np, u.nw, &u.p0, &u.w0))) break;
 			if (msk_model_add_muscle(m, &u) < 0) rc = MSK_ENOMEM;
@@ -542,7 +595,7 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			    (rc = inum(&r, &l.np)) || (rc = inum(&r, &l.nw))) break;
 			if (r.pos < r.ntok) { rc = bad(&r, "extra words at end of record"); break; }
 			if (msk_model_ligament(m, l.name) >= 0) { rc = bad(&r, "duplicate ligament"); break; }
-			if (!(l.k > 0) || !(l.l0 > 0)) { rc = bad(&r, "ligament needs stiffness > 0 and zero-load length > 0"); break; }
+			if (msk_model_valid_ligament(&l, &w)) { rc = why(&r, &w); break; }
 			if (l.np < 2) { rc = bad(&r, "a ligament path needs at least 2 points"); break; }
 			if ((rc = rpath(&r, m, fp, &buf, &cap, l.np, l.nw, &l.p0, &l.w0))) break;
 			if (msk_model_add_ligament(m, &l) < 0) rc = MSK_ENOMEM;
@@ -564,11 +617,22 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 		if (r.pos < r.ntok) { rc = bad(&r, "extra words at end of record"); break; }
 	}
 	if (rc == 0 && !got_end) rc = msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "truncated model file (no 'end' line)");
+	if (rc == 0 && (rc = nextline(&r, fp, &buf, &cap)) != 0)
+		rc = rc < 0 ? rc : msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "text after 'end'");
+	for (k = 0; rc == 0 && k < m->ncoord; k++)
+		if (!crec[k])
+			rc = msk_err_set(err, MSK_EPARSE, fname, cline[k], 0, "coordinate %s has no 'coord' record", m->coord[k].name);
+	for (k = 0; rc == 0 && k < m->njoint; k++)
+		if (msk_model_valid_joint(m, &m->joint[k], &w)) rc = msk_err_set(err, MSK_ERANGE, fname, jline[k], 0, "%s", w.msg);
 	if (rc == 0) rc = structure(m, fname, bline, err);
+	if (rc == 0) rc = model_rules(m, fname, err);
 out:
 	free(buf);
 	free(r.otok);
 	free(bline);
+	free(cline);
+	free(crec);
+	free(jline);
 	if (rc < 0) { msk_model_free(m); return rc; }
 	*out = m;
 	return 0;
@@ -596,6 +660,7 @@ static int rpath(rd *r, msk_model *m, FILE *fp, char **buf, size_t *cap, int np,
 			for (k = 0; k < 3 && !rc; k++)
 				if (!(rc = ref(r, m, 1, NULL, &p.mcoord[k]))) rc = rfn(r, &p.mfn[k]);
 			if (!rc && r->pos < r->ntok) rc = bad(r, "extra words at end of record");
+			if (!rc) { msk_why w; if (msk_model_valid_point(&p, &w)) rc = why(r, &w); }
 			if (!rc && msk_model_add_point(m, &p) < 0) rc = MSK_ENOMEM;
 			for (k = 0; k < 3; k++) msk_fn_clear(&p.mfn[k]);
 			if (rc) return rc;
@@ -658,6 +723,9 @@ int msk_model_open(const char *arg, msk_model **out, msk_err *err)
 		return msk_model_load(path, out, err);   /* checked by the reader */
 	}
 	/* imported or built: the same structural check before any kinematics */
-	if (!rc && (rc = structure(*out, arg, NULL, err))) { msk_model_free(*out); *out = NULL; }
+	if (!rc && ((rc = structure(*out, arg, NULL, err)) || (rc = msk_model_validate(*out, arg, err)))) {
+		msk_model_free(*out);
+		*out = NULL;
+	}
 	return rc;
 }

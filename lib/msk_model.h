@@ -264,6 +264,36 @@ int msk_model_check(const msk_model *m, int strict_mirror, msk_msgs *msgs);
  * value Table 4 of the paper uses). */
 #define MSK_SPECIFIC_TENSION 318000.0
 
+/* ---- the rules every model element obeys, whatever its source (lib/valid.c) ----
+ * The table builder, the compiled-model reader and the importers call these
+ * (one rule, one place).  Each returns 0, or MSK_ERANGE with why->field (the
+ * table column the rule concerns: "mass", "u_rec", "x" ...) and why->msg.
+ * Beyond the signs the equations need, magnitudes are bounded to what is
+ * physically meaningful for a human limb, so nothing downstream overflows. */
+#define MSK_MAX_LENGTH 100.0        /* m: positions, lengths, wrap dimensions */
+#define MSK_MAX_ANGLE 1000.0        /* rad: frame orientations */
+#define MSK_MAX_COORD 1e6           /* coordinate ranges and defaults (rad or m) */
+#define MSK_MAX_FNVAL 1e6           /* knots, values, coefficients, scales of functions */
+#define MSK_MAX_MASS 1000.0         /* kg */
+#define MSK_MAX_INERTIA 1000.0      /* kg m^2 */
+#define MSK_MAX_GRAVITY 1000.0      /* m/s^2 per axis */
+#define MSK_MAX_FORCE 1e6           /* N */
+#define MSK_MAX_STIFFNESS 1e8       /* N per unit strain, N s */
+typedef struct msk_why { const char *field; char msg[400]; } msk_why;
+int msk_model_valid_fn(const msk_fn *f, const char *field, const char *what, msk_why *why);
+int msk_model_valid_gravity(const double g[3], msk_why *why);
+int msk_model_valid_body(const msk_body *b, msk_why *why);
+/* m (may be NULL) gives the coordinates the axes name */
+int msk_model_valid_joint(const msk_model *m, const msk_joint *j, msk_why *why);
+int msk_model_valid_coord(const msk_coord *c, msk_why *why);
+int msk_model_valid_wrap(const msk_wrap *w, msk_why *why);
+int msk_model_valid_point(const msk_ppoint *p, msk_why *why);
+int msk_model_valid_muscle(const msk_muscle *u, msk_why *why);
+int msk_model_valid_ligament(const msk_ligament *l, msk_why *why);
+/* Every element of m through the rules above; the first failure in err
+ * (file fname, no line).  0 or MSK_ERANGE. */
+int msk_model_validate(const msk_model *m, const char *fname, msk_err *err);
+
 /* ---- command-line helpers shared by the tools (lib/cli.c) ---- */
 /* Parse "C=V,C=V,..." (V in degrees for rotational coordinates, metres for
  * translations) into q.  A value outside a coordinate's range is accepted

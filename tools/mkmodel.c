@@ -139,6 +139,7 @@ int main(int argc, char **argv)
 	msk_err err;
 	char dir[1024], buf[1200];
 	int rc, ret = 1, i, nerr, from_tables = 0;
+	const char *what;     /* the file or folder named in messages */
 
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
@@ -163,6 +164,10 @@ int main(int argc, char **argv)
 		else
 			rc = msk_model_open(o.dir, &m, &err);
 	}
+	what = o.osim ? o.osim : from_tables ? dir : o.dir;
+	/* the element rules every reader applies (the .msk reader and
+	 * msk_model_open already did) */
+	if (!rc && (o.osim || from_tables)) rc = msk_model_validate(m, what, &err);
 	if (rc) {
 		msk_err_format(&err, buf, sizeof buf);
 		fprintf(stderr, PROG ": %s\n", buf[0] ? buf : msk_strerror(rc));
@@ -174,14 +179,14 @@ int main(int argc, char **argv)
 	 * in imported models (Arnold's trunk muscles differ slightly by side) */
 	nerr = msk_model_check(m, from_tables, &chk);
 	for (i = 0; i < chk.n; i++)
-		if (!o.quiet || !strncmp(chk.line[i], "error", 5)) fprintf(stderr, PROG ": %s: %s\n", m->source, chk.line[i]);
+		if (!o.quiet || !strncmp(chk.line[i], "error", 5)) fprintf(stderr, PROG ": %s: %s\n", what, chk.line[i]);
 	if (nerr) {
-		fprintf(stderr, PROG ": %s: %d check%s failed; no model written\n", m->source, nerr, nerr > 1 ? "s" : "");
+		fprintf(stderr, PROG ": %s: %d check%s failed; no model written\n", what, nerr, nerr > 1 ? "s" : "");
 		goto out;
 	}
 	if (o.verbose)
 		fprintf(stderr, PROG ": %s: %d bodies, %d joints, %d coordinates, %d muscles, %d ligaments, %d wrap surfaces\n",
-		        m->source, m->nbody - 1, m->njoint, m->ncoord, m->nmus, m->nlig, m->nwrap);
+		        what, m->nbody - 1, m->njoint, m->ncoord, m->nmus, m->nlig, m->nwrap);
 	if (o.summary) summary(m);
 	if (!o.check_only) {
 		if (o.out) {

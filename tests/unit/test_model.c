@@ -320,13 +320,13 @@ static void test_hostile(void)
 		{ 8, "joint ja pin b a 0 0 0 0 0 0 0 0 0 0 0 0", 8, "parent body b must come before its child a" },
 		{ 5, "body a nan 0 0 0 0.1 0.1 0.1 0 0 0", 5, "bad number 'nan' (must be finite)" },
 		{ 5, "body a 1 0 inf 0 0.1 0.1 0.1 0 0 0", 5, "bad number 'inf' (must be finite)" },
-		{ 5, "body a -1 0 0 0 0.1 0.1 0.1 0 0 0", 5, "negative body mass" },
+		{ 5, "body a -1 0 0 0 0.1 0.1 0.1 0 0 0", 5, "body a: mass -1 kg must be in [0, 1000] kg" },
 		{ 22, "coord qa ja rot -1 1 0 0 0 qa const 1 1 0", 22, "cannot follow itself" },
 		{ 22, "coord qa ja rotary -1 1 0 0 0 - const 1 1 0", 22, "rot or trans" },
 		{ 22, "coord qa ja rot 1 -1 0 0 0 - const 1 1 0", 22, "lo > hi" },
 		{ 22, "coord qa ja rot -1 1 0 2 0 - const 1 1 0", 22, "locked must be 0..1" },
 		{ 23, "muscle mu mu - 0 100 0.1 0.2 0 0 0 0 10 0.01 0.04 0.01 0.1 0.5 3 1 2 0", 23, "recruit must be 0..1" },
-		{ 23, "muscle mu mu - 0 0 0.1 0.2 0 0 0 0 10 0.01 0.04 0.01 0.1 0.5 0 1 2 0", 23, "f0 > 0" },
+		{ 23, "muscle mu mu - 0 0 0.1 0.2 0 0 0 0 10 0.01 0.04 0.01 0.1 0.5 0 1 2 0", 23, "maximum isometric force must be positive" },
 		{ 23, "muscle mu mu x 0 100 0.1 0.2 0 0 0 0 10 0.01 0.04 0.01 0.1 0.5 0 1 2 0", 23, "side must be" },
 		{ 23, "muscle mu mu - 0 100 0.1 0.2 0 0 0 0 10 0.01 0.04 0.01 0.1 0.5 0 1 1 0", 23, "at least 2 points" },
 		{ 23, "muscle mu mu - 0 100 0.1 0.2 0 0 0 0 10 0.01 0.04 0.01 0.1 0.5 0 1 3 0", 26, "expected 'point'" },
@@ -353,7 +353,7 @@ static void test_hostile(void)
 		m = NULL;
 		rc = read_tiny(bad[i].at, bad[i].with, &m, &err);
 		snprintf(want, sizeof want, "%s", bad[i].msg);
-		ok(rc == MSK_EPARSE && m == NULL && err.line == bad[i].line && strstr(err.msg, want) != NULL &&
+		ok((rc == MSK_EPARSE || rc == MSK_ERANGE) && m == NULL && err.line == bad[i].line && strstr(err.msg, want) != NULL &&
 		   !strcmp(err.file, "tiny.msk"),
 		   "hostile %zu refused at tiny.msk:%ld (%ld: %s)", i, bad[i].line, err.line, err.msg);
 		msk_model_free(m);
