@@ -74,20 +74,33 @@ static void base_of(const char *name, char *out, size_t n)
 	if (at >= 0 && name[at + 2] == 0 && (size_t)at < n) out[at] = 0;
 }
 
-/* ---- units ---- */
-static int unit_factor(const char *u, double *f)
+/* ---- units ----
+ * The kind of quantity each numeric column of the tables holds; its unit is
+ * converted (or refused) by the table layer's msk_unit_factor. */
+static int col_kind(const char *name)
 {
-	static const struct { const char *u; double f; } tab[] = {
-		{ "", 1 }, { "m", 1 }, { "cm", 0.01 }, { "mm", 0.001 }, { "rad", 1 }, { "deg", PI / 180 },
-		{ "kg", 1 }, { "g", 0.001 }, { "m^2", 1 }, { "cm^2", 1e-4 }, { "mm^2", 1e-6 },
-		{ "N", 1 }, { "s", 1 }, { "ms", 0.001 }, { "kg*m^2", 1 }, { "lopt/s", 1 }, { "1", 1 },
-		{ "-", 1 }, { "%", 0.01 }, { "N/cm^2", 1e4 }, { "N/m^2", 1 }, { "Pa", 1 }, { "m/s^2", 1 },
-		{ "N*s", 1 }, { "N*s/m", 1 },
+	static const struct { const char *n; int kind; } tab[] = {
+		{ "mass", MSK_Q_MASS }, { "com_x", MSK_Q_LENGTH }, { "com_y", MSK_Q_LENGTH }, { "com_z", MSK_Q_LENGTH },
+		{ "Ixx", MSK_Q_INERTIA }, { "Iyy", MSK_Q_INERTIA }, { "Izz", MSK_Q_INERTIA },
+		{ "Ixy", MSK_Q_INERTIA }, { "Ixz", MSK_Q_INERTIA }, { "Iyz", MSK_Q_INERTIA },
+		{ "px", MSK_Q_LENGTH }, { "py", MSK_Q_LENGTH }, { "pz", MSK_Q_LENGTH },
+		{ "cx", MSK_Q_LENGTH }, { "cy", MSK_Q_LENGTH }, { "cz", MSK_Q_LENGTH },
+		{ "prx", MSK_Q_ANGLE }, { "pry", MSK_Q_ANGLE }, { "prz", MSK_Q_ANGLE },
+		{ "crx", MSK_Q_ANGLE }, { "cry", MSK_Q_ANGLE }, { "crz", MSK_Q_ANGLE },
+		{ "tx", MSK_Q_LENGTH }, { "ty", MSK_Q_LENGTH }, { "tz", MSK_Q_LENGTH },
+		{ "rx", MSK_Q_ANGLE }, { "ry", MSK_Q_ANGLE }, { "rz", MSK_Q_ANGLE },
+		{ "r1", MSK_Q_LENGTH }, { "r2", MSK_Q_LENGTH }, { "r3", MSK_Q_LENGTH },
+		{ "x", MSK_Q_LENGTH }, { "y", MSK_Q_LENGTH }, { "z", MSK_Q_LENGTH },
+		{ "lopt", MSK_Q_LENGTH }, { "lts", MSK_Q_LENGTH }, { "lmt_max", MSK_Q_LENGTH }, { "lr", MSK_Q_LENGTH },
+		{ "pcsa", MSK_Q_AREA }, { "f0", MSK_Q_FORCE }, { "k", MSK_Q_FORCE }, { "force5", MSK_Q_FORCE },
+		{ "pennation", MSK_Q_ANGLE }, { "vmax", MSK_Q_FIBRESPEED },
+		{ "tau_act", MSK_Q_TIME }, { "tau_deact", MSK_Q_TIME },
+		{ "amin", MSK_Q_FRACTION }, { "slow_frac", MSK_Q_FRACTION }, { "u_rec", MSK_Q_FRACTION },
+		{ "er", MSK_Q_FRACTION }, { "el", MSK_Q_FRACTION }, { "damping", MSK_Q_FRACTION },
 	};
 	size_t i;
-	for (i = 0; i < sizeof tab / sizeof tab[0]; i++)
-		if (!strcmp(u, tab[i].u)) { *f = tab[i].f; return 0; }
-	return MSK_ENOTFOUND;
+	for (i = 0; i < sizeof tab / sizeof tab[0]; i++) if (!strcmp(name, tab[i].n)) return tab[i].kind;
+	return MSK_Q_ANY;
 }
 
 typedef struct ctx {
@@ -127,17 +140,12 @@ static int col(ctx *c, const char *name, int *k)
 
 static int opt_col(ctx *c, const char *name) { return msk_tab_col(c->t, name); }
 
-/* number in SI: the column's unit converts it */
+/* number in SI: the column's unit, of the kind the column holds, converts it */
 static int si(ctx *c, long r, int k, double *v)
 {
-	double f;
-	int rc = msk_tab_num(c->t, r, k, 0, v, c->err);
+	int rc = msk_tab_expect(c->t, k, col_kind(c->t->name[k]), c->err);
 	if (rc) return rc;
-	if (unit_factor(c->t->unit[k], &f))
-		return msk_err_set(c->err, MSK_EPARSE, c->t->file, c->t->line[r], k + 1,
-		                   "column '%s': unknown unit '%s'", c->t->name[k], c->t->unit[k]);
-	*v *= f;
-	return 0;
+	return msk_tab_num(c->t, r, k, 0, v, c->err);
 }
 
 static int sis(ctx *c, long r, const int *k, double *v, int n)
@@ -391,8 +399,9 @@ static int read_coords2(ctx *c)
 		if (!strcmp(type, "rot")) q.type = MSK_COORD_ROT;
 		else if (!strcmp(type, "trans")) q.type = MSK_COORD_TRANS;
 		else return rowerr(c, r, kt, MSK_EPARSE, "type must be rot or trans, found '%s'", type);
-		if (unit_factor(msk_tab_str(c->t, r, ku), &f))
-			return rowerr(c, r, ku, MSK_EPARSE, "unknown unit '%s'", msk_tab_str(c->t, r, ku));
+		if ((rc = msk_unit_factor(msk_tab_str(c->t, r, ku), q.type == MSK_COORD_ROT ? MSK_Q_ANGLE : MSK_Q_LENGTH, &f)))
+			return rowerr(c, r, ku, MSK_EPARSE, rc == MSK_EINVAL ? "unit '%s' is not a%s" : "unknown unit '%s'%s",
+			              msk_tab_str(c->t, r, ku), rc != MSK_EINVAL ? "" : q.type == MSK_COORD_ROT ? "n angle" : " length");
 		if ((rc = msk_tab_num(c->t, r, klo, 0, &q.lo, c->err)) || (rc = msk_tab_num(c->t, r, khi, 0, &q.hi, c->err)) ||
 		    (rc = msk_tab_num(c->t, r, kd, 0, &q.def, c->err))) return rc;
 		q.lo *= f; q.hi *= f; q.def *= f;
@@ -710,7 +719,8 @@ static int read_paths(ctx *c, const char *file, int required)
 			if ((rc = msk_tab_num(c->t, rr, klo, 0, &p.lo, c->err)) || (rc = msk_tab_num(c->t, rr, khi, 0, &p.hi, c->err))) goto out;
 			/* units: lo/hi in the header's unit for rotational coordinates, metres for translational */
 			if (c->m->coord[p.coord].type == MSK_COORD_ROT) {
-				if (unit_factor(c->t->unit[klo], &f)) f = 1;
+				int e = msk_unit_factor(c->t->unit[klo], MSK_Q_ANGLE, &f);
+				if (e) { rc = rowerr(c, rr, klo, MSK_EPARSE, e == MSK_EINVAL ? "column 'lo[%s]': unit '%s' is not an angle" : "column 'lo[%s]': unknown unit '%s'", c->t->unit[klo], c->t->unit[klo]); goto out; }
 				p.lo *= f; p.hi *= f;
 			}
 			if (!(p.lo <= p.hi)) { rc = rowerr(c, rr, klo, MSK_ERANGE, "lo > hi"); goto out; }

@@ -46,6 +46,25 @@ const char *msk_tab_str(const msk_tab *t, long row, int col);
 int msk_tab_num(const msk_tab *t, long row, int col, int allow_nan, double *v, msk_err *err);
 int msk_tab_int(const msk_tab *t, long row, int col, long *v, msk_err *err);
 
+/* Units.  A column declares the kind of quantity it holds; a unit of that
+ * kind converts numbers to SI (and radians) as they are read (ms -> s,
+ * cm -> m, deg -> rad, g -> kg, kN -> N ...), a unit of another kind is
+ * refused with file:line:column ("unit 'cm' is not a mass").  A column
+ * named "time" is declared a time by the readers themselves; a column
+ * without a unit is taken as SI. */
+enum {
+	MSK_Q_ANY = 0,      /* any known unit, converted */
+	MSK_Q_TIME, MSK_Q_LENGTH, MSK_Q_ANGLE, MSK_Q_MASS, MSK_Q_FORCE, MSK_Q_AREA,
+	MSK_Q_STRESS, MSK_Q_INERTIA, MSK_Q_ACCEL, MSK_Q_ANGVEL, MSK_Q_FIBRESPEED,
+	MSK_Q_DAMPING, MSK_Q_FRACTION
+};
+/* Factor from unit to SI for a quantity of kind: 0; MSK_ENOTFOUND for an
+ * unknown unit; MSK_EINVAL for a unit of another kind ("" gives 1). */
+int msk_unit_factor(const char *unit, int kind, double *factor);
+const char *msk_unit_kind_name(int kind);   /* "time", "mass" ... */
+/* Declare column col a quantity of kind: msk_tab_num then returns SI. */
+int msk_tab_expect(msk_tab *t, int col, int kind, msk_err *err);
+
 /* Numeric stream reader: header first, then one row at a time, so that tools
  * in a pipe process rows as they come.  Handles TSV and .mot/.sto. */
 typedef struct msk_rd msk_rd;
@@ -56,6 +75,8 @@ const char *msk_rd_name(const msk_rd *r, int col);
 const char *msk_rd_unit(const msk_rd *r, int col);
 int msk_rd_col(const msk_rd *r, const char *name);
 int msk_rd_in_degrees(const msk_rd *r);   /* as msk_tab.in_degrees */
+/* Declare column col a quantity of kind: msk_rd_next then returns SI. */
+int msk_rd_expect(msk_rd *r, int col, int kind, msk_err *err);
 /* Next row into row[ncol]: returns 1 for a row, 0 at end of input, or a
  * negative MSK_E* (bad number, wrong cell count, truncated last line). */
 int msk_rd_next(msk_rd *r, double *row, msk_err *err);

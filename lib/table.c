@@ -233,6 +233,7 @@ struct hdr {
 	long line;        /* line of the '#' header / labels */
 	int ncol;
 	char **name, **unit;
+	double *scale;    /* unit -> SI factor of columns whose kind is declared (else 1) */
 	int ncomment, ccap;
 	char **comment;
 };
@@ -242,7 +243,85 @@ static void hdr_free(struct hdr *h)
 	free_strv(h->name, h->ncol);
 	free_strv(h->unit, h->ncol);
 	free_strv(h->comment, h->ncomment);
+	free(h->scale);
 	memset(h, 0, sizeof *h);
+}
+
+/* ------------------------------------------------------------------ */
+/* units: the one conversion to SI (and radians) for every table */
+
+static const struct unit { const char *u; int kind; double f; } units[] = {
+	{ "s", MSK_Q_TIME, 1 }, { "ms", MSK_Q_TIME, 1e-3 }, { "us", MSK_Q_TIME, 1e-6 },
+	{ "min", MSK_Q_TIME, 60 }, { "h", MSK_Q_TIME, 3600 },
+	{ "m", MSK_Q_LENGTH, 1 }, { "dm", MSK_Q_LENGTH, 0.1 }, { "cm", MSK_Q_LENGTH, 0.01 },
+	{ "mm", MSK_Q_LENGTH, 0.001 },
+	{ "rad", MSK_Q_ANGLE, 1 }, { "deg", MSK_Q_ANGLE, 3.14159265358979323846 / 180 },
+	{ "kg", MSK_Q_MASS, 1 }, { "g", MSK_Q_MASS, 0.001 },
+	{ "N", MSK_Q_FORCE, 1 }, { "kN", MSK_Q_FORCE, 1000 },
+	{ "m^2", MSK_Q_AREA, 1 }, { "cm^2", MSK_Q_AREA, 1e-4 }, { "mm^2", MSK_Q_AREA, 1e-6 },
+	{ "Pa", MSK_Q_STRESS, 1 }, { "N/m^2", MSK_Q_STRESS, 1 }, { "kPa", MSK_Q_STRESS, 1e3 },
+	{ "MPa", MSK_Q_STRESS, 1e6 }, { "N/cm^2", MSK_Q_STRESS, 1e4 }, { "N/mm^2", MSK_Q_STRESS, 1e6 },
+	{ "kg*m^2", MSK_Q_INERTIA, 1 }, { "g*cm^2", MSK_Q_INERTIA, 1e-7 },
+	{ "m/s^2", MSK_Q_ACCEL, 1 },
+	{ "rad/s", MSK_Q_ANGVEL, 1 }, { "deg/s", MSK_Q_ANGVEL, 3.14159265358979323846 / 180 },
+	{ "lopt/s", MSK_Q_FIBRESPEED, 1 },
+	{ "N*s", MSK_Q_DAMPING, 1 }, { "N*s/m", MSK_Q_DAMPING, 1 },
+	{ "1", MSK_Q_FRACTION, 1 }, { "-", MSK_Q_FRACTION, 1 }, { "%", MSK_Q_FRACTION, 0.01 },
+};
+
+static const char *const kind_names[] = {
+	"quantity", "time", "length", "angle", "mass", "force", "area", "stress",
+	"moment of inertia", "acceleration", "angular velocity", "fibre speed", "damping",
+	"fraction",
+};
+
+const char *msk_unit_kind_name(int kind)
+{
+	return kind >= 0 && kind < (int)(sizeof kind_names / sizeof kind_names[0]) ? kind_names[kind] : "quantity";
+}
+
+int msk_unit_factor(const char *unit, int kind, double *f)
+{
+	size_t i;
+	*f = 1;
+	if (!unit || !*unit) return 0;          /* no unit: SI already */
+	for (i = 0; i < sizeof units / sizeof units[0]; i++)
+		if (!strcmp(unit, units[i].u)) {
+			if (kind != MSK_Q_ANY && units[i].kind != kind) return MSK_EINVAL;
+			*f = units[i].f;
+			return 0;
+		}
+	return MSK_ENOTFOUND;
+}
+
+/* the message for a unit msk_unit_factor refused */
+static int unit_err(msk_err *err, int rc, const char *file, long line, int col, const char *name,
+                    const char *unit, int kind)
+{
+	if (rc == MSK_EINVAL)
+		return msk_err_set(err, MSK_EPARSE, file, line, col, "column '%s[%s]': unit '%s' is not a%s %s",
+		                   name, unit, unit, strchr("aeiou", msk_unit_kind_name(kind)[0]) ? "n" : "",
+		                   msk_unit_kind_name(kind));
+	return msk_err_set(err, MSK_EPARSE, file, line, col, "column '%s[%s]': unknown unit '%s'", name, unit, unit);
+}
+
+/* column c of h holds quantities of kind: its unit's factor applies to
+ * every number read from it */
+static int hdr_expect(struct hdr *h, const char *file, int c, int kind, msk_err *err)
+{
+	double f;
+	int rc;
+	if (c < 0 || c >= h->ncol) return msk_err_set(err, MSK_EINVAL, file, h->line, 0, "no column %d", c + 1);
+	if ((rc = msk_unit_factor(h->unit[c], kind, &f)))
+		return unit_err(err, rc, file, h->line, c + 1, h->name[c], h->unit[c], kind);
+	if (!h->scale) {
+		int i;
+		if (!(h->scale = malloc(sizeof *h->scale * (size_t)h->ncol)))
+			return msk_err_set(err, MSK_ENOMEM, file, h->line, 0, "out of memory");
+		for (i = 0; i < h->ncol; i++) h->scale[i] = 1;
+	}
+	h->scale[c] = f;
+	return 0;
 }
 
 static int add_comment(struct hdr *h, const char *s)
@@ -297,6 +376,11 @@ static int set_cols(struct hdr *h, char **f, int n, const struct lr *l, msk_err 
 	if (rc)
 		return msk_err_set(err, MSK_EPARSE, l->name, l->line, j + 1,
 		                   "duplicate column '%s' (fields %d and %d)", h->name[i], i + 1, j + 1);
+	/* the time column of every table is a time: time[ms] reads as seconds
+	 * times 0.001, time[m] is refused */
+	h->line = l->line;
+	for (i = 0; i < n; i++)
+		if (!strcmp(h->name[i], "time") && (rc = hdr_expect(h, l->name, i, MSK_Q_TIME, err))) return rc;
 	return 0;
 }
 
@@ -425,6 +509,7 @@ static int read_row(struct lr *l, struct hdr *h, int keep, char **line, char ***
 struct tabx {
 	msk_tab t;
 	long rcap;
+	struct hdr h;     /* the header's unit scales (name/unit/comment moved to t) */
 };
 
 static long hdr_line_of(const msk_tab *t) { return t->hdr_line; }
@@ -439,6 +524,7 @@ void msk_tab_free(msk_tab *t)
 	free(t->cell);
 	free(t->line);
 	free_strv(t->comment, t->ncomment);
+	free(((struct tabx *)t)->h.scale);
 	free(t);
 }
 
@@ -498,6 +584,11 @@ int msk_tab_read_fp(FILE *fp, const char *name, msk_tab **out, msk_err *err)
 	t->unit = h.unit;
 	t->ncomment = h.ncomment;
 	t->comment = h.comment;
+	x->h.ncol = h.ncol;
+	x->h.line = h.line;
+	x->h.name = h.name;       /* borrowed from t, for messages */
+	x->h.unit = h.unit;
+	x->h.scale = h.scale;
 	free(f);
 	free(l.buf);
 	*out = t;
@@ -570,8 +661,15 @@ int msk_tab_num(const msk_tab *t, long row, int col, int allow_nan, double *v, m
 		                   col + 1, "column '%s%s%s%s': %s '%s'", t->name[col],
 		                   *u ? "[" : "", u, *u ? "]" : "",
 		                   rc == 2 ? "number out of range" : "bad number", s);
-	if (v) *v = x;
+	if (v) *v = x * (((const struct tabx *)t)->h.scale ? ((const struct tabx *)t)->h.scale[col] : 1);
 	return 0;
+}
+
+int msk_tab_expect(msk_tab *t, int col, int kind, msk_err *err)
+{
+	struct tabx *x = (struct tabx *)t;
+	if (!t) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "no table");
+	return hdr_expect(&x->h, t->file, col, kind, err);
 }
 
 int msk_tab_int(const msk_tab *t, long row, int col, long *v, msk_err *err)
@@ -647,6 +745,12 @@ int msk_rd_col(const msk_rd *r, const char *name)
 
 int msk_rd_in_degrees(const msk_rd *r) { return r ? r->h.in_degrees : -1; }
 
+int msk_rd_expect(msk_rd *r, int col, int kind, msk_err *err)
+{
+	if (!r) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "no reader");
+	return hdr_expect(&r->h, r->l.name, col, kind, err);
+}
+
 long msk_rd_line(const msk_rd *r) { return r ? r->row_line : 0; }
 
 int msk_rd_next(msk_rd *r, double *row, msk_err *err)
@@ -659,6 +763,7 @@ int msk_rd_next(msk_rd *r, double *row, msk_err *err)
 	r->row_line = r->l.line;
 	for (c = 0; c < nf; c++) {
 		int e = parse_num(r->f[c], &row[c]);
+		if (!e && r->h.scale) row[c] *= r->h.scale[c];
 		if (e) {
 			const char *u = r->h.unit[c];
 			return msk_err_set(err, e == 2 ? MSK_ERANGE : MSK_EPARSE, r->l.name, r->l.line,

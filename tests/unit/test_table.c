@@ -4,6 +4,7 @@
 #include "tap.h"
 
 #include <dirent.h>
+#include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <unistd.h>
@@ -600,6 +601,67 @@ static void test_afile(void)
 	msk_afile_abort(&a);
 }
 
+/* units: one conversion for every table; time columns converted by the
+ * readers themselves (time[ms] used to be read as seconds by every tool) */
+static void test_units(void)
+{
+	static const char ms[] = "# time[ms]\tx[mm]\ty\n0\t1\t2\n250\t3\t4\n";
+	msk_tab *t = NULL;
+	msk_rd *r = NULL;
+	msk_err err;
+	double f, row[3], v;
+	FILE *fp;
+	int rc;
+	ok(msk_unit_factor("ms", MSK_Q_TIME, &f) == 0 && f == 1e-3, "ms is 1e-3 s");
+	ok(msk_unit_factor("deg", MSK_Q_ANGLE, &f) == 0 && fabs(f - 3.14159265358979323846 / 180) < 1e-18, "deg is pi/180 rad");
+	ok(msk_unit_factor("g", MSK_Q_MASS, &f) == 0 && f == 1e-3, "g is 1e-3 kg");
+	ok(msk_unit_factor("kN", MSK_Q_FORCE, &f) == 0 && f == 1e3, "kN is 1e3 N");
+	ok(msk_unit_factor("cm", MSK_Q_LENGTH, &f) == 0 && f == 0.01, "cm is 0.01 m");
+	ok(msk_unit_factor("cm", MSK_Q_MASS, &f) == MSK_EINVAL, "cm is not a mass");
+	ok(msk_unit_factor("kg", MSK_Q_FORCE, &f) == MSK_EINVAL, "kg is not a force");
+	ok(msk_unit_factor("ms", MSK_Q_LENGTH, &f) == MSK_EINVAL, "ms is not a length");
+	ok(msk_unit_factor("furlong", MSK_Q_ANY, &f) == MSK_ENOTFOUND, "unknown unit");
+	ok(msk_unit_factor("", MSK_Q_MASS, &f) == 0 && f == 1, "no unit: SI");
+	/* the stream reader: time in ms read as seconds, x only once declared */
+	fp = fmemopen((void *)ms, strlen(ms), "r");
+	rc = msk_rd_open(fp, "ms.tsv", &r, &err);
+	ok(rc == 0, "stream reader opens time[ms]");
+	if (!rc) {
+		ok(msk_rd_expect(r, 1, MSK_Q_LENGTH, &err) == 0, "x[mm] declared a length");
+		ok(msk_rd_expect(r, 1, MSK_Q_MASS, &err) == MSK_EPARSE && err.line == 1 && err.col == 2 &&
+		   strstr(err.msg, "unit 'mm' is not a mass"), "x[mm] is not a mass: ms.tsv:%ld:%d: %s", err.line, err.col, err.msg);
+		ok(msk_rd_next(r, row, &err) == 1 && msk_rd_next(r, row, &err) == 1, "two rows");
+		near(row[0], 0.25, 1e-15, "time 250 ms read as 0.25 s");
+		near(row[1], 0.003, 1e-18, "x 3 mm read as 0.003 m");
+		near(row[2], 4, 0, "y without a unit unchanged");
+	}
+	msk_rd_free(r);
+	fclose(fp);
+	/* the whole-table reader */
+	fp = fmemopen((void *)ms, strlen(ms), "r");
+	rc = msk_tab_read_fp(fp, "ms.tsv", &t, &err);
+	fclose(fp);
+	ok(rc == 0 && msk_tab_num(t, 1, 0, 0, &v, &err) == 0 && v == 0.25, "table: time 250 ms read as 0.25 s");
+	ok(rc == 0 && msk_tab_expect(t, 1, MSK_Q_LENGTH, &err) == 0 && msk_tab_num(t, 1, 1, 0, &v, &err) == 0 &&
+	   fabs(v - 0.003) < 1e-18, "table: x[mm] as a length: 0.003 m");
+	msk_tab_free(t);
+	/* a time column in a unit that is not a time: refused at the header */
+	{
+		static const char bad[] = "## a comment\n# a\ttime[m]\n0\t1\n";
+		fp = fmemopen((void *)bad, strlen(bad), "r");
+		rc = msk_rd_open(fp, "bad.tsv", &r, &err);
+		ok(rc == MSK_EPARSE && err.line == 2 && err.col == 2 && strstr(err.msg, "column 'time[m]': unit 'm' is not a time"),
+		   "time[m] refused at bad.tsv:2:2 (%ld:%d: %s)", err.line, err.col, err.msg);
+		msk_rd_free(r);
+		r = NULL;
+		fclose(fp);
+		fp = fmemopen((void *)bad, strlen(bad), "r");
+		rc = msk_tab_read_fp(fp, "bad.tsv", &t, &err);
+		ok(rc == MSK_EPARSE && t == NULL && strstr(err.msg, "not a time"), "table: time[m] refused");
+		fclose(fp);
+	}
+}
+
 int main(void)
 {
 	test_header_units_lookup();
@@ -610,5 +672,6 @@ int main(void)
 	test_stream();
 	test_write_errors();
 	test_afile();
+	test_units();
 	return tap_done();
 }
