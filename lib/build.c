@@ -185,11 +185,9 @@ static int rule(ctx *c, long r, const msk_why *w)
 static int name_cell(ctx *c, long r, int k, char *out, size_t n)
 {
 	const char *s = msk_tab_str(c->t, r, k);
-	const char *p;
-	if (!s || !*s) return rowerr(c, r, k, MSK_EPARSE, "empty name");
+	msk_why w;
+	if (msk_model_valid_name(s, &w)) return rowerr(c, r, k, MSK_EPARSE, "%s", w.msg);
 	if (strlen(s) >= n) return rowerr(c, r, k, MSK_EPARSE, "name '%s' too long", s);
-	for (p = s; *p; p++)
-		if (*p == ' ' || *p == '\t') return rowerr(c, r, k, MSK_EPARSE, "name '%s' contains a space", s);
 	snprintf(out, n, "%s", s);
 	return 0;
 }

@@ -21,6 +21,23 @@ static void wnum(FILE *fp, double v)
 	else fprintf(fp, " %.17g", v == 0 ? 0.0 : v);
 }
 
+/* a free-text record (name, source): runs of white space as one space, so
+ * that the reader, which joins the words by one space, reads it back */
+static void wtext(FILE *fp, const char *rec, const char *s)
+{
+	int sp = 0, any = 0;
+	fputs(rec, fp);
+	fputc(' ', fp);
+	for (; *s; s++) {
+		if ((unsigned char)*s <= ' ') { sp = 1; continue; }
+		if (sp && any) fputc(' ', fp);
+		fputc(*s, fp);
+		sp = 0; any = 1;
+	}
+	if (!any) fputc('-', fp);
+	fputc('\n', fp);
+}
+
 static void wfn(FILE *fp, const msk_fn *f)
 {
 	int i;
@@ -49,8 +66,8 @@ int msk_model_write(const msk_model *m, FILE *fp)
 {
 	int i, k, j;
 	fprintf(fp, "%s %d\n", MSK_MODEL_MAGIC, MSK_MODEL_FORMAT);
-	fprintf(fp, "name %s\n", m->name);
-	fprintf(fp, "source %s\n", m->source[0] ? m->source : "-");
+	wtext(fp, "name", m->name);
+	wtext(fp, "source", m->source[0] ? m->source : "-");
 	fputs("gravity", fp);
 	for (k = 0; k < 3; k++) wnum(fp, m->gravity[k]);
 	fputc('\n', fp);
@@ -227,7 +244,7 @@ static int name(rd *r, char *dst, size_t n)
 {
 	const char *w = word(r);
 	if (!w) return bad(r, "record too short");
-	if (strlen(w) >= n) return bad(r, "name too long");
+	if (strlen(w) >= n) return msk_err_set(r->err, MSK_EPARSE, r->name, r->line, 0, "name '%.40s...' longer than %d characters", w, (int)n - 1);
 	snprintf(dst, n, "%s", w);
 	return 0;
 }
@@ -250,6 +267,19 @@ static int grow_lines(long **v, int *cap, int need)
 		*v = p; *cap = nc;
 	}
 	return 0;
+}
+
+/* the rest of the line, words joined by one space (name and source: the
+ * writer writes them with single spaces) */
+static void rest(rd *r, char *dst, size_t n)
+{
+	size_t at = 0;
+	dst[0] = 0;
+	while (r->pos < r->ntok) {
+		const char *w = word(r);
+		at += (size_t)snprintf(dst + at, at < n ? n - at : 0, "%s%s", at ? " " : "", w);
+		if (at >= n) { dst[n - 1] = 0; at = n - 1; }
+	}
 }
 
 static const char *kind_name[] = { "body", "coordinate", "wrap", "joint", "muscle" };
@@ -451,13 +481,8 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 		const char *rec = word(&r);
 		rc = 0;
 		if (!strcmp(rec, "end")) { got_end = 1; break; }
-		else if (!strcmp(rec, "name")) {
-			const char *w = word(&r);
-			snprintf(m->name, sizeof m->name, "%s", w ? w : "");
-		} else if (!strcmp(rec, "source")) {
-			const char *w = word(&r);
-			snprintf(m->source, sizeof m->source, "%s", w ? w : "");
-		} else if (!strcmp(rec, "gravity")) {
+		else if (!strcmp(rec, "name")) rest(&r, m->name, sizeof m->name);
+		else if (!strcmp(rec, "source")) rest(&r, m->source, sizeof m->source); else if (!strcmp(rec, "gravity")) {
 			if (!(rc = nums(&r, m->gravity, 3)) && msk_model_valid_gravity(m->gravity, &w)) rc = why(&r, &w);
 		}
 		else if (!strcmp(rec, "counts")) continue;

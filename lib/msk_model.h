@@ -280,6 +280,8 @@ int msk_model_check(const msk_model *m, int strict_mirror, msk_msgs *msgs);
 #define MSK_MAX_FORCE 1e6           /* N */
 #define MSK_MAX_STIFFNESS 1e8       /* N per unit strain, N s */
 typedef struct msk_why { const char *field; char msg[400]; } msk_why;
+/* names: 1..MSK_NAME-1 characters, no space or control character, not "-" */
+int msk_model_valid_name(const char *name, msk_why *why);
 int msk_model_valid_fn(const msk_fn *f, const char *field, const char *what, msk_why *why);
 int msk_model_valid_gravity(const double g[3], msk_why *why);
 int msk_model_valid_body(const msk_body *b, msk_why *why);

@@ -235,11 +235,13 @@ static void unmapped(ctx *c, const char *t)
 	c->t[c->nt++].n = 1;
 }
 
+/* an element's name, whole (a name cut short could collide with another, or
+ * no longer match the tables that name it); the rule is lib/valid.c's */
 static int copy_name(ctx *c, const xmlNode *n, char *dst, const char *src)
 {
-	if (strlen(src) >= MSK_NAME)
-		note(c, n, "name '%s' cut to %d characters", src, MSK_NAME - 1);
-	snprintf(dst, MSK_NAME, "%s", src);
+	msk_why w;
+	if (msk_model_valid_name(src, &w)) return fail(c, n, MSK_EPARSE, "<%s>: %s", tag(n), w.msg);
+	memcpy(dst, src, strlen(src) + 1);
 	return 0;
 }
 
@@ -644,7 +646,7 @@ static int add_rbody(ctx *c, xmlNode *n, xmlNode *jn)
 	memset(b, 0, sizeof *b);
 	attr_name(n, nm, sizeof nm);
 	if (!nm[0]) return fail(c, n, MSK_EPARSE, "<%s> without a name", tag(n));
-	copy_name(c, n, b->name, nm);
+	if (copy_name(c, n, b->name, nm)) return c->rc;
 	if (rbody_find(c, b->name) >= 0) return fail(c, n, MSK_EPARSE, "body '%s' defined twice", b->name);
 	b->node = n;
 	b->jnode = jn;
@@ -865,7 +867,7 @@ static int read_coord(ctx *c, xmlNode *cn, xmlNode *jn, const jtype *jt, int k,
 	memset(co, 0, sizeof *co);
 	attr_name(cn, nm, sizeof nm);
 	if (!nm[0]) return fail(c, cn, MSK_EPARSE, "coordinate without a name");
-	copy_name(c, cn, co->name, nm);
+	if (copy_name(c, cn, co->name, nm)) return c->rc;
 	co->joint = joint;
 	co->indep = -1;
 	co->couple.scale = 1;
@@ -950,7 +952,7 @@ static int build_joint(ctx *c, const rjoint *r)
 	for (k = 0; k < 6; k++) { msk_fn_clear(&j.ax[k].fn); j.ax[k].coord = -1; }
 	attr_name(jn, nm, sizeof nm);
 	if (!nm[0]) snprintf(nm, sizeof nm, "%s_%s", c->b[r->child].name, "joint");
-	copy_name(c, jn, j.name, nm);
+	if (copy_name(c, jn, j.name, nm)) return c->rc;
 	j.parent = c->b[r->parent].idx;
 	j.child = c->b[r->child].idx;
 	memcpy(j.p_loc, r->pl, sizeof j.p_loc);
@@ -1152,7 +1154,7 @@ static int read_wrapset(ctx *c, xmlNode *holder, int body, const double fp[3], c
 		else { unmapped(c, t0); continue; }
 		attr_name(n, nm, sizeof nm);
 		if (!nm[0]) return fail(c, n, MSK_EPARSE, "%s without a name", t0);
-		copy_name(c, n, w.name, nm);
+		if (copy_name(c, n, w.name, nm)) return c->rc;
 		if (msk_model_wrapobj(c->m, w.name) >= 0)
 			return fail(c, n, MSK_EPARSE, "wrap object '%s' defined twice", w.name);
 		w.body = body;
@@ -1444,7 +1446,7 @@ static int read_muscle(ctx *c, xmlNode *n)
 	msk_muscle_defaults(&mu);
 	attr_name(n, nm, sizeof nm);
 	if (!nm[0]) return fail(c, n, MSK_EPARSE, "%s without a name", tag(n));
-	copy_name(c, n, mu.name, nm);
+	if (copy_name(c, n, mu.name, nm)) return c->rc;
 	if (msk_model_muscle(c->m, mu.name) >= 0) return fail(c, n, MSK_EPARSE, "muscle '%s' defined twice", mu.name);
 	side_base(mu.name, mu.base, &mu.side);
 	if ((rc = kid_num(c, n, "max_isometric_force", &mu.f0)) < 0) return rc;
@@ -1483,7 +1485,7 @@ static int read_ligament(ctx *c, xmlNode *n)
 	memset(&l, 0, sizeof l);
 	attr_name(n, nm, sizeof nm);
 	if (!nm[0]) return fail(c, n, MSK_EPARSE, "%s without a name", tag(n));
-	copy_name(c, n, l.name, nm);
+	if (copy_name(c, n, l.name, nm)) return c->rc;
 	if (msk_model_ligament(c->m, l.name) >= 0) return fail(c, n, MSK_EPARSE, "ligament '%s' defined twice", l.name);
 	side_base(l.name, l.base, &l.side);
 	l.el = 0.03;
@@ -1625,7 +1627,7 @@ static int read_model(ctx *c)
 
 /* ---------------------------------------------------------------- parsing */
 
-typedef struct xerr { int set; long line; char msg[400]; } xerr;
+typedef struct xerr { int set, own; long line; char msg[400]; } xerr;
 
 #if LIBXML_VERSION >= 21200
 static void on_xml_error(void *data, const xmlError *e)
@@ -1642,6 +1644,43 @@ static void on_xml_error(void *data, xmlErrorPtr e)
 	scpy(x->msg, sizeof x->msg, e->message ? e->message : "XML error");
 	l = strlen(x->msg);
 	while (l && isspace((unsigned char)x->msg[l - 1])) x->msg[--l] = 0;
+}
+
+/* Entities.  OpenSim writes no DTD; an internal entity referenced many
+ * times is expanded again on every read of the text that holds it (one
+ * entity of 2 kB referenced 5000 times took 2 GB), and an external one is
+ * a way to read other files (XXE).  So a document that declares an entity,
+ * or refers to one other than the five predefined ones (&amp; ...), is
+ * refused at that line and the parse stops there.  External DTDs are never
+ * loaded (no XML_PARSE_DTDLOAD / NOENT), the network never used (NONET). */
+static void refuse_entity(xmlParserCtxtPtr px, const char *what, const xmlChar *name)
+{
+	xerr *x = px ? px->_private : NULL;
+	if (x && !x->set) {
+		x->set = x->own = 1;
+		x->line = px->input ? px->input->line : 0;
+		snprintf(x->msg, sizeof x->msg, "%s '%s': .osim files take no DTD entities", what, name ? (const char *)name : "");
+	}
+	xmlStopParser(px);
+}
+
+static void on_entity_decl(void *ctx, const xmlChar *name, int type, const xmlChar *pub, const xmlChar *sys, xmlChar *content)
+{
+	(void)type; (void)pub; (void)sys; (void)content;
+	refuse_entity(ctx, "entity declaration", name);
+}
+
+static xmlEntityPtr on_get_entity(void *ctx, const xmlChar *name)
+{
+	xmlEntityPtr e = xmlGetPredefinedEntity(name);
+	if (!e) refuse_entity(ctx, "entity reference", name);
+	return e;
+}
+
+static xmlEntityPtr on_get_param_entity(void *ctx, const xmlChar *name)
+{
+	refuse_entity(ctx, "parameter entity reference", name);
+	return NULL;
 }
 
 /* One line: newlines inside libxml2's messages become spaces. */
@@ -1736,10 +1775,13 @@ int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk
 	memset(&xe, 0, sizeof xe);
 	px->_private = &xe;
 	px->sax->serror = on_xml_error;
+	px->sax->entityDecl = on_entity_decl;
+	px->sax->getEntity = on_get_entity;
+	px->sax->getParameterEntity = on_get_param_entity;
 	doc = xmlCtxtReadMemory(px, buf, (int)len, path, NULL,
 	                        XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOWARNING);
 	free(buf);
-	if (!doc || !px->wellFormed) {
+	if (!doc || !px->wellFormed || xe.set) {
 		if (!xe.set) {
 			const xmlError *e = xmlCtxtGetLastError(px);
 			xe.line = e ? e->line : 0;
@@ -1748,7 +1790,7 @@ int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk
 			while (len && isspace((unsigned char)xe.msg[len - 1])) xe.msg[--len] = 0;
 		}
 		one_line(xe.msg);
-		rc = msk_err_set(err, MSK_EPARSE, path, xe.line, 0, "not XML: %s", xe.msg);
+		rc = msk_err_set(err, MSK_EPARSE, path, xe.line, 0, "%s%s", xe.own ? "" : "not XML: ", xe.msg);
 		goto done;
 	}
 	root = xmlDocGetRootElement(doc);

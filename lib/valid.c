@@ -67,6 +67,18 @@ static int fn_constant(const msk_fn *f)
 	return 1;
 }
 
+int msk_model_valid_name(const char *name, msk_why *w)
+{
+	const unsigned char *p;
+	if (!name || !*name) return no(w, "name", "empty name");
+	if (strlen(name) >= MSK_NAME)
+		return no(w, "name", "name '%.*s...' is longer than %d characters", 40, name, MSK_NAME - 1);
+	if (!strcmp(name, "-")) return no(w, "name", "'-' is not a name (it means none)");
+	for (p = (const unsigned char *)name; *p; p++)
+		if (*p <= ' ' || *p == 0x7f) return no(w, "name", "name '%s' contains a space or a control character", name);
+	return 0;
+}
+
 int msk_model_valid_fn(const msk_fn *f, const char *field, const char *what, msk_why *w)
 {
 	int i;
