@@ -266,7 +266,7 @@ static int dup_name(ctx *c, long r, int k, int exists, const char *what, const c
 
 static int positive(ctx *c, long r, int k, double v, const char *what)
 {
-	if (!(v > 0)) return rowerr(c, r, k, MSK_ERANGE, "%s must be positive (found %g)", what, v);
+	if (!(v > 0)) return rowerr(c, r, k, MSK_ERANGE, "%s must be positive (found %s)", what, msk_num(v).s);
 	return 0;
 }
 

@@ -25,19 +25,19 @@ void msk_train_defaults(msk_train *tr)
 int msk_train_check(const msk_train *tr, msk_err *err)
 {
 	if (!(tr->period > 0) || !isfinite(tr->period))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "period must be positive, found %g s", tr->period);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "period must be positive, found %s s", msk_num(tr->period).s);
 	if (!(tr->duty > 0 && tr->duty <= 1))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "duty (pulse width) must be in (0, 1], found %g", tr->duty);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "duty (pulse width) must be in (0, 1], found %s", msk_num(tr->duty).s);
 	if (!(tr->amp >= 0 && tr->amp <= 1))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "amplitude must be in [0, 1], found %g", tr->amp);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "amplitude must be in [0, 1], found %s", msk_num(tr->amp).s);
 	if (!(tr->delay >= 0) || !isfinite(tr->delay))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "delay must be >= 0, found %g s", tr->delay);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "delay must be >= 0, found %s s", msk_num(tr->delay).s);
 	if (!(tr->rise >= 0) || !(tr->fall >= 0) || !isfinite(tr->rise) || !isfinite(tr->fall))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "ramp times must be >= 0, found %g, %g s", tr->rise, tr->fall);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "ramp times must be >= 0, found %s, %s s", msk_num(tr->rise).s, msk_num(tr->fall).s);
 	if (tr->rise + tr->fall > tr->duty * tr->period * (1 + 1e-12))
 		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0,
-		                   "rise + fall (%g s) longer than the pulse (%g s = duty x period)",
-		                   tr->rise + tr->fall, tr->duty * tr->period);
+		                   "rise + fall (%s s) longer than the pulse (%s s = duty x period)",
+		                   msk_num(tr->rise + tr->fall).s, msk_num(tr->duty * tr->period).s);
 	return 0;
 }
 
@@ -127,7 +127,7 @@ int msk_profile_read(const char *path, msk_profile **out, msk_err *err)
 		if ((rc = msk_tab_num(t, r, kc, 0, &c, err))) goto fail;
 		if ((r == 0 && c != 0) || (r == t->nrow - 1 && c != 100) || (r > 0 && !(c > p->cycle[r - 1]))) {
 			rc = msk_err_set(err, MSK_ERANGE, t->file, t->line[r], kc + 1,
-			                 "column 'cycle': must increase strictly from 0 to 100 %%, found %g", c);
+			                 "column 'cycle': must increase strictly from 0 to 100 %%, found %s", msk_num(c).s);
 			goto fail;
 		}
 		p->cycle[r] = c;
@@ -146,7 +146,7 @@ int msk_profile_read(const char *path, msk_profile **out, msk_err *err)
 			if ((rc = msk_tab_num(t, r, j, 0, &v, err))) goto fail;
 			if (!(v >= 0 && v <= 1)) {
 				rc = msk_err_set(err, MSK_ERANGE, t->file, t->line[r], j + 1,
-				                 "column '%s': excitation must be in [0, 1], found %g", t->name[j], v);
+				                 "column '%s': excitation must be in [0, 1], found %s", t->name[j], msk_num(v).s);
 				goto fail;
 			}
 			p->v[(size_t)m * p->npt + r] = v;
@@ -278,17 +278,17 @@ void msk_stim_defaults(msk_stim *s)
 int msk_stim_check(const msk_stim *s, msk_err *err)
 {
 	if (!(s->freq > 0) || !isfinite(s->freq))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "stimulation frequency must be positive, found %g Hz", s->freq);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "stimulation frequency must be positive, found %s Hz", msk_num(s->freq).s);
 	if (!(s->pw > 0) || !isfinite(s->pw))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "pulse width must be positive, found %g us", s->pw * 1e6);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "pulse width must be positive, found %s us", msk_num(s->pw * 1e6).s);
 	if (!(s->amp >= 0) || !isfinite(s->amp))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "current must be >= 0, found %g mA", s->amp * 1e3);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "current must be >= 0, found %s mA", msk_num(s->amp * 1e3).s);
 	if (!(s->q_th >= 0) || !(s->q_sat > s->q_th) || !isfinite(s->q_sat))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "need 0 <= threshold charge < saturation charge, found %g, %g uC",
-		                   s->q_th * 1e6, s->q_sat * 1e6);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "need 0 <= threshold charge < saturation charge, found %s, %s uC",
+		                   msk_num(s->q_th * 1e6).s, msk_num(s->q_sat * 1e6).s);
 	if (!(s->f05_slow > 0) || !(s->f05_fast > 0) || !isfinite(s->f05_slow) || !isfinite(s->f05_fast))
-		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "f0.5 frequencies must be positive, found %g, %g Hz",
-		                   s->f05_slow, s->f05_fast);
+		return msk_err_set(err, MSK_ERANGE, NULL, 0, 0, "f0.5 frequencies must be positive, found %s, %s Hz",
+		                   msk_num(s->f05_slow).s, msk_num(s->f05_fast).s);
 	return 0;
 }
 

@@ -64,6 +64,10 @@ void msk_err_format(const msk_err *err, char *buf, size_t n);
 /* One number formatting routine for all output (%.10g, C locale; NaN as "NaN"). */
 int msk_fmt_num(char *buf, size_t n, double v);
 int msk_print_num(FILE *fp, double v);
+/* The same as a value to put in a message: printf("%s", msk_num(v).s)
+ * (all the digits that matter: 1.0000001 is not "1"). */
+typedef struct msk_numstr { char s[32]; } msk_numstr;
+msk_numstr msk_num(double v);
 
 #include "msk_table.h"
 #include "msk_model.h"

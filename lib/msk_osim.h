@@ -15,6 +15,9 @@ typedef struct msk_osim_report {
  * rep may be NULL; when given it is filled and must be released with
  * msk_osim_report_clear(). */
 int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk_err *err);
+/* The same from a document in memory (len bytes; path names it in messages). */
+int msk_osim_import_buf(const char *buf, size_t len, const char *path, msk_model **out,
+                        msk_osim_report *rep, msk_err *err);
 void msk_osim_report_clear(msk_osim_report *rep);
 
 #endif

@@ -1748,14 +1748,26 @@ static void finish_report(ctx *c)
 
 int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk_err *err)
 {
+	char *buf = NULL;
+	size_t len;
+	int rc;
+	if (out) *out = NULL;
+	if (!path || !out) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no file or no result");
+	if ((rc = read_file(path, &buf, &len, err))) return rc;
+	rc = msk_osim_import_buf(buf, len, path, out, rep, err);
+	free(buf);
+	return rc;
+}
+
+int msk_osim_import_buf(const char *buf, size_t len, const char *path, msk_model **out,
+                        msk_osim_report *rep, msk_err *err)
+{
 	ctx c;
 	msk_osim_report local;
 	xmlParserCtxtPtr px = NULL;
 	xmlDocPtr doc = NULL;
 	xmlNode *root;
 	xerr xe;
-	char *buf = NULL;
-	size_t len;
 	int rc;
 	locale_t cl, old = (locale_t)0;
 
@@ -1768,10 +1780,10 @@ int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk
 	c.rep = rep ? rep : &local;
 	memset(c.rep, 0, sizeof *c.rep);
 
-	if ((rc = read_file(path, &buf, &len, err))) return rc;
-	if (len > (size_t)0x7fffffff) { free(buf); return msk_err_set(err, MSK_EPARSE, path, 0, 0, "file too large"); }
+	if (!buf) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no document");
+	if (len > (size_t)0x7fffffff) return msk_err_set(err, MSK_EPARSE, path, 0, 0, "file too large");
 	px = xmlNewParserCtxt();
-	if (!px) { free(buf); return msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory"); }
+	if (!px) return msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory");
 	memset(&xe, 0, sizeof xe);
 	px->_private = &xe;
 	px->sax->serror = on_xml_error;
@@ -1780,7 +1792,6 @@ int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk
 	px->sax->getParameterEntity = on_get_param_entity;
 	doc = xmlCtxtReadMemory(px, buf, (int)len, path, NULL,
 	                        XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOWARNING);
-	free(buf);
 	if (!doc || !px->wellFormed || xe.set) {
 		if (!xe.set) {
 			const xmlError *e = xmlCtxtGetLastError(px);

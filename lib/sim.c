@@ -1312,7 +1312,7 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 	if (!(s->o.step > 0) || s->o.step > 0.1) {
 		double st = s->o.step;
 		free(s);
-		return msk_err_set(err, MSK_EINVAL, "", 0, 0, "step %g s: must be in (0, 0.1]", st);
+		return msk_err_set(err, MSK_EINVAL, "", 0, 0, "step %s s: must be in (0, 0.1]", msk_num(st).s);
 	}
 	if (!(s->o.speed_max > 0)) s->o.speed_max = 200;
 	if (!(s->o.energy_max > 0)) s->o.energy_max = 1e5;

@@ -176,6 +176,13 @@ int msk_fmt_num(char *buf, size_t n, double v)
 	return snprintf(buf, n, "%.10g", v);
 }
 
+msk_numstr msk_num(double v)
+{
+	msk_numstr b;
+	msk_fmt_num(b.s, sizeof b.s, v);
+	return b;
+}
+
 int msk_print_num(FILE *fp, double v)
 {
 	char b[40];

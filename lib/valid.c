@@ -33,13 +33,7 @@ static int no(msk_why *w, const char *field, const char *fmt, ...)
 }
 
 /* a number as msk_fmt_num prints it (all the digits that matter) */
-typedef struct { char s[40]; } numstr;
-static numstr N(double v)
-{
-	numstr b;
-	msk_fmt_num(b.s, sizeof b.s, v);
-	return b;
-}
+#define N(v) msk_num(v)
 
 /* v finite with |v| <= lim; who names the element ("body femur_r") */
 static int bounded(msk_why *w, const char *field, const char *who, const char *what, double v, double lim, const char *unit)

@@ -64,6 +64,11 @@ int main(int argc, char **argv)
 	int k, j;
 	char b[64], tiny[4];
 
+	/* msk_num: the value for messages, as msk_fmt_num prints it (a range
+	 * message once said "excitation 1 outside [0, 1]" for 1.0000001) */
+	ok(!strcmp(msk_num(1.0000001).s, "1.0000001"), "msk_num(1.0000001) = %s", msk_num(1.0000001).s);
+	ok(!strcmp(msk_num(-2.5e-7).s, "-2.5e-07"), "msk_num(-2.5e-7) = %s", msk_num(-2.5e-7).s);
+	ok(!strcmp(msk_num(1e308).s, "1e+308"), "msk_num(1e308) = %s", msk_num(1e308).s);
 	/* any bit pattern (all exponents, NaNs, infinities, subnormals) */
 	for (i = 0; i < n; i++) {
 		uint64_t u = rnd();
