@@ -67,3 +67,18 @@ pass "the message names ./x.msk"
 # the written model reads back bit for bit
 mkmodel -c "$src" -o /dev/null && mkmodel -o y.msk "$src" && cmp -s y.msk "$src" || die "round trip differs"
 pass "round trip of the default model"
+
+# the table builder applies the same rules (lib/valid.c), at file:line:column
+tab="$MSK_SHAREDIR/models/default"
+rm -rf m; cp -R "$tab" m
+awk -F'\t' -v OFS='\t' '/^#/ { print; next } $1 == "femur_r" { $2 = "1e308" } { print }' "$tab/bodies.tsv" > m/bodies.tsv
+l=$(grep -n '^femur_r' m/bodies.tsv | cut -d: -f1)
+expect_fail 1 "m/bodies.tsv:$l:2: body femur_r: mass 1e+308 kg must be in \[0, 1000\] kg" mkmodel -c m
+rm -rf m; cp -R "$tab" m
+awk -F'\t' -v OFS='\t' '/^#/ { print; next } !done { $4 = "1e308"; done = 1 } { print }' "$tab/paths.tsv" > m/paths.tsv
+l=$(grep -n '1e308' m/paths.tsv | cut -d: -f1)
+expect_fail 1 "m/paths.tsv:$l:4: path point 1e+308 m is not physically meaningful" mkmodel -c m
+rm -rf m; cp -R "$tab" m
+awk -F'\t' -v OFS='\t' '/^#/ { print; next } !done { $2 = "1.5"; done = 1 } { print }' "$tab/fibres.tsv" > m/fibres.tsv
+l=$(grep -n '	1.5	' m/fibres.tsv | head -1 | cut -d: -f1)
+expect_fail 1 "m/fibres.tsv:$l:2: muscle .*: slow_frac 1.5 must be in \[0, 1\]" mkmodel -c m
