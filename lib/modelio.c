@@ -482,10 +482,10 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 		rc = 0;
 		if (!strcmp(rec, "end")) { got_end = 1; break; }
 		else if (!strcmp(rec, "name")) rest(&r, m->name, sizeof m->name);
-		else if (!strcmp(rec, "source")) rest(&r, m->source, sizeof m->source); else if (!strcmp(rec, "gravity")) {
+		else if (!strcmp(rec, "source")) rest(&r, m->source, sizeof m->source);
+		else if (!strcmp(rec, "gravity")) {
 			if (!(rc = nums(&r, m->gravity, 3)) && msk_model_valid_gravity(m->gravity, &w)) rc = why(&r, &w);
-		}
-		else if (!strcmp(rec, "counts")) continue;
+		} else if (!strcmp(rec, "counts")) continue;
 		else if (!strcmp(rec, "body")) {
 			msk_body b;
 			memset(&b, 0, sizeof b);
