@@ -18,7 +18,7 @@ for t in "$MSK_UNIT"/test_*; do
 done
 for t in tests/*/*.sh; do
 	[ -f "$t" ] || continue
-	case "$t" in tests/unit/*) continue ;; esac
+	case "$t" in tests/unit/*|tests/fuzz/*) continue ;; esac  # fuzz: make fuzz-check
 	n=${t#tests/}
 	d="$tmp/$(echo "$n" | tr / _)"; mkdir -p "$d"
 	(cd "$d" && TESTDIR="$OLDPWD/$(dirname "$t")" timeout 300 sh "$OLDPWD/$t") > "$d.out" 2>&1
