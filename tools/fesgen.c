@@ -209,7 +209,7 @@ static int parse_spec(const msk_model *m, const char *opt, const char *s, double
 		const char *vs = eq ? eq + 1 : t;
 		double v;
 		if (num(vs, &v)) { fprintf(stderr, PROG ": %s: bad number '%s'\n", opt, vs); rc = 2; break; }
-		if (!(v >= lo && v <= hi)) { fprintf(stderr, PROG ": %s: %g outside %s\n", opt, v, range); rc = 2; break; }
+		if (!(v >= lo && v <= hi)) { fprintf(stderr, PROG ": %s: %s outside %s\n", opt, msk_num(v).s, range); rc = 2; break; }
 		if (!eq) { for (i = 0; i < m->nmus; i++) val[i] = v; continue; }
 		*eq = 0;
 		n = 0;

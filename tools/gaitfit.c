@@ -637,7 +637,7 @@ static int read_init(const char *path, const msk_model *m, double T, int nf, dou
 		if (column(t, c, y)) goto out;
 		for (r = 0; r < t->nrow; r++)
 			if (y[r] < 0 || y[r] > 1) {
-				fprintf(stderr, PROG ": %s:%ld:%d: column '%s': excitation %g outside [0, 1]\n", t->file, t->line[r], c + 1, nm, y[r]);
+				fprintf(stderr, PROG ": %s:%ld:%d: column '%s': excitation %s outside [0, 1]\n", t->file, t->line[r], c + 1, nm, msk_num(y[r]).s);
 				goto out;
 			}
 		for (f = 0; f < nf; f++) {

@@ -313,7 +313,7 @@ static int check_row(input *in, const msk_model *m, double *u, double *t, msk_er
 		if (c == in->tcol) { *t = v; continue; }
 		if (in->map[c] < 0) continue;
 		if (v < 0 || v > 1)
-			return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column '%s': excitation %g outside [0, 1]", msk_rd_name(in->rd, c), v);
+			return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column '%s': excitation %s outside [0, 1]", msk_rd_name(in->rd, c), msk_num(v).s);
 		u[in->map[c]] = v;
 	}
 	(void)m;
