@@ -53,6 +53,7 @@ void msk_model_free(msk_model *m)
 	for (i = 0; i < m->ngroup; i++) free(m->group[i].mus);
 	free(m->body); free(m->joint); free(m->coord); free(m->mus); free(m->lig);
 	free(m->wrap); free(m->pt); free(m->pw); free(m->group);
+	free(m->sphere);
 	free(m);
 }
 
@@ -149,6 +150,13 @@ int msk_model_add_group(msk_model *m, const char *name, int n, const int *mus)
 	if (!g->mus) return MSK_ENOMEM;
 	if (n > 0) memcpy(g->mus, mus, sizeof(int) * (size_t)n);
 	return m->ngroup++;
+}
+
+int msk_model_add_sphere(msk_model *m, const msk_csphere *sp)
+{
+	if (GROW(m, sphere, nsphere, cap_sphere)) return MSK_ENOMEM;
+	m->sphere[m->nsphere] = *sp;
+	return m->nsphere++;
 }
 
 #define FIND(arr, count) do { int i_; if (!name) return -1; \

@@ -70,6 +70,7 @@ int msk_print_num(FILE *fp, double v);
 #include "msk_muscle.h"
 #include "msk_wrap.h"
 #include "msk_kin.h"
+#include "msk_contact.h"
 #include "msk_osim.h"
 #include "msk_fes.h"
 #include "msk_sim.h"

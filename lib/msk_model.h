@@ -167,6 +167,26 @@ typedef struct msk_group {
 	int *mus;               /* muscle indices */
 } msk_group;
 
+/* ---- contact spheres (foot-ground contact, lib/contact.c) ---- */
+/* Parameters of OpenSim's SmoothSphereHalfSpaceForce (msk_contact.h). */
+typedef struct msk_contact_par {
+	double stiffness;       /* plane-strain modulus E, N/m^2 */
+	double dissipation;     /* Hunt-Crossley c, s/m */
+	double mu_s, mu_d;      /* static and dynamic friction coefficients */
+	double mu_v;            /* viscous friction, s/m */
+	double vt;              /* transition velocity, m/s */
+	double cf;              /* constant_contact_force (smoothing), OpenSim's 1e-5 */
+	double bd, bv;          /* hertz_smoothing 300, hunt_crossley_smoothing 50 */
+} msk_contact_par;
+
+typedef struct msk_csphere {
+	char name[MSK_NAME];    /* e.g. s1_r */
+	int body;
+	double loc[3];          /* centre in the body frame, m */
+	double r;               /* radius, m */
+	msk_contact_par par;
+} msk_csphere;
+
 typedef struct msk_model {
 	char name[128];
 	char source[256];       /* where it came from (tables folder, .osim file) */
@@ -183,6 +203,9 @@ typedef struct msk_model {
 	msk_group *group;
 	/* capacities (growth by the msk_model_add_* functions) */
 	int cap_body, cap_joint, cap_coord, cap_mus, cap_lig, cap_wrap, cap_pt, cap_pw, cap_group;
+	/* contact spheres (contact.tsv; none in a model without one) */
+	int nsphere, cap_sphere;
+	msk_csphere *sphere;
 } msk_model;
 
 msk_model *msk_model_new(void);          /* empty model with body 0 = ground */
@@ -199,6 +222,7 @@ int msk_model_add_pathwrap(msk_model *m, const msk_pathwrap *pw);
 int msk_model_add_muscle(msk_model *m, const msk_muscle *mu);   /* p0/np, w0/nw as set by caller */
 int msk_model_add_ligament(msk_model *m, const msk_ligament *l);
 int msk_model_add_group(msk_model *m, const char *name, int n, const int *mus);
+int msk_model_add_sphere(msk_model *m, const msk_csphere *sp);
 
 /* Index by name, -1 when absent. */
 int msk_model_body(const msk_model *m, const char *name);
