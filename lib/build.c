@@ -83,6 +83,7 @@ static int unit_factor(const char *u, double *f)
 		{ "N", 1 }, { "s", 1 }, { "ms", 0.001 }, { "kg*m^2", 1 }, { "lopt/s", 1 }, { "1", 1 },
 		{ "-", 1 }, { "%", 0.01 }, { "N/cm^2", 1e4 }, { "N/m^2", 1 }, { "Pa", 1 }, { "m/s^2", 1 },
 		{ "N*s", 1 }, { "N*s/m", 1 },
+		{ "s/m", 1 }, { "m/s", 1 },
 	};
 	size_t i;
 	for (i = 0; i < sizeof tab / sizeof tab[0]; i++)
@@ -818,6 +819,72 @@ static int read_groups(ctx *c)
 	return 0;
 }
 
+/* contact.tsv (optional): foot-ground contact spheres (lib/contact.c) */
+static int read_contact(ctx *c)
+{
+	static const char *cn[] = { "x", "y", "z", "radius", "stiffness", "dissipation", "mu_s", "mu_d", "mu_v", "vt" };
+	static const char *on[] = { "cf", "bd", "bv" };
+	int rc = open_tab(c, "contact.tsv", 0), kn, kb, k[10], ko[3], i;
+	long r;
+	if (rc == 1) return 0;
+	if (rc) return rc;
+	if ((rc = col(c, "name", &kn)) || (rc = col(c, "body", &kb)) || (rc = cols(c, cn, k, 10))) return rc;
+	for (i = 0; i < 3; i++) ko[i] = opt_col(c, on[i]);
+	for (r = 0; r < c->t->nrow; r++) {
+		msk_csphere sp;
+		msk_contact_par *q = &sp.par;
+		double v[10], w[3];
+		msk_err e2;
+		memset(&sp, 0, sizeof sp);
+		if ((rc = name_cell(c, r, kn, sp.name, sizeof sp.name))) return rc;
+		for (i = 0; i < c->m->nsphere; i++)
+			if (!strcmp(c->m->sphere[i].name, sp.name)) return rowerr(c, r, kn, MSK_EPARSE, "duplicate contact sphere '%s'", sp.name);
+		if ((rc = lookup(c, r, kb, 0, &sp.body))) return rc;
+		if (sp.body <= 0) return rowerr(c, r, kb, MSK_EPARSE, "a contact sphere needs a body other than ground");
+		if ((rc = sis(c, r, k, v, 10))) return rc;
+		memcpy(sp.loc, v, sizeof sp.loc);
+		sp.r = v[3];
+		if ((rc = positive(c, r, k[3], sp.r, "contact sphere radius"))) return rc;
+		msk_contact_par_default(q);
+		for (i = 0; i < 3; i++)
+			if (ko[i] >= 0 && (rc = si(c, r, ko[i], &w[i]))) return rc;
+		q->stiffness = v[4]; q->dissipation = v[5]; q->mu_s = v[6]; q->mu_d = v[7]; q->mu_v = v[8]; q->vt = v[9];
+		if (ko[0] >= 0) q->cf = w[0];
+		if (ko[1] >= 0) q->bd = w[1];
+		if (ko[2] >= 0) q->bv = w[2];
+		if (msk_contact_par_check(q, &e2)) {
+			static const char *const which[] = { "stiffness", "dissipation", "static", "dynamic", "viscous", "transition", "constant", "hertz", "hunt" };
+			static const int at[] = { 4, 5, 6, 7, 8, 9, -1, -2, -3 };
+			int kk = -1;
+			for (i = 0; i < 9; i++)
+				if (!strncmp(e2.msg, which[i], strlen(which[i]))) { kk = at[i] >= 0 ? k[at[i]] : ko[-at[i] - 1]; break; }
+			return rowerr(c, r, kk, MSK_ERANGE, "contact sphere '%s': %s", sp.name, e2.msg);
+		}
+		if (msk_model_add_sphere(c->m, &sp) < 0) return MSK_ENOMEM;
+	}
+	return 0;
+}
+
+/* contact spheres of the right side mirrored to the left (z -> -z) */
+static int mirror_spheres(msk_model *m, msk_err *err)
+{
+	int i, n = m->nsphere;
+	for (i = 0; i < n; i++) {
+		msk_csphere sp = m->sphere[i];
+		char nmb[MSK_NAME];
+		int k, dup = 0;
+		if (!msk_side_mirror(sp.name, nmb, sizeof nmb)) continue;
+		for (k = 0; k < m->nsphere; k++) if (!strcmp(m->sphere[k].name, nmb)) dup = 1;
+		if (dup) continue;
+		snprintf(sp.name, sizeof sp.name, "%s", nmb);
+		if (!msk_side_mirror(m->body[sp.body].name, nmb, sizeof nmb) || (sp.body = msk_model_body(m, nmb)) < 0)
+			return msk_err_set(err, MSK_ENOTFOUND, m->source, 0, 0, "contact sphere %s: mirror body '%s' not found", sp.name, nmb);
+		sp.loc[2] = -sp.loc[2];
+		if (msk_model_add_sphere(m, &sp) < 0) return MSK_ENOMEM;
+	}
+	return 0;
+}
+
 /* ---- mirroring ---- */
 static void mir_pos(double v[3]) { v[2] = -v[2]; }
 static void mir_ori(double v[3]) { v[0] = -v[0]; v[1] = -v[1]; }
@@ -975,6 +1042,7 @@ int msk_model_build(const char *dir, msk_model **out, msk_msgs *warn, msk_err *e
 	    (rc = read_paths(&c, "paths.tsv", 1)) || (rc = read_paths(&c, "lpaths.tsv", 0)) ||
 	    (rc = read_pathwraps(&c)) || (rc = read_groups(&c)))
 		goto fail;
+	if ((rc = read_contact(&c))) goto fail;
 	for (i = 0; i < c.m->nmus; i++)
 		if (c.m->mus[i].np < 2) {
 			rc = msk_err_set(err, MSK_EPARSE, dir, 0, 0, "muscle '%s' has %d path points in paths.tsv (needs 2 or more)",
@@ -988,6 +1056,7 @@ int msk_model_build(const char *dir, msk_model **out, msk_msgs *warn, msk_err *e
 			goto fail;
 		}
 	if ((rc = mirror(c.m, err))) goto fail;
+	if ((rc = mirror_spheres(c.m, err))) goto fail;
 	msk_tab_free(c.t);
 	*out = c.m;
 	return 0;

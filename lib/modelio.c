@@ -141,6 +141,16 @@ int msk_model_write(const msk_model *m, FILE *fp)
 		for (j = 0; j < g->n; j++) fprintf(fp, " %s", m->mus[g->mus[j]].name);
 		fputc('\n', fp);
 	}
+	for (i = 0; i < m->nsphere; i++) {
+		const msk_csphere *sp = &m->sphere[i];
+		const msk_contact_par *q = &sp->par;
+		fprintf(fp, "sphere %s %s", sp->name, m->body[sp->body].name);
+		for (k = 0; k < 3; k++) wnum(fp, sp->loc[k]);
+		wnum(fp, sp->r);
+		wnum(fp, q->stiffness); wnum(fp, q->dissipation); wnum(fp, q->mu_s); wnum(fp, q->mu_d);
+		wnum(fp, q->mu_v); wnum(fp, q->vt); wnum(fp, q->cf); wnum(fp, q->bd); wnum(fp, q->bv);
+		fputc('\n', fp);
+	}
 	fputs("end\n", fp);
 	return ferror(fp) ? MSK_EIO : 0;
 }
@@ -557,6 +567,20 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			for (i = 0; i < n && !rc; i++) rc = ref(&r, m, 4, "group member", &mus[i]);
 			if (!rc && msk_model_add_group(m, gn, n, mus) < 0) rc = MSK_ENOMEM;
 			free(mus);
+		} else if (!strcmp(rec, "sphere")) {
+			msk_csphere sp;
+			msk_contact_par *q = &sp.par;
+			msk_err e2;
+			memset(&sp, 0, sizeof sp);
+			if ((rc = name(&r, sp.name, sizeof sp.name)) || (rc = ref(&r, m, 0, "sphere", &sp.body)) ||
+			    (rc = nums(&r, sp.loc, 3)) || (rc = num(&r, &sp.r)) ||
+			    (rc = num(&r, &q->stiffness)) || (rc = num(&r, &q->dissipation)) || (rc = num(&r, &q->mu_s)) ||
+			    (rc = num(&r, &q->mu_d)) || (rc = num(&r, &q->mu_v)) || (rc = num(&r, &q->vt)) ||
+			    (rc = num(&r, &q->cf)) || (rc = num(&r, &q->bd)) || (rc = num(&r, &q->bv))) break;
+			if (sp.body <= 0) { rc = bad(&r, "a contact sphere needs a body other than ground"); break; }
+			if (!(sp.r > 0)) { rc = bad(&r, "contact sphere radius must be > 0"); break; }
+			if (msk_contact_par_check(q, &e2)) { rc = bad(&r, e2.msg); break; }
+			if (msk_model_add_sphere(m, &sp) < 0) rc = MSK_ENOMEM;
 		} else {
 			rc = msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "unknown record '%s'", rec);
 		}
