@@ -76,6 +76,59 @@ double msk_contact_force(const msk_contact_par *p, double r, double d, const dou
 	return fhc;
 }
 
+void msk_contact_force_lin(const msk_contact_par *p, double r, double d, const double n[3],
+                           const double v[3], msk_contact_lin *o)
+{
+	double vn = -dot(v, n), vt[3], k, A, e, fh, dfh, T, dT, fhs, dfhs, c = p->dissipation;
+	double hc, S, dS, vs, vr, gm, dg, kk, dk, a, vtn;
+	int i;
+	for (i = 0; i < 3; i++) vt[i] = v[i] + vn * n[i];
+	k = 0.5 * pow(p->stiffness, 2.0 / 3.0);
+	A = (4.0 / 3.0) * k * sqrt(r * k);
+	e = d * d + p->cf;
+	fh = A * pow(e, 0.75);
+	dfh = 1.5 * A * d * pow(e, -0.25);
+	T = 0.5 + 0.5 * tanh(p->bd * d);
+	dT = 0.5 * p->bd * (1 - tanh(p->bd * d) * tanh(p->bd * d));
+	fhs = fh * T;
+	dfhs = dfh * T + fh * dT;
+	hc = 1 + 1.5 * c * vn;
+	a = tanh(p->bv * (vn + 2 / (3 * c)));
+	S = 0.5 + 0.5 * a;
+	dS = 0.5 * p->bv * (1 - a * a);
+	o->fn = fhs * hc * S;
+	o->dfn_dd = dfhs * hc * S;
+	o->dfn_dvn = fhs * (1.5 * c * S + hc * dS);
+	/* friction: |ft| = fn g(vs) |vt| / vs, g(vs) = min(vr, 1) (mu_d + 2 (mu_s - mu_d) / (1 + vr^2)) + mu_v vs */
+	vtn = sqrt(dot(vt, vt));
+	vs = sqrt(vtn * vtn + p->cf);
+	vr = vs / p->vt;
+	if (vr < 1) {
+		gm = vr * (p->mu_d + 2 * (p->mu_s - p->mu_d) / (1 + vr * vr));
+		dg = (p->mu_d + 2 * (p->mu_s - p->mu_d) / (1 + vr * vr)) / p->vt - vr * 4 * (p->mu_s - p->mu_d) * vr / (p->vt * (1 + vr * vr) * (1 + vr * vr));
+	} else {
+		gm = p->mu_d + 2 * (p->mu_s - p->mu_d) / (1 + vr * vr);
+		dg = -4 * (p->mu_s - p->mu_d) * vr / (p->vt * (1 + vr * vr) * (1 + vr * vr));
+	}
+	gm += p->mu_v * vs;
+	dg += p->mu_v;
+	kk = gm / vs;                        /* |ft| = fn kk |vt| */
+	dk = (dg * vs - gm) / (vs * vs);      /* dkk/dvs; dvs/d|vt| = |vt| / vs */
+	for (i = 0; i < 3; i++) o->ft[i] = -o->fn * kk * vt[i];
+	o->c2 = o->fn * kk;
+	o->c1 = o->fn * (kk + dk * vtn * vtn / vs);
+	if (vtn > 1e-12) for (i = 0; i < 3; i++) o->t1[i] = vt[i] / vtn;
+	else {
+		/* any tangent */
+		double ax[3] = { 1, 0, 0 }, q;
+		if (fabs(n[0]) > 0.9) { ax[0] = 0; ax[1] = 1; }
+		q = dot(ax, n);
+		for (i = 0; i < 3; i++) o->t1[i] = ax[i] - q * n[i];
+		q = sqrt(dot(o->t1, o->t1));
+		for (i = 0; i < 3; i++) o->t1[i] /= q;
+	}
+}
+
 /* ---- scene ---- */
 
 /* R = Rz(rz) Rx(rx) (columns: the rotated axes in ground) */

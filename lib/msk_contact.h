@@ -36,6 +36,19 @@
  * returns the normal component (fHC). */
 double msk_contact_force(const msk_contact_par *p, double r, double d, const double n[3],
                          const double v[3], double f[3]);
+/* The same force with its derivatives, for a linearly implicit step:
+ * fn (normal force), dfn_dd = dfn/dd (N/m), dfn_dvn = dfn/dvn (N s/m; vn
+ * the penetration rate -v.n); the friction force ft (vector, tangential)
+ * with its slip direction t1 (unit, along the slip; any tangent when
+ * there is none) and the damping of the friction against the slip along
+ * t1 (c1 = -d|ft|/d|vt|, may be < 0 in the Stribeck range) and across it
+ * (c2 = |ft| / |vt|, secant), N s/m. */
+typedef struct msk_contact_lin {
+	double fn, dfn_dd, dfn_dvn;
+	double ft[3], t1[3], c1, c2;
+} msk_contact_lin;
+void msk_contact_force_lin(const msk_contact_par *p, double r, double d, const double n[3],
+                           const double v[3], msk_contact_lin *o);
 /* OpenSim's defaults (stiffness 1, everything else 0, transition velocity
  * 0.01 m/s, cf bd bv as above). */
 void msk_contact_par_default(msk_contact_par *p);

@@ -40,7 +40,7 @@
  * (msk_sim_reaction) are not: they lack the compression of the muscle lines
  * of action across the joint.  The step is made second order where cheap:
  * a leapfrog start (the first step's velocity set to the half-step value,
- * fixed pelvis only), BDF2 for the fibre lengths, an exponential
+ * the free root too), BDF2 for the fibre lengths, an exponential
  * activation step, and the passive moments and the stops of the re-aimed
  * hinges and ball joints as centred spring-damper motor rows
  * (lib/sim_passive.c, pas_motor; the stops' penetration averaged over the step's sweep;
@@ -83,6 +83,16 @@ typedef struct msk_sim_opts {
 	const struct msk_surr *surr;  /* fast mode: a fit of m to use (msk_surr_new;
 	                         * not owned, must outlive the simulation) or
 	                         * NULL: the simulation fits its own */
+	struct msk_scene *scene; /* ground contact: the model's contact spheres
+	                         * (msk_model.sphere) against this scene
+	                         * (msk_contact.h; not owned, must outlive the
+	                         * simulation), or NULL: no contact [NULL] */
+	const double *root_v0;  /* free root: initial angular velocity (rad/s)
+	                         * and velocity of its centre of mass (m/s),
+	                         * ground axes [6], or NULL: at rest */
+	double act_torque, act_speed, act_power; /* external joint torques
+	                         * (msk_sim_set_torque): actuator bounds, N m,
+	                         * rad/s, W; <= 0: none [0] */
 } msk_sim_opts;
 
 #define MSK_SIM_STEP 0.001
@@ -180,5 +190,49 @@ int msk_sim_body_free(const msk_sim *s, int b);
 
 /* z-x-y body-fixed angles (OpenSim pelvis tilt, list, rotation) of R. */
 void msk_sim_angles_zxy(const double R[9], double a[3]);
+
+/* ---- ground contact and external joint torques (lib/sim_contact.c) ----
+ * Contact: every contact sphere of the model (msk_model.sphere) against
+ * opts.scene, OpenSim's smooth Hunt-Crossley force with smooth Coulomb and
+ * viscous friction (msk_contact.h), evaluated at the start of each step
+ * (positions q_n, ODE's body velocities) and applied to the sphere's body at
+ * the contact point.  msk_sim_new fails (MSK_ERANGE, the sphere named) when
+ * a sphere starts below the floor or inside a box (indentation above
+ * MSK_SIM_START_DEPTH times its radius: 16 mm for the default spheres, whose
+ * share of standing weight needs 7.5 mm), or (MSK_EUNSUP) sits on a driven
+ * body (the patella). */
+#define MSK_SIM_START_DEPTH 0.5
+/* Number of contact spheres (0 without a scene). */
+int msk_sim_nsphere(const msk_sim *s);
+/* Force on contact sphere i (model index) during the last step, ground axes:
+ * f (N), the point x where it acts (the force-weighted mean of its contact
+ * points; the sphere's lowest point when there is no force), and its
+ * normal component fn (N). */
+void msk_sim_sphere(const msk_sim *s, int i, double x[3], double f[3], double *fn);
+/* Resultant on the spheres whose body name ends in "_<side>" (side 'r' or
+ * 'l'), as OpenSim's external load on the floor plane (msk_contact_cop, no
+ * centre of pressure below 1 N of normal force): force F, point P, free
+ * moment T along the floor normal.  Returns the number of spheres of that
+ * side. */
+int msk_sim_grf(const msk_sim *s, char side, double F[3], double P[3], double *T);
+/* Unit normal of the scene's floor (0 1 0 without a scene). */
+const double *msk_sim_floor_normal(const msk_sim *s);
+
+/* External joint torques tau[ncoord] (N m; 0 = none), held over the next
+ * step on rotational coordinates of hinge and ball joints (not the free
+ * root), each clipped by the actuator bounds of the options
+ * (msk_sim_act_limit at the coordinate's current speed).  0, or MSK_EINVAL
+ * when a nonzero torque is on a coordinate that cannot take one (err says
+ * which and why). */
+int msk_sim_set_torque(msk_sim *s, const double *tau, msk_err *err);
+/* Applied torques [ncoord] (after the bounds) of the last step. */
+const double *msk_sim_torque(const msk_sim *s);
+/* 1 when coordinate c can take an external torque. */
+int msk_sim_torque_ok(const msk_sim *s, int c);
+/* An actuator's torque at speed w (rad/s) for a command tau: |tau| <=
+ * tmax; while it drives the motion (tau w > 0) the torque-speed line
+ * |tau| <= tmax (1 - |w| / wmax) (nothing beyond wmax; with no tmax, no
+ * torque beyond wmax); |tau w| <= pmax.  A bound <= 0 is absent. */
+double msk_sim_act_limit(double tau, double w, double tmax, double wmax, double pmax);
 
 #endif

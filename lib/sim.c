@@ -132,9 +132,11 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 			s->qd[c] = d1 * s->qd[m->coord[c].indep];
 		}
 	/* the real initial state */
-	sim_set_bodies(s, 1, z, z);
+	sim_set_bodies(s, 1, s->o.root_v0 ? s->o.root_v0 : z, s->o.root_v0 ? s->o.root_v0 + 3 : z);
 	for (i = 0; i < m->nmus; i++) { s->u[i] = s->a[i] = msk_act_clip(&m->mus[i], 0); }
 	if ((rc = eval_forces(s, 1, err))) { msk_sim_free(s); return rc; }
+	sim_poses(s, s->q, NULL, s->P);
+	if ((rc = sim_contact_setup(s, err))) { msk_sim_free(s); return rc; }
 	*out = s;
 	return 0;
 }
@@ -142,6 +144,7 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 void msk_sim_free(msk_sim *s)
 {
 	if (!s) return;
+	sim_contact_free(s);
 	if (s->w) {
 		dWorldDestroy(s->w);
 		if (--ode_refs == 0) dCloseODE();
@@ -227,6 +230,7 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	}
 	if (s->surr) sim_fast_forces(s);
 	else sim_path_forces(s);
+	sim_contact_forces(s);
 	/* 2. hinges on their screw axes, torque pairs of driven bodies */
 	for (jj = 0; jj < m->njoint; jj++) {
 		sjoint *J = &s->j[jj];
@@ -253,8 +257,8 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	sim_extract(s);
 	if ((rc = check(s, err))) return rc;
 	for (c = 0; c < m->ncoord; c++) s->qdd[c] = (s->qd[c] - qd0[c]) / s->h;
-	if (s->nstep == 0 && !s->froot) {
-		/* leapfrog start (fixed pelvis): ODE's step (v += h a(x); x += h v)
+	if (s->nstep == 0) {
+		/* leapfrog start (the free root below): ODE's step (v += h a(x); x += h v)
 		 * is the leapfrog scheme when its velocity is read as the half-step
 		 * one; starting from v_0 instead of v_{-1/2} would leave a velocity
 		 * offset h a_0 / 2 that persists (an O(h) error), so after the first
@@ -271,7 +275,35 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 				msk_fn_eval(&m->coord[c].couple, s->q[m->coord[c].indep], &d1, NULL);
 				s->qd[c] = d1 * s->qd[m->coord[c].indep];
 			}
-		sim_set_bodies(s, 1, z, z);
+		if (s->froot) {
+			/* the free root likewise: twist (v_0 + v_1) / 2, its centre of
+			 * mass moved back by h (v_1 - v_0) / 2 and its orientation
+			 * turned back by h (w_1 - w_0) / 2 (with contact, the fast mode's
+			 * stance run: 0.95 deg at 4 ms vs 1 ms without it, 0.40 with it) */
+			double wm[3], vm[3], dw[3], Rb[9], cg[3], R1[9];
+			const double *w0 = s->o.root_v0 ? s->o.root_v0 : z, *v0 = s->o.root_v0 ? s->o.root_v0 + 3 : z;
+			int b, k;
+			sim_poses(s, s->q, NULL, s->P);
+			for (b = 1; b < m->nbody; b++) {
+				const dReal *lv, *av;
+				msk_pose *X = &s->P[b];
+				if (m->body[b].joint < 0 || s->j[m->body[b].joint].kind != J_FREE) continue;
+				lv = dBodyGetLinearVel(s->b[b].id);
+				av = dBodyGetAngularVel(s->b[b].id);
+				for (k = 0; k < 3; k++) {
+					wm[k] = 0.5 * (w0[k] + av[k]); vm[k] = 0.5 * (v0[k] + lv[k]);
+					dw[k] = -0.5 * s->h * (av[k] - w0[k]);
+				}
+				msk_m3_vec(X->R, s->b[b].c, cg);
+				for (k = 0; k < 3; k++) cg[k] += X->p[k] - 0.5 * s->h * (lv[k] - v0[k]);
+				msk_rot_axis(dw, norm(dw), Rb);
+				memcpy(R1, X->R, sizeof R1);
+				msk_m3_mul(Rb, R1, X->R);
+				msk_m3_vec(X->R, s->b[b].c, dw);
+				for (k = 0; k < 3; k++) X->p[k] = cg[k] - dw[k];
+			}
+			sim_set_bodies(s, 1, wm, vm);
+		} else sim_set_bodies(s, 1, z, z);
 	}
 	s->nstep++;
 	sim_project_coupled(s);

@@ -11,6 +11,7 @@
  *   sim_fibre.c    fibre-length states (implicit Euler / BDF2)
  *   sim_passive.c  passive joint moments and stops as ODE motor rows
  *   sim_fast.c     fast mode: fitted lengths and moment arms, joint torques
+ *   sim_contact.c  loads from outside: ground contact, external joint torques
  */
 #ifndef MSK_SIM_IMPL_H
 #define MSK_SIM_IMPL_H
@@ -92,6 +93,7 @@ struct msk_sim {
 	long nfib;                       /* fibre steps since the start */
 	long nstep;                      /* steps since the start */
 	int froot;                       /* a free root body */
+	struct sim_ct *ct;               /* ground contact and external torques (sim_contact.c) */
 };
 
 /* A muscle path between exact evaluations: the points where it enters and
@@ -149,5 +151,10 @@ void sim_pas_apply(msk_sim *s);
 int sim_fast_setup(msk_sim *s, msk_err *err);
 int sim_eval_fast(msk_sim *s, int init, msk_err *err);
 void sim_fast_forces(msk_sim *s);
+
+/* sim_contact.c: ground contact and external joint torques */
+int sim_contact_setup(msk_sim *s, msk_err *err);
+void sim_contact_free(msk_sim *s);
+void sim_contact_forces(msk_sim *s);
 
 #endif

@@ -3,7 +3,7 @@
  *
  *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuv] [-j DAMP]
  *                         [-p C=V,...] [-w C=V,...] [-K C,...] [-s LIST] [-l URL] [-L URL]
- *                         [-o FILE] [FILE]
+ *                         [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]
  *
  * Reads muscle excitations (TSV/.sto: time[s], <muscle>.excitation, one per
  * muscle; linear interpolation in time) row by row, integrates the model
@@ -22,6 +22,7 @@
 #include <lcm/lcm.h>
 #include "msk_excitation_t.h"
 #include "msk_state_t.h"
+#include "msk_torque_t.h"
 
 #define PROG "simulate"
 #include "tool.h"
@@ -32,13 +33,15 @@ struct opts {
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
 	double tend, step, dt, damp;
 	int free_pelvis, zero, rigid, realtime, flush, verbose, no_passive, exact, fast, step_set;
+	const char *scene, *lcm_tau, *act;      /* -G, -E, -U */
+	double act_t, act_w, act_p;
 };
 
 static void usage(FILE *fp)
 {
 	fputs("usage: simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuv] [-j DAMP] [-p C=V,...]\n"
 	      "                [-w C=V,...] [-K C,...] [-s LIST] [-l URL [-c CHAN]] [-L URL [-C CHAN]]\n"
-	      "                [-o FILE] [FILE]\n", fp);
+	      "                [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]\n", fp);
 }
 
 static void help(void)
@@ -69,6 +72,12 @@ static void help(void)
 	      "  -c CHAN    LCM input channel [MSK_EXCITATION]\n"
 	      "  -L URL     also publish each output row on LCM (msk_state_t)\n"
 	      "  -C CHAN    LCM output channel [MSK_STATE]\n"
+	      "  -G SCENE   ground contact: the model's contact spheres against the floor\n"
+	      "             and boxes of the table SCENE (kind x y z sx sy sz rz rx); per-foot\n"
+	      "             ground reactions in OpenSim's external-load columns [no contact]\n"
+	      "  -U T[:W[:P]] actuator bounds of the external joint torques: N m, deg/s, W\n"
+	      "             [none]; torques come from <coord>.torque[N*m] input columns\n"
+	      "  -E URL     also read joint torques from LCM (msk_torque_t, channel MSK_TORQUE)\n"
 	      "  -o FILE    write to FILE atomically; .sto/.mot: OpenSim storage (inDegrees=yes) [stdout]\n"
 	      "  -u         flush every row;  -v  progress on stderr;  -h  help;  -V  version\n\n"
 	      "example:\n  fesgen -g hip-flexion_r -t 1 | simulate -s time,hip_flexion_r > run.tsv\n", stdout);
@@ -93,7 +102,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->damp = -1;
 	o->chan_in = "MSK_EXCITATION";
 	o->chan_out = "MSK_STATE";
-	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:FzrRPxfuvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:G:U:E:FzrRPxfuvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
@@ -112,6 +121,19 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'L': o->lcm_out = optarg; break;
 		case 'C': o->chan_out = optarg; break;
 		case 'o': o->out = optarg; break;
+		case 'G': o->scene = optarg; break;
+		case 'E': o->lcm_tau = optarg; break;
+		case 'U': {
+			double v[3] = { 0, 0, 0 };
+			char *dup = strdup(optarg), *save = NULL, *t;
+			int k = 0, bad = !dup;
+			for (t = dup ? strtok_r(dup, ":", &save) : NULL; t && !bad; t = strtok_r(NULL, ":", &save), k++)
+				if (k >= 3 || num_arg(t, &v[k]) || !(v[k] > 0)) bad = 1;
+			free(dup);
+			if (bad || k == 0) { fprintf(stderr, PROG ": -U: want TMAX[:WMAX[:PMAX]], positive numbers (N m, deg/s, W), found '%s'\n", optarg); return 2; }
+			o->act = optarg; o->act_t = v[0]; o->act_w = v[1] * DEG; o->act_p = v[2];
+			break;
+		}
 		case 'F': o->free_pelvis = 1; break;
 		case 'z': o->zero = 1; break;
 		case 'r': o->rigid = 1; break;
@@ -164,7 +186,8 @@ static int parse_lock(msk_model *m, const char *s, const double *q, char *klock)
 }
 
 /* ---- output columns ---- */
-enum { C_TIME, C_Q, C_QD, C_QDD, C_ROOT, C_JF, C_JM, C_MU, C_MA, C_MLM, C_MLT, C_MF, C_LL, C_LS, C_LF };
+enum { C_TIME, C_Q, C_QD, C_QDD, C_ROOT, C_JF, C_JM, C_MU, C_MA, C_MLM, C_MLT, C_MF, C_LL, C_LS, C_LF,
+       C_GRF, C_TAU, C_POW, C_SPH };
 typedef struct ocol { int kind, idx, k; char label[160]; } ocol;
 
 static int selected(const char *sel, const char *label)
@@ -191,6 +214,59 @@ static int add_col(ocol **v, int *n, const char *sel, int kind, int idx, int k, 
 	*v = p;
 	p[(*n)++] = c;
 	return 0;
+}
+
+/* -G: per foot OpenSim's external-load columns (r_ground_force_vx ...,
+ * r_ground_force_px ..., then r_ground_torque_x ...), and per sphere (only
+ * when -s names them) its force and point; torque input: the applied torque
+ * and its power per coordinate that has one (tsel) */
+static int ext_cols(const msk_model *m, const msk_sim *s, const char *sel, const char *tsel, ocol **v, int *n)
+{
+	static const char *ax = "xyz", sides[2] = { 'r', 'l' };
+	int rc = 0, k, i, c;
+	for (c = 0; c < m->ncoord; c++) {
+		if (!tsel[c]) continue;
+		rc |= add_col(v, n, sel, C_TAU, c, 0, "%s.torque%s", m->coord[c].name, "[N*m]");
+		rc |= add_col(v, n, sel, C_POW, c, 0, "%s.power%s", m->coord[c].name, "[W]");
+	}
+	if (!msk_sim_nsphere(s)) return rc;
+	for (i = 0; i < 2; i++) {
+		char pre[3] = { sides[i], '_', 0 };
+		for (k = 0; k < 3; k++) { char a[2] = { ax[k], 0 }; rc |= add_col(v, n, sel, C_GRF, i, k, "%sground_force_v%s[N]", pre, a); }
+		for (k = 0; k < 3; k++) { char a[2] = { ax[k], 0 }; rc |= add_col(v, n, sel, C_GRF, i, 3 + k, "%sground_force_p%s[m]", pre, a); }
+	}
+	for (i = 0; i < 2; i++) {
+		char pre[3] = { sides[i], '_', 0 };
+		for (k = 0; k < 3; k++) { char a[2] = { ax[k], 0 }; rc |= add_col(v, n, sel, C_GRF, i, 6 + k, "%sground_torque_%s[N*m]", pre, a); }
+	}
+	if (sel)
+		for (i = 0; i < m->nsphere; i++)
+			for (k = 0; k < 6; k++) {
+				char a[16];
+				snprintf(a, sizeof a, "%s_%c[%s]", k < 3 ? "force" : "point", ax[k % 3], k < 3 ? "N" : "m");
+				rc |= add_col(v, n, sel, C_SPH, i, k, "%s.%s", m->sphere[i].name, a);
+			}
+	return rc;
+}
+
+static double ext_value(const msk_model *m, const msk_sim *s, const ocol *c)
+{
+	double F[3], P[3], T, x[3], f[3], fn;
+	switch (c->kind) {
+	case C_TAU: return msk_sim_torque(s)[c->idx];
+	case C_POW: return msk_sim_torque(s)[c->idx] * msk_sim_qd(s)[c->idx];
+	case C_GRF: {
+		/* the free moment along the floor normal, as a vector */
+		if (!msk_sim_grf(s, c->idx ? 'l' : 'r', F, P, &T)) return 0;
+		if (c->k < 3) return F[c->k];
+		if (c->k < 6) return P[c->k - 3];
+		return T * msk_sim_floor_normal(s)[c->k - 6];
+	}
+	default:
+		msk_sim_sphere(s, c->idx, x, f, &fn);
+		return c->k < 3 ? f[c->k] : x[c->k - 3];
+	}
+	(void)m;
 }
 
 static int make_cols(const msk_model *m, const msk_sim *s, const char *sel, const char *klock, ocol **v, int *n)
@@ -273,6 +349,7 @@ static void fill_row(const msk_model *m, const msk_sim *s, double t, const ocol 
 			v = c->kind == C_MU ? mu.u : c->kind == C_MA ? mu.a : c->kind == C_MLM ? 100 * mu.lm :
 			    c->kind == C_MLT ? 100 * mu.lmt : mu.ft;
 			break;
+		case C_GRF: case C_TAU: case C_POW: case C_SPH: v = ext_value(m, s, c); break;
 		default:
 			msk_sim_ligament(s, c->idx, &l, &e, &fl);
 			v = c->kind == C_LL ? 100 * l : c->kind == C_LS ? e : fl;
@@ -289,7 +366,7 @@ typedef struct input {
 	int *map;               /* column -> muscle, -1 for time */
 	double *row;
 	double t0, t1;          /* times of the two rows held */
-	double *u0, *u1;        /* excitations of those rows [nmus] */
+	double *u0, *u1;        /* excitations of those rows [nmus], then joint torques [ncoord] */
 	int have1, eof;
 	/* LCM */
 	lcm_t *lcm;
@@ -300,6 +377,13 @@ typedef struct input {
 	int lerr;
 	char lmsg[256];
 	const msk_model *m;
+	char *tsel;             /* per coordinate: has a torque input (table column or -E) */
+	/* -E: joint torques from LCM */
+	lcm_t *tlcm;
+	msk_torque_t_subscription_t *tsub;
+	int tgot, terr;
+	double tt, *ltau;
+	char tmsg[256];
 } input;
 
 static int check_row(input *in, const msk_model *m, double *u, double *t, msk_err *err)
@@ -312,11 +396,11 @@ static int check_row(input *in, const msk_model *m, double *u, double *t, msk_er
 			return msk_err_set(err, MSK_EPARSE, in->name, line, c + 1, "column '%s': NaN", msk_rd_name(in->rd, c));
 		if (c == in->tcol) { *t = v; continue; }
 		if (in->map[c] < 0) continue;
+		if (in->map[c] >= m->nmus) { u[in->map[c]] = v; continue; }     /* a joint torque, N m */
 		if (v < 0 || v > 1)
 			return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column '%s': excitation %g outside [0, 1]", msk_rd_name(in->rd, c), v);
 		u[in->map[c]] = v;
 	}
-	(void)m;
 	return 0;
 }
 
@@ -329,14 +413,14 @@ static int next_row(input *in, const msk_model *m, msk_err *err)
 	rc = msk_rd_next(in->rd, in->row, err);
 	if (rc <= 0) { if (rc == 0) in->eof = 1; return rc; }
 	in->u0 = in->u1; in->u1 = sw;
-	memcpy(in->u1, in->u0, sizeof(double) * (size_t)m->nmus);
+	memcpy(in->u1, in->u0, sizeof(double) * (size_t)(m->nmus + m->ncoord));
 	in->t0 = in->t1;
 	if ((rc = check_row(in, m, in->u1, &t, err))) return rc;
 	if (in->have1 && !(t > in->t1))
 		return msk_err_set(err, MSK_EPARSE, in->name, msk_rd_line(in->rd), in->tcol + 1,
 		                   "column 'time': time %g does not increase (previous row %g)", t, in->t1);
 	in->t1 = t;
-	if (!in->have1) { in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)m->nmus); }
+	if (!in->have1) { in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)(m->nmus + m->ncoord)); }
 	in->have1 = 1;
 	return 1;
 }
@@ -359,9 +443,22 @@ static int open_table(input *in, FILE *fp, const msk_model *m, int zero, msk_err
 		in->map[c] = -1;
 		if (c == in->tcol) continue;
 		dot = strrchr(nm, '.');
+		if (dot && !strcmp(dot, ".torque")) {
+			/* <coord>.torque[N*m]: an external joint torque (-U bounds it) */
+			const char *un = msk_rd_unit(in->rd, c);
+			int ci;
+			snprintf(base, sizeof base, "%.*s", (int)(dot - nm), nm);
+			ci = msk_model_coord(m, base);
+			if (ci < 0) { free(seen); return msk_err_set(err, MSK_ENOTFOUND, in->name, 0, c + 1, "column '%s': no coordinate '%s' in model %s", nm, base, m->name); }
+			if (un && *un && strcmp(un, "N*m")) { free(seen); return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': unit '%s' (want N*m)", nm, un); }
+			if (in->tsel[ci]) { free(seen); return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s' appears twice", nm); }
+			in->tsel[ci] = 1;
+			in->map[c] = m->nmus + ci;
+			continue;
+		}
 		if (!dot || strcmp(dot, ".excitation")) {
 			free(seen);
-			return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': not '<muscle>.excitation'", nm);
+			return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': not '<muscle>.excitation' or '<coord>.torque'", nm);
 		}
 		snprintf(base, sizeof base, "%.*s", (int)(dot - nm), nm);
 		mi = msk_model_muscle(m, base);
@@ -401,6 +498,25 @@ static void on_exc(const lcm_recv_buf_t *rb, const char *ch, const msk_excitatio
 	if (!isfinite(msg->t) || (in->got && !(msg->t > in->lt))) { in->lerr = 1; snprintf(in->lmsg, sizeof in->lmsg, "LCM message: time %g does not increase", msg->t); return; }
 	in->lt = msg->t;
 	in->got++;
+}
+
+/* -E: torque commands (t, coord names, tau) */
+static void on_tau(const lcm_recv_buf_t *rb, const char *ch, const msk_torque_t *msg, void *user)
+{
+	input *in = user;
+	int i;
+	(void)rb; (void)ch;
+	if (in->terr) return;
+	if (msg->n < 0 || msg->n > in->m->ncoord) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message: bad count %d", (int)msg->n); return; }
+	for (i = 0; i < msg->n; i++) {
+		int ci = msk_model_coord(in->m, msg->coord[i]);
+		if (ci < 0) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message at t = %g: no coordinate '%s' in model %s", msg->t, msg->coord[i], in->m->name); return; }
+		if (!isfinite(msg->tau[i])) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message at t = %g: %s torque is not finite", msg->t, msg->coord[i]); return; }
+		in->ltau[ci] = msg->tau[i];
+	}
+	if (!isfinite(msg->t) || (in->tgot && !(msg->t > in->tt))) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message: time %g does not increase", msg->t); return; }
+	in->tt = msg->t;
+	in->tgot++;
 }
 
 static double wall(void)
@@ -466,6 +582,8 @@ int main(int argc, char **argv)
 	lcm_t *lout = NULL;
 	char buf[1400], prov[2048];
 	const char **labels = NULL;
+	msk_scene *scene = NULL;
+	double *tau = NULL;
 
 	memset(&in, 0, sizeof in);
 	memset(&err, 0, sizeof err);
@@ -479,11 +597,18 @@ int main(int argc, char **argv)
 	q0 = malloc(sizeof(double) * (size_t)m->ncoord);
 	qd0 = calloc((size_t)m->ncoord + 1, sizeof(double));
 	klock = calloc((size_t)m->ncoord + 1, 1);
-	u = calloc((size_t)m->nmus + 1, sizeof(double));
-	in.u0 = calloc((size_t)m->nmus + 1, sizeof(double));
-	in.u1 = calloc((size_t)m->nmus + 1, sizeof(double));
+	u = calloc((size_t)(m->nmus + m->ncoord) + 1, sizeof(double));
+	in.u0 = calloc((size_t)(m->nmus + m->ncoord) + 1, sizeof(double));
+	in.u1 = calloc((size_t)(m->nmus + m->ncoord) + 1, sizeof(double));
 	in.lu = calloc((size_t)m->nmus + 1, sizeof(double));
-	if (!q0 || !qd0 || !klock || !u || !in.u0 || !in.u1 || !in.lu) goto out;
+	in.tsel = calloc((size_t)m->ncoord + 1, 1);
+	in.ltau = calloc((size_t)m->ncoord + 1, sizeof(double));
+	tau = calloc((size_t)m->ncoord + 1, sizeof(double));
+	if (!q0 || !qd0 || !klock || !u || !in.u0 || !in.u1 || !in.lu || !in.tsel || !in.ltau || !tau) goto out;
+	if (o.scene && (rc = msk_scene_read(o.scene, &scene, &err))) {
+		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+	}
+	if (o.scene && !m->nsphere) { fprintf(stderr, PROG ": -G: model %s has no contact spheres (contact.tsv)\n", m->name); goto out; }
 	msk_model_default_q(m, q0);
 	if (o.pose && (rc = tool_pose(m, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
@@ -526,10 +651,28 @@ int main(int argc, char **argv)
 	so.damping = o.damp;
 	if (o.exact) so.path_tol = 0;
 	so.fast = o.fast;
+	so.scene = scene;
+	so.act_torque = o.act_t; so.act_speed = o.act_w; so.act_power = o.act_p;
 	if ((rc = msk_sim_new(m, &so, &s, &err)) || (rc = msk_sim_start(s, u, &err))) {
 		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
 	}
-	if (make_cols(m, s, o.sel, klock, &cols, &ncols)) goto out;
+	if (o.lcm_tau) {
+		/* -E: torques on every coordinate that can take one; the first
+		 * command is needed before the first step */
+		int c;
+		for (c = 0; c < m->ncoord; c++) if (msk_sim_torque_ok(s, c)) in.tsel[c] = 1;
+		if (!(in.tlcm = lcm_create(o.lcm_tau))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_tau); goto out; }
+		in.tsub = msk_torque_t_subscribe(in.tlcm, "MSK_TORQUE", on_tau, &in);
+	}
+	{
+		int c;
+		for (c = 0; c < m->ncoord; c++)
+			if (in.tsel[c] && !msk_sim_torque_ok(s, c) && !o.lcm_tau) {
+				fprintf(stderr, PROG ": %s: column '%s.torque': coordinate %s cannot take a joint torque (locked, coupled, a translation or the free root)\n", in.name, m->coord[c].name, m->coord[c].name);
+				goto out;
+			}
+	}
+	if (make_cols(m, s, o.sel, klock, &cols, &ncols) || ext_cols(m, s, o.sel, in.tsel, &cols, &ncols)) goto out;
 	if (!(labels = malloc(sizeof(char *) * (size_t)ncols)) || !(row = malloc(sizeof(double) * (size_t)ncols))) goto out;
 	for (i = 0; i < ncols; i++) labels[i] = cols[i].label;
 	if (o.out) {
@@ -548,7 +691,10 @@ int main(int argc, char **argv)
 		if (o.damp >= 0) L += (size_t)snprintf(dj + L, sizeof dj - L, " -j %g", o.damp);
 		if (o.pose && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -p %s", o.pose);
 		if (o.speeds && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -w %s", o.speeds);
-		if (o.lock && L < sizeof dj) snprintf(dj + L, sizeof dj - L, " -K %s", o.lock);
+		if (o.lock && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -K %s", o.lock);
+		if (o.scene && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -G %s", o.scene);
+		if (o.act && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -U %s", o.act);
+		if (o.lcm_tau && L < sizeof dj) snprintf(dj + L, sizeof dj - L, " -E %s", o.lcm_tau);
 		snprintf(c, sizeof prov, "simulate -m %s -k %g -d %g%s%s%s%s%s%s%s: ODE forward dynamics, %s tendons, pelvis %s, passive joint moments %s, muscle paths %s",
 		         o.model, o.step, o.dt, o.free_pelvis ? " -F" : "", o.rigid ? " -r" : "", o.zero ? " -z" : "",
 		         o.no_passive ? " -P" : "", o.exact ? " -x" : "", o.fast ? " -f" : "", dj,
@@ -595,8 +741,24 @@ int main(int argc, char **argv)
 			if (in.t1 > in.t0) {
 				double w = (tm - in.t0) / (in.t1 - in.t0);
 				if (w < 0) w = 0;
-				for (i = 0; i < m->nmus; i++) u[i] = in.u0[i] + w * (in.u1[i] - in.u0[i]);
-			} else memcpy(u, in.u1, sizeof(double) * (size_t)m->nmus);
+				for (i = 0; i < m->nmus + m->ncoord; i++) u[i] = in.u0[i] + w * (in.u1[i] - in.u0[i]);
+			} else memcpy(u, in.u1, sizeof(double) * (size_t)(m->nmus + m->ncoord));
+		}
+		if (in.tlcm) {
+			/* -E: the command for the step's start (t - h) */
+			while (!in.terr && (!in.tgot || in.tt < t - o.step - 1e-12)) {
+				int r = lcm_handle_timeout(in.tlcm, o.realtime ? 1000 : 200);
+				if (r <= 0) break;
+			}
+			if (in.terr) { fprintf(stderr, PROG ": %s\n", in.tmsg); goto out; }
+			if (!in.tgot || in.tt < t - o.step - 1e-12) {
+				if (nstep >= 0 || !in.tgot) { fprintf(stderr, PROG ": LCM torque input (-E) stopped at t = %g s\n", in.tgot ? in.tt : t0); goto out; }
+				break;
+			}
+		}
+		for (i = 0; i < m->ncoord; i++) tau[i] = (in.tsel[i] ? u[m->nmus + i] : 0) + (in.tlcm ? in.ltau[i] : 0);
+		if ((rc = msk_sim_set_torque(s, tau, &err))) {
+			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - o.step, buf); goto out;
 		}
 		msk_sim_set_excitation(s, u);
 		if ((rc = msk_sim_step(s, &err))) {
@@ -636,10 +798,16 @@ out:
 		lcm_destroy(in.lcm);
 	}
 	if (lout) lcm_destroy(lout);
+	if (in.tlcm) {
+		if (in.tsub) msk_torque_t_unsubscribe(in.tlcm, in.tsub);
+		lcm_destroy(in.tlcm);
+	}
+	free(in.tsel); free(in.ltau); free(tau);
 	msk_rd_free(in.rd);
 	free(in.map); free(in.row); free(in.u0); free(in.u1); free(in.lu);
 	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
 	msk_sim_free(s);
+	msk_scene_free(scene);
 	msk_model_free(m);
 	return ret;
 }

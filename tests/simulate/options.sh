@@ -24,12 +24,15 @@ pass "-j 5 N m s/rad slows hip flexion ($b vs $a deg at 0.2 s)"
 grep -q 'passive joint moments off' nop.tsv || die "-P not in the provenance line"
 pass "-P noted in the provenance line"
 expect_fail 2 "-j: damping must be >= 0" simulate -z -j -1 < exc.tsv
-# -F: the dropped model falls with g; the pelvis (its centre moves with the
-# whole body's for the first 10 ms to within a few %) drops g t^2/2
+# -F: the dropped model falls with g: with its joints locked (-K) the pelvis
+# drops g t^2/2 exactly (the leapfrog start covers the free root: 1e-9 m);
+# with free joints the muscles' passive forces pull the pelvis relative to
+# the legs (0.439 mm instead of 0.490 after 10 ms)
 printf '# time[s]\tpsoas_r.excitation\n0\t0\n0.01\t0\n' > zero.tsv
-simulate -z -F -d 0.01 -s time,pelvis_ty < zero.tsv > fall.tsv || die "-F"
+lock=$(awk -F'\t' '!/^#/ && $10 == "-" && $1 !~ /^lumbar/ { print $1 }' "$MSK_SHAREDIR/models/default/coords.tsv" | sed 's/_r$//' | awk '{ print $0 "_r," $0 "_l" }' | paste -sd, -)
+simulate -z -F -K "$lock" -d 0.01 -s time,pelvis_ty < zero.tsv > fall.tsv || die "-F"
 y0=$(col fall.tsv pelvis_ty | head -1); y1=$(col fall.tsv pelvis_ty | tail -1)
-near "$(awk -v a="$y0" -v b="$y1" 'BEGIN { print a - b }')" "$(awk 'BEGIN { print 9.80665 * 0.01 * 0.01 / 2 }')" 2.5e-5 "-F: pelvis drop after 10 ms vs g t^2/2 (m)"
+near "$(awk -v a="$y0" -v b="$y1" 'BEGIN { print a - b }')" "$(awk 'BEGIN { print 9.80665 * 0.01 * 0.01 / 2 }')" 1e-9 "-F -K: pelvis drop after 10 ms vs g t^2/2 (m)"
 # -R: a 0.3 s run paced to the wall clock takes at least 0.3 s (and not 10x more)
 printf '# time[s]\tpsoas_r.excitation\n0\t0\n0.3\t0\n' > z3.tsv
 t0=$(date +%s.%N); simulate -z -R -d 0.01 -s time < z3.tsv > /dev/null || die "-R"; t1=$(date +%s.%N)

@@ -4,12 +4,15 @@
  * collision against closed forms, the centre of pressure, and the scene
  * table's errors. */
 #include "msk.h"
+#include "msk_sim.h"
+#include "msk_surrogate.h"
 #include "tap.h"
 
 #include <stdlib.h>
 #include <unistd.h>
 
 #define PI 3.14159265358979323846
+#define G 9.80665
 
 /* Falisse et al. 2019 (PredSim.cpp): E 1e6, c 2, mu 0.8 0.8, mu_v 0.5, vt 0.2 */
 static void falisse(msk_contact_par *p)
@@ -61,6 +64,421 @@ static double restitution_hc(double c, double v0)
 		if (g < 0) lo = e; else hi = e;
 	}
 	return 0.5 * (lo + hi);
+}
+
+
+/* a point mass with a sphere of radius r hitting the edge line x = 0, y = 0
+ * (along z), no friction: RK4 with step dt from (x, y, vx, vy) for time T,
+ * gravity -G in y; the normal from the edge to the centre, the indentation
+ * r - distance (the edge's exact geometry, independent of ODE's collider) */
+static void edge_ref(const msk_contact_par *p, double r, double M, double *st, double T)
+{
+	double dt = 1e-6;
+	long i, n = (long)(T / dt + 0.5);
+	for (i = 0; i < n; i++) {
+		double k[4][4], y[4];
+		int a, b;
+		for (a = 0; a < 4; a++) {
+			static const double w[4] = { 0, 0.5, 0.5, 1 };
+			double f[3], nn[3], v[3], dist;
+			for (b = 0; b < 4; b++) y[b] = st[b] + (a ? w[a] * dt * k[a - 1][b] : 0);
+			dist = sqrt(y[0] * y[0] + y[1] * y[1]);
+			nn[0] = y[0] / dist; nn[1] = y[1] / dist; nn[2] = 0;
+			v[0] = y[2]; v[1] = y[3]; v[2] = 0;
+			if (r - dist > -MSK_CONTACT_MARGIN) msk_contact_force(p, r, r - dist, nn, v, f);
+			else f[0] = f[1] = 0;
+			k[a][0] = y[2]; k[a][1] = y[3]; k[a][2] = f[0] / M; k[a][3] = f[1] / M - G;
+		}
+		for (b = 0; b < 4; b++) st[b] += dt / 6 * (k[0][b] + 2 * k[1][b] + 2 * k[2][b] + k[3][b]);
+	}
+}
+
+/* ---- simulations: blocks on contact spheres (msk_sim with a scene) ---- */
+
+static void taxis_c(msk_taxis *a, double x, double y, double z)
+{
+	a->axis[0] = x; a->axis[1] = y; a->axis[2] = z;
+	a->coord = -1;
+	msk_fn_set(&a->fn, MSK_FN_CONST, 1, NULL, (double[]){ 0 });
+}
+
+/* a rigid block (mass M, centre of mass at its origin, isotropic inertia I)
+ * welded to ground at (0, H, 0) turned by rz about z (free with free_pelvis),
+ * with n spheres of radius r at loc[i] (block frame), parameters p */
+static msk_model *block(double M, double I, double H, double rz, int n, const double (*loc)[3], double r, const msk_contact_par *p)
+{
+	msk_model *m = msk_model_new();
+	msk_body b;
+	msk_joint j;
+	int bi, k;
+	memset(&b, 0, sizeof b);
+	snprintf(b.name, sizeof b.name, "block");
+	b.mass = M; b.inertia[0] = b.inertia[1] = b.inertia[2] = I; b.joint = -1;
+	bi = msk_model_add_body(m, &b);
+	memset(&j, 0, sizeof j);
+	snprintf(j.name, sizeof j.name, "ground_block");
+	snprintf(j.kind, sizeof j.kind, "weld");
+	j.parent = 0; j.child = bi;
+	j.p_loc[1] = H; j.p_ori[2] = rz;
+	taxis_c(&j.ax[0], 1, 0, 0); taxis_c(&j.ax[1], 0, 1, 0); taxis_c(&j.ax[2], 0, 0, 1);
+	taxis_c(&j.ax[3], 1, 0, 0); taxis_c(&j.ax[4], 0, 1, 0); taxis_c(&j.ax[5], 0, 0, 1);
+	msk_model_add_joint(m, &j);
+	for (k = 0; k < 6; k++) msk_fn_clear(&j.ax[k].fn);
+	for (k = 0; k < n; k++) {
+		msk_csphere sp;
+		memset(&sp, 0, sizeof sp);
+		snprintf(sp.name, sizeof sp.name, "s%d", k + 1);
+		sp.body = bi;
+		memcpy(sp.loc, loc[k], sizeof sp.loc);
+		sp.r = r;
+		sp.par = *p;
+		msk_model_add_sphere(m, &sp);
+	}
+	return m;
+}
+
+/* static indentation of a sphere carrying F: the force law at rest inverted
+ * by bisection (cf shifts it by ~cf / 2d from the plain Hertz d) */
+static double hertz_depth(const msk_contact_par *p, double r, double F)
+{
+	double lo = -0.01, hi = 0.1, n[3] = { 0, 1, 0 }, v[3] = { 0, 0, 0 }, f[3];
+	int k;
+	for (k = 0; k < 100; k++) {
+		double d = 0.5 * (lo + hi);
+		if (msk_contact_force(p, r, d, n, v, f) < F) lo = d; else hi = d;
+	}
+	return 0.5 * (lo + hi);
+}
+
+static double block_x(const msk_sim *s) { msk_pose X; msk_sim_body_pose(s, 1, &X); return X.p[0]; }
+
+static void sim_tests(void)
+{
+	msk_contact_par p;
+	msk_err e;
+	double R = 0.032;
+	falisse(&p);
+	/* S1. a block on four spheres dropped 1 cm settles; the spheres carry its weight */
+	{
+		double loc[4][3] = { { -0.1, -0.45, -0.1 }, { 0.1, -0.45, -0.1 }, { -0.1, -0.45, 0.1 }, { 0.1, -0.45, 0.1 } };
+		msk_model *m = block(68, 5, 0.45 + R + 0.01, 0, 4, (const double (*)[3])loc, R, &p);
+		msk_scene *sc = msk_scene_new();
+		msk_sim_opts o;
+		msk_sim *s = NULL;
+		double fy = 0, F[3], P[3], T, x[3], f[3], fn, y;
+		int k, rc;
+		msk_sim_opts_default(&o);
+		o.free_pelvis = 1; o.scene = sc;
+		rc = msk_sim_new(m, &o, &s, &e);
+		ok(rc == 0 && msk_sim_nsphere(s) == 4, "block: a simulation with 4 contact spheres");
+		if (rc) return;
+		for (k = 0; k < 1500 && !rc; k++) rc = msk_sim_step(s, &e);
+		for (k = 0; k < 4; k++) { msk_sim_sphere(s, k, x, f, &fn); fy += f[1]; }
+		near(fy, 68 * G, 1e-4 * 68 * G, "block after 1.5 s: the spheres carry its weight (%.3f N)", 68 * G);
+		{
+			msk_pose X;
+			msk_sim_body_pose(s, 1, &X);
+			y = X.p[1];
+		}
+		near(y, 0.45 + R - hertz_depth(&p, R, 68 * G / 4), 2e-5, "block rests at the static Hertz indentation (%.2f mm)", 1e3 * hertz_depth(&p, R, 68 * G / 4));
+		/* msk_sim_grf: no side suffix here, so nothing is grouped */
+		ok(msk_sim_grf(s, 'r', F, P, &T) == 0, "no '_r' bodies: no right foot");
+		msk_sim_free(s);
+		/* below the floor at the start: refused */
+		{
+			double o0[3] = { 0, 0.03, 0 };
+			msk_scene_set_floor(sc, o0, 0, 0);
+			rc = msk_sim_new(m, &o, &s, &e);
+			ok(rc == MSK_ERANGE && strstr(e.msg, "below the floor"), "a sphere starting below the floor: %s", e.msg);
+		}
+		msk_scene_free(sc);
+		msk_model_free(m);
+	}
+	/* S2. sliding at 1 m/s decelerates at mu g (mu_s = mu_d, no viscous friction,
+	 * a transition velocity far below the speed) */
+	{
+		double loc[4][3] = { { -0.2, 0, -0.2 }, { 0.2, 0, -0.2 }, { -0.2, 0, 0.2 }, { 0.2, 0, 0.2 } };
+		double v0[6] = { 0, 0, 0, 2, 0, 0 }, x1, x2, x3, x4, dt = 0.001, a;
+		msk_contact_par q = p;
+		msk_model *m;
+		msk_scene *sc = msk_scene_new();
+		msk_sim_opts o;
+		msk_sim *s = NULL;
+		int k, rc;
+		q.mu_v = 0; q.vt = 0.01;
+		m = block(20, 0.5, R - hertz_depth(&q, R, 20 * G / 4), 0, 4, (const double (*)[3])loc, R, &q);
+		msk_sim_opts_default(&o);
+		o.free_pelvis = 1; o.scene = sc; o.root_v0 = v0; o.step = dt;
+		rc = msk_sim_new(m, &o, &s, &e);
+		if (rc) { ok(0, "sliding block: %s", e.msg); return; }
+		for (k = 0; k < 20 && !rc; k++) rc = msk_sim_step(s, &e);
+		x1 = block_x(s); rc |= msk_sim_step(s, &e); x2 = block_x(s);
+		for (k = 0; k < 179 && !rc; k++) rc = msk_sim_step(s, &e);
+		x3 = block_x(s); rc |= msk_sim_step(s, &e); x4 = block_x(s);
+		a = ((x4 - x3) - (x2 - x1)) / dt / (180 * dt);
+		ok(rc == 0, "sliding block: 201 steps");
+		near(-a, 0.8 * G, 0.001 * 0.8 * G, "sliding at 2 m/s: deceleration mu g = %.4f m/s^2 (0.02-0.2 s)", 0.8 * G);
+		msk_sim_free(s);
+		msk_scene_free(sc);
+		msk_model_free(m);
+	}
+	/* S3. a foot-sized block on a slope: below tan(theta) = mu it sticks (the
+	 * smooth law's creep: the steady slip speed vt tan(theta) / mu at which
+	 * friction balances the slope), above it slides at g (sin - mu cos) */
+	{
+		double loc[4][3] = { { -0.1, 0, -0.04 }, { 0.1, 0, -0.04 }, { -0.1, 0, 0.04 }, { 0.1, 0, 0.04 } };
+		static const double th[2] = { 30, 45 };
+		int t;
+		msk_contact_par q = p;
+		q.mu_v = 0; q.vt = 0.01;
+		for (t = 0; t < 2; t++) {
+			double rz = th[t] * PI / 180, o0[3] = { 0, 0, 0 }, dt = 0.001, d = R - hertz_depth(&q, R, 1.2 * G * cos(rz) / 4);
+			msk_model *m = block(1.2, 0.002, 0, rz, 4, (const double (*)[3])loc, R, &q);
+			msk_scene *sc = msk_scene_new();
+			msk_sim_opts o;
+			msk_sim *s = NULL;
+			msk_pose X;
+			double p1[3], p2[3], p3[3], p4[3], v1, v2;
+			int k, rc;
+			/* the block's centre d above the slope (normal (-sin, cos)) */
+			m->joint[0].p_loc[0] = -sin(rz) * d; m->joint[0].p_loc[1] = cos(rz) * d;
+			msk_scene_set_floor(sc, o0, rz, 0);
+			msk_sim_opts_default(&o);
+			o.free_pelvis = 1; o.scene = sc; o.step = dt;
+			rc = msk_sim_new(m, &o, &s, &e);
+			if (rc) { ok(0, "slope: %s", e.msg); return; }
+			for (k = 0; k < 300 && !rc; k++) rc = msk_sim_step(s, &e);
+			msk_sim_body_pose(s, 1, &X); memcpy(p1, X.p, sizeof p1);
+			rc |= msk_sim_step(s, &e);
+			msk_sim_body_pose(s, 1, &X); memcpy(p2, X.p, sizeof p2);
+			for (k = 0; k < 199 && !rc; k++) rc = msk_sim_step(s, &e);
+			msk_sim_body_pose(s, 1, &X); memcpy(p3, X.p, sizeof p3);
+			rc |= msk_sim_step(s, &e);
+			msk_sim_body_pose(s, 1, &X); memcpy(p4, X.p, sizeof p4);
+			/* speed along the slope, down-slope positive (the slope rises toward +x) */
+			v1 = -((p2[0] - p1[0]) * cos(rz) + (p2[1] - p1[1]) * sin(rz)) / dt;
+			v2 = -((p4[0] - p3[0]) * cos(rz) + (p4[1] - p3[1]) * sin(rz)) / dt;
+			ok(rc == 0, "slope %.0f deg: 501 steps", th[t]);
+			if (t == 0) {
+				near(v2, 0.01 * tan(rz) / 0.8, 0.02 * 0.01 * tan(rz) / 0.8, "slope 30 deg < atan(mu) = 38.7: sticks (creep %.2f mm/s)", 10 * tan(rz) / 0.8);
+				near(v2 - v1, 0, 0.01 * 0.01 * tan(rz) / 0.8, "slope 30 deg: steady (0.3 s to 0.5 s: a 45 deg slope gains 0.28 m/s)");
+			} else {
+				double a = (v2 - v1) / (200 * dt), want = G * (sin(rz) - 0.8 * cos(rz));
+				near(a, want, 0.002 * want, "slope 45 deg > atan(mu): slides at g (sin - mu cos) = %.4f m/s^2", want);
+			}
+			msk_sim_free(s);
+			msk_scene_free(sc);
+			msk_model_free(m);
+		}
+	}
+	/* S4. a ball dropped on a step's edge (a box through ODE's collision):
+	 * without friction the impulse is along the normal from the edge to the
+	 * centre at contact, here 30 deg from the vertical */
+	{
+		double loc[1][3] = { { 0, 0, 0 } }, bc[3] = { -0.5, -0.5, 0 }, bs[3] = { 1, 1, 1 }, o0[3] = { 0, -2, 0 };
+		msk_contact_par q = p;
+		msk_model *m;
+		msk_scene *sc = msk_scene_new();
+		msk_sim_opts o;
+		msk_sim *s = NULL;
+		double xa, xb, ya, yb, x0, y0, dt = 0.0002, ang, vx, vy;
+		int k, rc;
+		/* stiff (E 1e8) and slow (1 cm drop): the ball moves little
+		 * around the edge during the contact */
+		q.mu_s = q.mu_d = q.mu_v = 0;
+		q.stiffness = 1e8;
+		m = block(1, 4e-4, R * cos(30 * PI / 180) + 0.02, 0, 1, (const double (*)[3])loc, R, &q);
+		m->joint[0].p_loc[0] = R * sin(30 * PI / 180);
+		msk_scene_set_floor(sc, o0, 0, 0);
+		msk_scene_add_box(sc, bc, bs, 0, 0);
+		msk_sim_opts_default(&o);
+		o.free_pelvis = 1; o.scene = sc; o.step = dt;
+		rc = msk_sim_new(m, &o, &s, &e);
+		if (rc) { ok(0, "ball: %s", e.msg); return; }
+		/* fall to 2 cm above the contact height r cos 30, then through the impact */
+		for (k = 0; k < 20000 && !rc; k++) {
+			msk_pose X;
+			msk_sim_body_pose(s, 1, &X);
+			if (X.p[1] < R * cos(30 * PI / 180) + 0.01) break;
+			rc = msk_sim_step(s, &e);
+		}
+		{ msk_pose X; msk_sim_body_pose(s, 1, &X); x0 = X.p[0]; y0 = X.p[1]; }
+		rc |= msk_sim_step(s, &e);
+		{ msk_pose X; msk_sim_body_pose(s, 1, &X); vx = (X.p[0] - x0) / dt; vy = (X.p[1] - y0) / dt; }
+		for (k = 0; k < 400 && !rc; k++) rc = msk_sim_step(s, &e);       /* 80 ms: the contact is over */
+		{ msk_pose X; msk_sim_body_pose(s, 1, &X); xa = X.p[0]; ya = X.p[1]; }
+		rc |= msk_sim_step(s, &e);
+		{ msk_pose X; msk_sim_body_pose(s, 1, &X); xb = X.p[0]; yb = X.p[1]; }
+		/* velocity change over the impact, gravity's part taken out: about
+		 * the normal at first touch, 30 deg from the vertical (more: the
+		 * ball turns around the edge while it is in contact) */
+		ang = atan2((xb - xa) / dt - vx, (yb - ya) / dt - vy + G * 401 * dt) * 180 / PI;
+		ok(rc == 0, "ball on the edge: the run");
+		ok(ang > 30 && ang < 34, "edge impulse about the contact normal at touch, 30 deg from vertical (%.3f)", ang);
+		{
+			/* the same impact integrated on the edge's exact geometry */
+			double st[4] = { x0 + 0.5 * vx * dt, y0 + 0.5 * vy * dt, vx, vy };
+			edge_ref(&q, R, 1, st, 401 * dt);
+			near((xb - xa) / dt, st[2], 1e-4 * sqrt(vx * vx + vy * vy), "edge: rebound vx as the exact edge geometry gives (%.5f m/s)", st[2]);
+			near((yb - ya) / dt, st[3], 1e-4 * sqrt(vx * vx + vy * vy), "edge: rebound vy as the exact edge geometry gives (%.5f m/s)", st[3]);
+		}
+		msk_sim_free(s);
+		msk_scene_free(sc);
+		msk_model_free(m);
+	}
+}
+
+/* the default model standing: free pelvis, knees and ankles at 22 deg
+ * (the statue's centre of mass over its spheres: at 0 deg it lies 1.2 cm
+ * behind the ankles and the locked model tips backwards; man/simulate.1),
+ * dropped 1 cm onto a level floor */
+static double stand_pose(msk_model *m, double *q, msk_scene *sc)
+{
+	static const char *cn[] = { "knee_angle_r", "knee_angle_l", "ankle_angle_r", "ankle_angle_l" };
+	msk_pose *P = calloc((size_t)m->nbody, sizeof *P);
+	double low = 1e9, o0[3] = { 0, 0, 0 };
+	int i;
+	msk_model_default_q(m, q);
+	for (i = 0; i < 4; i++) q[msk_model_coord(m, cn[i])] = 22 * PI / 180;
+	msk_model_couple(m, q);
+	msk_kin_poses(m, q, P);
+	for (i = 0; i < m->nsphere; i++) {
+		double x[3];
+		msk_pose_apply(&P[m->sphere[i].body], m->sphere[i].loc, x);
+		if (x[1] - m->sphere[i].r < low) low = x[1] - m->sphere[i].r;
+	}
+	o0[1] = low - 0.01;
+	msk_scene_set_floor(sc, o0, 0, 0);
+	free(P);
+	return low;
+}
+
+/* root angles and position, and every free coordinate */
+static int state_vec(const msk_model *m, const msk_sim *s, double *v)
+{
+	msk_pose X;
+	double a[3];
+	int c, n = 0;
+	msk_sim_body_pose(s, 1, &X);
+	msk_sim_angles_zxy(X.R, a);
+	for (c = 0; c < 3; c++) v[n++] = a[c];
+	for (c = 0; c < m->ncoord; c++) if (msk_sim_coord_free(s, c)) v[n++] = msk_sim_q(s)[c];
+	return n;
+}
+
+/* the name of entry i of state_vec */
+static const char *state_name(const msk_model *m, const msk_sim *s, int i)
+{
+	static const char *rn[3] = { "pelvis_tilt", "pelvis_list", "pelvis_rotation" };
+	int c, n = 3;
+	if (i < 3) return i >= 0 ? rn[i] : "-";
+	for (c = 0; c < m->ncoord; c++) if (msk_sim_coord_free(s, c) && n++ == i) return m->coord[c].name;
+	return "-";
+}
+
+/* stance convergence: the standing model, every joint free, muscles at a
+ * constant 5 % (it sinks into a crouch on its feet), 0.5 s at the mode's
+ * step h and h/4, compared at every coarse step: the pelvis angles and every
+ * free coordinate within 0.5 deg */
+static void stance_convergence(msk_model *m, const msk_surr *S)
+{
+	double H = S ? MSK_SIM_FAST_STEP : MSK_SIM_STEP, maxd = 0, tw = 0, *q0 = malloc(sizeof(double) * (size_t)m->ncoord);
+	int r, i, k, worst = -1, rc = 0, nco = (int)floor(0.5 / H + 0.5), nv = 0;
+	double *u = calloc((size_t)m->nmus, sizeof(double)), *va = malloc(sizeof(double) * (size_t)(m->ncoord + 3) * (size_t)(nco + 1));
+	double v[512];
+	const char *mode = S ? "fast mode" : "default mode", *wname = "-";
+	msk_scene *sc = msk_scene_new();
+	msk_err err;
+	stand_pose(m, q0, sc);
+	for (i = 0; i < m->nmus; i++) u[i] = 0.05;
+	for (r = 0; r < 2 && !rc; r++) {
+		msk_sim *s = NULL;
+		msk_sim_opts o;
+		double h = r ? H / 4 : H, fmin = 1e9;
+		int per = r ? 4 : 1, n = nco * per;
+		msk_sim_opts_default(&o);
+		o.fast = S != NULL; o.surr = S; o.step = h;
+		o.free_pelvis = 1; o.scene = sc; o.q0 = q0;
+		if (msk_sim_new(m, &o, &s, &err) || msk_sim_start(s, u, &err)) { ok(0, "%s stance: %s", mode, err.msg); msk_sim_free(s); break; }
+		for (k = 1; k <= n && !rc; k++) {
+			msk_sim_set_excitation(s, u);
+			rc = msk_sim_step(s, &err);
+			if (rc || k % per) continue;
+			nv = state_vec(m, s, v);
+			if (k * h > 0.1) {
+				double F[3], P[3], T, fy;
+				msk_sim_grf(s, 'r', F, P, &T);
+				fy = F[1];
+				msk_sim_grf(s, 'l', F, P, &T);
+				if (fy < fmin) fmin = fy;
+				if (F[1] < fmin) fmin = F[1];
+			}
+			for (i = 0; i < nv; i++) {
+				double d;
+				if (r == 0) va[(size_t)(k / per) * (size_t)(m->ncoord + 3) + (size_t)i] = v[i];
+				else if ((d = fabs(v[i] - va[(size_t)(k / per) * (size_t)(m->ncoord + 3) + (size_t)i])) > maxd) { maxd = d; worst = i; tw = k * h; }
+			}
+		}
+		if (r == 1) wname = state_name(m, s, worst);
+		ok(rc == 0 && fmin > 100, "%s stance, 0.5 s at h = %g ms: both feet on the floor after 0.1 s (smallest vertical force %.0f N)", mode, h * 1e3, fmin);
+		msk_sim_free(s);
+	}
+	ok(maxd < 0.5 * PI / 180, "%s stance convergence: pelvis angles and every free coordinate at h = %g ms vs %g ms within 0.5 deg at every step over 0.5 s (largest %.3f deg, %s at %.3f s)",
+	   mode, H * 1e3, H * 250, maxd * 180 / PI, wname, tw);
+	msk_scene_free(sc);
+	free(u); free(va); free(q0);
+}
+
+/* standing still: the locked model dropped 1 cm settles on its 12 spheres;
+ * their vertical forces sum to body weight, the centre of pressure between
+ * the feet */
+static void standing(msk_model *m0)
+{
+	msk_model *m = NULL;
+	msk_scene *sc = msk_scene_new();
+	msk_sim_opts o;
+	msk_sim *s = NULL;
+	msk_err err;
+	double *q0 = malloc(sizeof(double) * (size_t)m0->ncoord), W, F[3], P[3], T, Fl[3], Pl[3], Tl, fy = 0;
+	int c, k, rc;
+	/* a copy with every independent coordinate locked at the pose (simulate -K) */
+	{
+		char path[] = "/tmp/test_contact_mXXXXXX";
+		int fd = mkstemp(path);
+		FILE *fp = fd >= 0 ? fdopen(fd, "w+") : NULL;
+		if (!fp || msk_model_write(m0, fp) || fseek(fp, 0, SEEK_SET) || msk_model_read(fp, path, &m, &err)) { ok(0, "model copy"); if (fp) fclose(fp); unlink(path); free(q0); msk_scene_free(sc); return; }
+		fclose(fp);
+		unlink(path);
+	}
+	stand_pose(m, q0, sc);
+	for (c = 0; c < m->ncoord; c++) if (m->coord[c].indep < 0) { m->coord[c].locked = 1; m->coord[c].def = q0[c]; }
+	W = msk_model_total_mass(m) * G;
+	msk_sim_opts_default(&o);
+	o.free_pelvis = 1; o.scene = sc; o.q0 = q0;
+	rc = msk_sim_new(m, &o, &s, &err);
+	ok(rc == 0 && msk_sim_nsphere(s) == 12, "standing: the default model with its 12 contact spheres (%s)", rc ? err.msg : "ok");
+	if (rc) { msk_model_free(m); msk_scene_free(sc); free(q0); return; }
+	for (k = 0; k < 3000 && !rc; k++) rc = msk_sim_step(s, &err);
+	ok(rc == 0, "standing: 3 s");
+	msk_sim_grf(s, 'r', F, P, &T);
+	msk_sim_grf(s, 'l', Fl, Pl, &Tl);
+	for (k = 0; k < 12; k++) { double x[3], f[3], fn; msk_sim_sphere(s, k, x, f, &fn); fy += f[1]; }
+	near(F[1] + Fl[1], W, 0.005 * W, "standing: the feet carry body weight within 0.5 %% (%.2f N of %.2f N)", F[1] + Fl[1], W);
+	near(fy, F[1] + Fl[1], 1e-9 * W, "standing: the feet's loads are the spheres' sum");
+	near(F[1], Fl[1], 0.01 * W, "standing: half on each foot");
+	{
+		/* the whole centre of pressure: between the feet (z), under the centre of mass (x) */
+		double pz = (P[2] * F[1] + Pl[2] * Fl[1]) / (F[1] + Fl[1]), px = (P[0] * F[1] + Pl[0] * Fl[1]) / (F[1] + Fl[1]);
+		msk_pose X;
+		ok(P[2] > 0.05 && Pl[2] < -0.05 && fabs(pz) < 1e-3, "standing: centre of pressure between the feet (right %.3f m, left %.3f m, both %.4f m)", P[2], Pl[2], pz);
+		ok(px > -0.22 && px < 0.05, "standing: centre of pressure within the feet's length (%.3f m)", px);
+		msk_sim_body_pose(s, 1, &X);
+		(void)X;
+	}
+	msk_sim_free(s);
+	msk_scene_free(sc);
+	msk_model_free(m);
+	free(q0);
 }
 
 int main(void)
@@ -219,6 +637,22 @@ int main(void)
 		ok(rc == 0 && s && s->nbox == 2 && fabs(s->p0[1] - 0.01) < 1e-15 && fabs(s->box[1].rot[0] - 10 * PI / 180) < 1e-15, "good scene: a floor and two boxes");
 		msk_scene_free(s);
 		unlink(path);
+	}
+	sim_tests();
+	{
+		msk_model *m = NULL;
+		msk_err err;
+		if (msk_model_open("default", &m, &err)) printf("# cannot open the default model: %s\n", err.msg);
+		ok(m != NULL, "the default model");
+		if (m) {
+			msk_surr *S = NULL;
+			standing(m);
+			stance_convergence(m, NULL);
+			if (msk_surr_new(m, NULL, &S, &err)) ok(0, "fit of the default model: %s", err.msg);
+			else stance_convergence(m, S);
+			msk_surr_free(S);
+			msk_model_free(m);
+		}
 	}
 	return tap_done();
 }
