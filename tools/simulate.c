@@ -128,9 +128,9 @@ static int parse(int argc, char **argv, struct opts *o)
 			char *dup = strdup(optarg), *save = NULL, *t;
 			int k = 0, bad = !dup;
 			for (t = dup ? strtok_r(dup, ":", &save) : NULL; t && !bad; t = strtok_r(NULL, ":", &save), k++)
-				if (k >= 3 || num_arg(t, &v[k]) || !(v[k] > 0)) bad = 1;
+				if (k >= 3 || num_arg(t, &v[k]) || !(v[k] >= 0)) bad = 1;
 			free(dup);
-			if (bad || k == 0) { fprintf(stderr, PROG ": -U: want TMAX[:WMAX[:PMAX]], positive numbers (N m, deg/s, W), found '%s'\n", optarg); return 2; }
+			if (bad || k == 0) { fprintf(stderr, PROG ": -U: want TMAX[:WMAX[:PMAX]], numbers >= 0 (N m, deg/s, W; 0: none), found '%s'\n", optarg); return 2; }
 			o->act = optarg; o->act_t = v[0]; o->act_w = v[1] * DEG; o->act_p = v[2];
 			break;
 		}
