@@ -24,7 +24,7 @@
  *             below the transition velocity the smooth friction is a
  *             damper mu fn / vt, ~200 N s/m per sphere of a standing foot,
  *             which an explicit step would not hold on a light segment),
- *             bounded by the law's peak mu_s fn (+ mu_v fn |vt|).
+ *             unbounded rows (re-linearised every step).
  * (cfm = 1/g, c = v_{n-1/2} + f_0 / g; ODE's dContactSoftCFM/MotionN rows
  * and its force-dependent slip, dContactSlip1/2 with dContactMotion1/2.)
  * The applied forces are read back from the joints' feedback. */
@@ -145,7 +145,7 @@ void sim_contact_forces(msk_sim *s)
 		msk_pose_apply(&s->P[sp->body], sp->loc, x);
 		nc = msk_scene_sphere(s->o.scene, x, sp->r, cp, MAXC);
 		for (j = 0; j < nc; j++) {
-			double v[3] = { 0, 0, 0 }, vs, v1, v2, t2[3], g, cap;
+			double v[3] = { 0, 0, 0 }, vs, v1, v2, t2[3], g;
 			msk_contact_lin L;
 			int ci = c->nc++;
 			if (host) {
@@ -186,9 +186,12 @@ void sim_contact_forces(msk_sim *s)
 				ct.surface.soft_erp = 0;
 				ct.surface.soft_cfm = 1 / g;
 				ct.surface.motionN = vs + L.fn / g;
-				/* friction rows: implicit dampers about the current force */
-				cap = L.fn * ((sp->par.mu_s > sp->par.mu_d ? sp->par.mu_s : sp->par.mu_d) + sp->par.mu_v * (fabs(v1) + 1)) + 1e-6;
-				ct.surface.mu = ct.surface.mu2 = cap;
+				/* friction rows: implicit dampers about the current force,
+				 * unbounded (ODE then factors them instead of pivoting them
+				 * in its LCP: a third of the contact's cost); the law is
+				 * re-linearised every step, so the Coulomb bound is kept
+				 * up to one step's change of the slip speed */
+				ct.surface.mu = ct.surface.mu2 = dInfinity;
 				{
 					double c1 = L.c1 > 1e-9 ? L.c1 : 1e-9, c2 = L.c2 > 1e-9 ? L.c2 : 1e-9;
 					double f1 = dot(L.ft, L.t1);

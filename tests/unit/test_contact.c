@@ -525,6 +525,44 @@ int main(void)
 		ok(f[2] < 0 && f[0] == 0, "friction opposes the slip direction");
 	}
 
+	/* the linearisation of the implicit step against central differences */
+	{
+		static const double d[] = { 0.002, 0.008 }, vv[][3] = { { 0.05, -0.1, 0.02 }, { 0.5, 0.2, -0.3 } };
+		double worst = 0, h = 1e-7;
+		int i, j, k;
+		p.mu_s = 1.0;
+		for (i = 0; i < 2; i++)
+			for (j = 0; j < 2; j++) {
+				msk_contact_lin L, A, B;
+				double v[3], vt[3], s0, vp[3], vm[3], fa, fb, t2[3], q;
+				memcpy(v, vv[j], sizeof v);
+				msk_contact_force_lin(&p, R, d[i], n, v, &L);
+				fa = msk_contact_force(&p, R, d[i], n, v, f);
+				q = fabs(L.fn - fa) / fa; if (q > worst) worst = q;
+				for (k = 0; k < 3; k++) { q = fabs(L.ft[k] - (f[k] - fa * n[k])) / fa; if (q > worst) worst = q; }
+				msk_contact_force_lin(&p, R, d[i] + h, n, v, &A);
+				msk_contact_force_lin(&p, R, d[i] - h, n, v, &B);
+				q = fabs((A.fn - B.fn) / (2 * h) - L.dfn_dd) / fabs(L.dfn_dd); if (q > worst) worst = q;
+				for (k = 0; k < 3; k++) { vp[k] = v[k] - h * n[k]; vm[k] = v[k] + h * n[k]; }   /* vn = -v.n */
+				msk_contact_force_lin(&p, R, d[i], n, vp, &A);
+				msk_contact_force_lin(&p, R, d[i], n, vm, &B);
+				q = fabs((A.fn - B.fn) / (2 * h) - L.dfn_dvn) / fabs(L.dfn_dvn); if (q > worst) worst = q;
+				/* along the slip (normal force held: ft / fn as a function of the slip) */
+				for (k = 0; k < 3; k++) vt[k] = v[k] - (v[0] * n[0] + v[1] * n[1] + v[2] * n[2]) * n[k];
+				s0 = sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+				for (k = 0; k < 3; k++) { vp[k] = v[k] + h * L.t1[k]; vm[k] = v[k] - h * L.t1[k]; }
+				msk_contact_force_lin(&p, R, d[i], n, vp, &A);
+				msk_contact_force_lin(&p, R, d[i], n, vm, &B);
+				fa = sqrt(A.ft[0] * A.ft[0] + A.ft[1] * A.ft[1] + A.ft[2] * A.ft[2]) / A.fn * L.fn;
+				fb = sqrt(B.ft[0] * B.ft[0] + B.ft[1] * B.ft[1] + B.ft[2] * B.ft[2]) / B.fn * L.fn;
+				q = fabs((fa - fb) / (2 * h) - L.c1) / fabs(L.c1); if (q > worst) worst = q;
+				msk_v3_cross(n, L.t1, t2);
+				q = fabs(L.c2 - sqrt(L.ft[0] * L.ft[0] + L.ft[1] * L.ft[1] + L.ft[2] * L.ft[2]) / s0) / L.c2; if (q > worst) worst = q;
+			}
+		ok(worst < 1e-5, "linearisation: fn, ft as the force law, dfn/dd, dfn/dvn, friction damping along the slip against central differences, across it the secant (worst rel %.2g)", worst);
+		falisse(&p);
+	}
+
 	/* 2. restitution against the Hunt-Crossley closed form over impact speed */
 	{
 		static const double v0[] = { 0.1, 0.3, 1, 2 };
