@@ -12,9 +12,11 @@ SAN     ?= 0
 CC      ?= cc
 CXX     ?= c++
 
-PKGS    := ode ccd nlopt lcm libxml-2.0 eigen3
+# libccd is not in the link: ODE links it itself for its convex pairs, and msk
+# calls none of its functions (sphere-box is ODE's own collider; README)
+PKGS    := ode nlopt lcm libxml-2.0 eigen3
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-PKG_LIBS   = $(shell pkg-config --libs ode ccd nlopt lcm libxml-2.0 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs ode nlopt lcm libxml-2.0 2>/dev/null)
 
 OPT     ?= -O2
 ifeq ($(SAN),1)

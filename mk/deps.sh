@@ -3,7 +3,7 @@
 # Run by `make`, `make check` and `make report` before anything else; it does
 # nothing (and needs no network) when everything is present.
 set -u
-PKGS="build-essential pkg-config libode-dev libeigen3-dev libnlopt-dev libccd-dev \
+PKGS="build-essential pkg-config libode-dev libeigen3-dev libnlopt-dev \
 liblcm-dev liblcm-bin libglib2.0-dev libsuitesparse-dev libxml2-dev gnuplot-nox gawk"
 missing=""
 for p in $PKGS; do
