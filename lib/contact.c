@@ -281,15 +281,33 @@ int msk_scene_sphere(msk_scene *s, const double c[3], double r, msk_contact_pt *
 }
 
 /* ---- the scene table ---- */
+static int scene_tab(msk_tab *t, const char *path, msk_scene **out, msk_err *err);
+
 int msk_scene_read(const char *path, msk_scene **out, msk_err *err)
 {
-	static const char *cols[] = { "kind", "x", "y", "z", "sx", "sy", "sz", "rz", "rx" };
 	msk_tab *t = NULL;
+	int rc;
+	*out = NULL;
+	if ((rc = msk_tab_read(path, &t, err))) return rc;
+	return scene_tab(t, path, out, err);
+}
+
+int msk_scene_read_fp(FILE *fp, const char *name, msk_scene **out, msk_err *err)
+{
+	msk_tab *t = NULL;
+	int rc;
+	*out = NULL;
+	if ((rc = msk_tab_read_fp(fp, name, &t, err))) return rc;
+	return scene_tab(t, name, out, err);
+}
+
+/* the scene from its table (freed here) */
+static int scene_tab(msk_tab *t, const char *path, msk_scene **out, msk_err *err)
+{
+	static const char *cols[] = { "kind", "x", "y", "z", "sx", "sy", "sz", "rz", "rx" };
 	msk_scene *s = NULL;
 	int rc, col[9], k, nfloor = 0;
 	long r;
-	*out = NULL;
-	if ((rc = msk_tab_read(path, &t, err))) return rc;
 	if (!(s = msk_scene_new())) { msk_tab_free(t); return msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory"); }
 	snprintf(s->file, sizeof s->file, "%s", path);
 	for (k = 0; k < 9; k++)

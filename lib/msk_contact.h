@@ -86,6 +86,7 @@ void msk_scene_free(msk_scene *s);
  * One floor row at most (default: y = 0, level).  Bad numbers, unknown
  * kinds, non-positive box sizes: MSK_EPARSE / MSK_ERANGE with file:line:col. */
 int msk_scene_read(const char *path, msk_scene **out, msk_err *err);
+int msk_scene_read_fp(FILE *fp, const char *name, msk_scene **out, msk_err *err);
 /* Add a box (size > 0, finite) and/or set the floor (height through p0,
  * slopes rz, rx in rad).  0 or MSK_E*. */
 int msk_scene_add_box(msk_scene *s, const double c[3], const double size[3], double rz, double rx);
