@@ -21,7 +21,7 @@
 static double now(void)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);   /* CPU time: steadier than the wall clock on a loaded machine */
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -67,7 +67,7 @@ static double run(const msk_model *m, const msk_surr *S, double T, int kind, msk
 		msk_sim_free(s);
 	}
 	free(u);
-	printf("contact%s: %s, %ld steps of %g ms in %.3f s wall: %.2f us per step\n", S ? " -f" : "",
+	printf("contact%s: %s, %ld steps of %g ms in %.3f s CPU: %.2f us per step\n", S ? " -f" : "",
 	       kind == 0 ? "pelvis fixed" : kind == 1 ? "pelvis free, no contact" : "pelvis free, 12 contact spheres on the floor",
 	       steps, (S ? MSK_SIM_FAST_STEP : MSK_SIM_STEP) * 1e3, wall, 1e6 * wall / (double)steps);
 	return 1e6 * wall / (double)steps;

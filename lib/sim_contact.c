@@ -11,22 +11,30 @@
  * sum Q_k d_k on the child and its reaction on the parent (the dual basis,
  * as the fast mode's joint torques).
  *
- * A contact in touch (normal force above 1 mN) is an ODE contact joint whose
- * rows make the force law linearly implicit, as the passive moments are
+ * A contact in touch (normal force above 1 mN) gets three ODE rows that make
+ * the force law linearly implicit, as the passive moments are
  * (sim_passive.c, pas_motor): ODE solves each row's force
  * lambda = (c - J v_{n+1/2}) / cfm with the bodies' next velocities, and
  *   normal:   lambda = fn(d_n, v_{n-1/2}) - g (vs_{n+1/2} - vs_{n-1/2}),
  *             g = dfn/dvn / 2 + h dfn/dd / 2   (vs the separation speed;
  *             centred damping, the stiffness acting on the speed change:
- *             stable at any step), lambda >= 0;
+ *             stable at any step);
  *   friction: lambda = ft(v_{n-1/2}) - c (vt_{n+1/2} - vt_{n-1/2}) along the
  *             slip and across it (c the law's damping, fully implicit:
  *             below the transition velocity the smooth friction is a
  *             damper mu fn / vt, ~200 N s/m per sphere of a standing foot,
- *             which an explicit step would not hold on a light segment),
- *             unbounded rows (re-linearised every step).
- * (cfm = 1/g, c = v_{n-1/2} + f_0 / g; ODE's dContactSoftCFM/MotionN rows
- * and its force-dependent slip, dContactSlip1/2 with dContactMotion1/2.)
+ *             which an explicit step does not hold on a light segment: a
+ *             1.2 kg block chattered, and the free model's subtalar joint
+ *             diverged within 32 ms); where c is ~0 (the Coulomb range)
+ *             the friction is applied as it is.
+ * (cfm = 1/g, c = v_{n-1/2} + f_0 / g.)  Each row is a distance joint
+ * (dJointCreateDBall) from the contact point to a world point 1 m away
+ * along the normal, the slip and the direction across it: its Jacobian is
+ * the point's velocity along that line, and its row is unbounded, so ODE
+ * factors it instead of pivoting it in its LCP (ODE's contact joint has a
+ * bounded normal row: measured 1.3-1.8x the contact cost).  The price: the
+ * normal row can pull during the one step in which a sphere leaves the
+ * floor (the law is re-linearised every step).
  * The applied forces are read back from the joints' feedback. */
 #include "sim_impl.h"
 
@@ -38,13 +46,13 @@
 struct sim_ct {
 	int n;                  /* spheres (0 without a scene) */
 	double (*x)[3], (*f)[3], *fn;
-	dJointGroupID jg;       /* this step's contact joints */
+	dJointGroupID jg;       /* this step's contact rows (DBall joints) */
 	int nc;                 /* contacts of this step */
 	int *csph;              /* per contact: sphere */
 	double (*cx)[3], (*cfe)[3], *cfn;   /* contact point, explicit force (no joint), normal force */
 	double (*cn)[3];        /* normal */
-	dJointFeedback *fb;
-	int *cj;                /* 1: a joint (force from fb), 0: explicit */
+	dJointFeedback *fb;     /* three per contact: its rows' forces */
+	int *cj;                /* 1: rows (force from fb), 0: explicit */
 	char *side;             /* per sphere: 'r', 'l' or 0 */
 	double *tau;            /* applied external torques [ncoord] */
 	int *tj, *tk;           /* per coordinate: joint and axis (-1: cannot take a torque) */
@@ -85,7 +93,7 @@ int sim_contact_setup(msk_sim *s, msk_err *err)
 	c->cfe = calloc((size_t)c->n * MAXC, sizeof *c->cfe);
 	c->cn = calloc((size_t)c->n * MAXC, sizeof *c->cn);
 	c->cfn = calloc((size_t)c->n * MAXC, sizeof *c->cfn);
-	c->fb = calloc((size_t)c->n * MAXC, sizeof *c->fb);
+	c->fb = calloc((size_t)c->n * MAXC * 3, sizeof *c->fb);
 	c->cj = calloc((size_t)c->n * MAXC, sizeof *c->cj);
 	if (!c->x || !c->f || !c->fn || !c->side || !c->csph || !c->cx || !c->cfe || !c->cn || !c->cfn || !c->fb || !c->cj ||
 	    !(c->jg = dJointGroupCreate(0)))
@@ -167,43 +175,49 @@ void sim_contact_forces(msk_sim *s)
 				continue;
 			}
 			{
-				dContact ct;
-				dJointID jc;
-				memset(&ct, 0, sizeof ct);
+				/* three rows, each a distance joint (dJointCreateDBall)
+				 * from the contact point to a world point 1 m away along
+				 * the normal, the slip direction and the one across it:
+				 * its row's Jacobian is the contact point's velocity along
+				 * that line, and DBall rows are unbounded, so ODE factors
+				 * them instead of pivoting them in its LCP.  The row solves
+				 * lambda = (c - J v_{n+1/2}) / cfm with c = (erp / h)
+				 * (target - distance): erp 1, target = distance + h c. */
+				double dir[3][3], vel[3], g3[3], f3[3];
+				int r2, k2;
 				msk_v3_cross(cp[j].n, L.t1, t2);
+				for (k2 = 0; k2 < 3; k2++) { dir[0][k2] = cp[j].n[k2]; dir[1][k2] = L.t1[k2]; dir[2][k2] = t2[k2]; }
 				vs = dot(v, cp[j].n);
 				v1 = dot(v, L.t1);
 				v2 = dot(v, t2);
-				ct.geom.pos[0] = cp[j].x[0]; ct.geom.pos[1] = cp[j].x[1]; ct.geom.pos[2] = cp[j].x[2];
-				ct.geom.normal[0] = cp[j].n[0]; ct.geom.normal[1] = cp[j].n[1]; ct.geom.normal[2] = cp[j].n[2];
-				ct.geom.depth = 0;
-				ct.fdir1[0] = L.t1[0]; ct.fdir1[1] = L.t1[1]; ct.fdir1[2] = L.t1[2];
-				ct.surface.mode = dContactMu2 | dContactFDir1 | dContactSoftCFM | dContactSoftERP | dContactMotionN |
-				                  dContactMotion1 | dContactMotion2 | dContactSlip1 | dContactSlip2;
-				/* normal row: centred damping, stiffness on the speed change */
+				/* normal: centred damping, stiffness on the speed change */
 				g = 0.5 * L.dfn_dvn + 0.5 * s->h * L.dfn_dd;
-				if (g < 1e-9) g = 1e-9;
-				ct.surface.soft_erp = 0;
-				ct.surface.soft_cfm = 1 / g;
-				ct.surface.motionN = vs + L.fn / g;
-				/* friction rows: implicit dampers about the current force,
-				 * unbounded (ODE then factors them instead of pivoting them
-				 * in its LCP: a third of the contact's cost); the law is
-				 * re-linearised every step, so the Coulomb bound is kept
-				 * up to one step's change of the slip speed */
-				ct.surface.mu = ct.surface.mu2 = dInfinity;
-				{
-					double c1 = L.c1 > 1e-9 ? L.c1 : 1e-9, c2 = L.c2 > 1e-9 ? L.c2 : 1e-9;
-					double f1 = dot(L.ft, L.t1);
-					ct.surface.slip1 = 1 / c1;
-					ct.surface.slip2 = 1 / c2;
-					ct.surface.motion1 = v1 + f1 / c1;
-					ct.surface.motion2 = v2;
+				g3[0] = g > 1e-9 ? g : 1e-9;
+				g3[1] = L.c1;
+				g3[2] = L.c2;
+				vel[0] = vs; vel[1] = v1; vel[2] = v2;
+				f3[0] = L.fn; f3[1] = dot(L.ft, L.t1); f3[2] = 0;
+				for (r2 = 0; r2 < 3; r2++) {
+					dJointID jd;
+					double a2[3], tgt = 1 + s->h * (vel[r2] + f3[r2] / g3[r2]);
+					memset(&c->fb[3 * ci + r2], 0, sizeof c->fb[3 * ci + r2]);
+					if (g3[r2] < 1e-3 || !(tgt > 0.5 && tgt < 1.5)) {
+						/* no damping to make implicit (the Coulomb range)
+						 * or a target beyond the lever: the force as it is */
+						for (k2 = 0; k2 < 3; k2++) c->fb[3 * ci + r2].f1[k2] = f3[r2] * dir[r2][k2];
+						dBodyAddForceAtPos(s->b[host].id, f3[r2] * dir[r2][0], f3[r2] * dir[r2][1], f3[r2] * dir[r2][2], cp[j].x[0], cp[j].x[1], cp[j].x[2]);
+						continue;
+					}
+					jd = dJointCreateDBall(s->w, c->jg);
+					for (k2 = 0; k2 < 3; k2++) a2[k2] = cp[j].x[k2] - dir[r2][k2];
+					dJointAttach(jd, s->b[host].id, 0);
+					dJointSetDBallAnchor1(jd, cp[j].x[0], cp[j].x[1], cp[j].x[2]);
+					dJointSetDBallAnchor2(jd, a2[0], a2[1], a2[2]);
+					dJointSetDBallDistance(jd, tgt);
+					dJointSetDBallParam(jd, dParamERP, 1);
+					dJointSetDBallParam(jd, dParamCFM, 1 / g3[r2]);
+					dJointSetFeedback(jd, &c->fb[3 * ci + r2]);
 				}
-				jc = dJointCreateContact(s->w, c->jg, &ct);
-				dJointAttach(jc, s->b[host].id, 0);
-				dJointSetFeedback(jc, &c->fb[ci]);
-				memset(&c->fb[ci], 0, sizeof c->fb[ci]);
 				c->cj[ci] = 1;
 			}
 		}
@@ -242,9 +256,11 @@ static void gather(const msk_sim *s)
 		for (k = 0; k < 3; k++) { c->f[i][k] = 0; c->x[i][k] = x[k] - sp->r * s->o.scene->n[k]; }
 		w[i] = 0;
 	}
+	for (ci = 0; ci < c->nc; ci++)
+		if (c->cj[ci]) for (k = 0; k < 3; k++) c->cfe[ci][k] = c->fb[3 * ci].f1[k] + c->fb[3 * ci + 1].f1[k] + c->fb[3 * ci + 2].f1[k];
 	for (ci = 0; ci < c->nc; ci++) {
 		int sp = c->csph[ci];
-		const double *f = c->cj[ci] ? c->fb[ci].f1 : c->cfe[ci];
+		const double *f = c->cfe[ci];
 		double fn = dot(f, c->cn[ci]);
 		for (k = 0; k < 3; k++) c->f[sp][k] += f[k];
 		w[sp] += fabs(fn);
@@ -255,7 +271,7 @@ static void gather(const msk_sim *s)
 			const double *f;
 			double fn;
 			if (c->csph[ci] != i) continue;
-			f = c->cj[ci] ? c->fb[ci].f1 : c->cfe[ci];
+			f = c->cfe[ci];
 			fn = fabs(dot(f, c->cn[ci]));
 			for (k = 0; k < 3; k++) xs[k] += fn * c->cx[ci][k];
 			ws += fn;
@@ -266,7 +282,7 @@ static void gather(const msk_sim *s)
 			double fnt = 0;
 			for (ci = 0; ci < c->nc; ci++)
 				if (c->csph[ci] == i) {
-					const double *f = c->cj[ci] ? c->fb[ci].f1 : c->cfe[ci];
+					const double *f = c->cfe[ci];
 					fnt += dot(f, c->cn[ci]);
 				}
 			w[i] = fnt;
