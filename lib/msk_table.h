@@ -62,7 +62,7 @@ enum {
 	MSK_Q_ANY = 0,      /* any known unit, converted */
 	MSK_Q_TIME, MSK_Q_LENGTH, MSK_Q_ANGLE, MSK_Q_MASS, MSK_Q_FORCE, MSK_Q_AREA,
 	MSK_Q_STRESS, MSK_Q_INERTIA, MSK_Q_ACCEL, MSK_Q_ANGVEL, MSK_Q_FIBRESPEED,
-	MSK_Q_DAMPING, MSK_Q_FRACTION
+	MSK_Q_DAMPING, MSK_Q_FRACTION, MSK_Q_SPEED, MSK_Q_INVSPEED
 };
 /* Factor from unit to SI for a quantity of kind: 0; MSK_ENOTFOUND for an
  * unknown unit; MSK_EINVAL for a unit of another kind ("" gives 1). */

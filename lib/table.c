@@ -266,13 +266,14 @@ static const struct unit { const char *u; int kind; double f; } units[] = {
 	{ "rad/s", MSK_Q_ANGVEL, 1 }, { "deg/s", MSK_Q_ANGVEL, 3.14159265358979323846 / 180 },
 	{ "lopt/s", MSK_Q_FIBRESPEED, 1 },
 	{ "N*s", MSK_Q_DAMPING, 1 }, { "N*s/m", MSK_Q_DAMPING, 1 },
+	{ "m/s", MSK_Q_SPEED, 1 }, { "s/m", MSK_Q_INVSPEED, 1 },
 	{ "1", MSK_Q_FRACTION, 1 }, { "-", MSK_Q_FRACTION, 1 }, { "%", MSK_Q_FRACTION, 0.01 },
 };
 
 static const char *const kind_names[] = {
 	"quantity", "time", "length", "angle", "mass", "force", "area", "stress",
 	"moment of inertia", "acceleration", "angular velocity", "fibre speed", "damping",
-	"fraction",
+	"fraction", "speed", "inverse speed",
 };
 
 const char *msk_unit_kind_name(int kind)
