@@ -818,6 +818,32 @@ static int read_groups(ctx *c)
 	return 0;
 }
 
+/* markers.tsv (optional): name, body, x y z in the body frame, fixed flag */
+static int read_markers(ctx *c)
+{
+	static const char *cn[] = { "x", "y", "z" };
+	int rc = open_tab(c, "markers.tsv", 0), kn, kb, kf, k[3], i;
+	long r;
+	if (rc == 1) return 0;
+	if (rc) return rc;
+	if ((rc = col(c, "name", &kn)) || (rc = col(c, "body", &kb)) || (rc = cols(c, cn, k, 3))) return rc;
+	kf = opt_col(c, "fixed");
+	for (r = 0; r < c->t->nrow; r++) {
+		msk_marker mk;
+		memset(&mk, 0, sizeof mk);
+		if ((rc = name_cell(c, r, kn, mk.name, sizeof mk.name))) return rc;
+		if ((rc = dup_name(c, r, kn, msk_model_marker(c->m, mk.name), "marker", mk.name))) return rc;
+		if ((rc = lookup(c, r, kb, 0, &mk.body))) return rc;
+		if (mk.body <= 0) return rowerr(c, r, kb, MSK_EPARSE, "marker needs a body other than ground");
+		if ((rc = sis(c, r, k, mk.loc, 3))) return rc;
+		for (i = 0; i < 3; i++)
+			if (fabs(mk.loc[i]) > 2) return rowerr(c, r, k[i], MSK_ERANGE, "marker '%s' %g m from its body's origin (more than 2 m)", mk.name, mk.loc[i]);
+		if (kf >= 0 && (rc = flag_cell(c, r, kf, &mk.fixed))) return rc;
+		if (msk_model_add_marker(c->m, &mk) < 0) return MSK_ENOMEM;
+	}
+	return 0;
+}
+
 /* ---- mirroring ---- */
 static void mir_pos(double v[3]) { v[2] = -v[2]; }
 static void mir_ori(double v[3]) { v[0] = -v[0]; v[1] = -v[1]; }
@@ -953,6 +979,24 @@ static int mirror(msk_model *m, msk_err *err)
 	return 0;
 }
 
+/* right markers to the left: name by msk_marker_mirror, body by msk_side_mirror
+ * (a marker on an unsided body such as the pelvis stays on it), z -> -z */
+static int mirror_markers(msk_model *m, msk_err *err)
+{
+	int i, n = m->nmark;
+	for (i = 0; i < n; i++) {
+		msk_marker k = m->mark[i];
+		char nmb[MSK_NAME];
+		if (!msk_marker_mirror(k.name, k.name, sizeof k.name) || msk_model_marker(m, k.name) >= 0) continue;
+		msk_side_mirror(m->body[m->mark[i].body].name, nmb, sizeof nmb);
+		if ((k.body = msk_model_body(m, nmb)) < 0)
+			return msk_err_set(err, MSK_ENOTFOUND, m->source, 0, 0, "mirror of body '%s' not found (marker %s)", nmb, m->mark[i].name);
+		mir_pos(k.loc);
+		if (msk_model_add_marker(m, &k) < 0) return MSK_ENOMEM;
+	}
+	return 0;
+}
+
 int msk_model_build(const char *dir, msk_model **out, msk_msgs *warn, msk_err *err)
 {
 	ctx c;
@@ -973,7 +1017,7 @@ int msk_model_build(const char *dir, msk_model **out, msk_msgs *warn, msk_err *e
 	    (rc = read_joints(&c)) || (rc = read_coords2(&c)) || (rc = read_axes(&c)) ||
 	    (rc = read_wraps(&c)) || (rc = read_muscles(&c)) || (rc = read_fibres(&c)) || (rc = read_ligaments(&c)) ||
 	    (rc = read_paths(&c, "paths.tsv", 1)) || (rc = read_paths(&c, "lpaths.tsv", 0)) ||
-	    (rc = read_pathwraps(&c)) || (rc = read_groups(&c)))
+	    (rc = read_pathwraps(&c)) || (rc = read_groups(&c)) || (rc = read_markers(&c)))
 		goto fail;
 	for (i = 0; i < c.m->nmus; i++)
 		if (c.m->mus[i].np < 2) {
@@ -988,6 +1032,7 @@ int msk_model_build(const char *dir, msk_model **out, msk_msgs *warn, msk_err *e
 			goto fail;
 		}
 	if ((rc = mirror(c.m, err))) goto fail;
+	if ((rc = mirror_markers(c.m, err))) goto fail;
 	msk_tab_free(c.t);
 	*out = c.m;
 	return 0;
@@ -1123,6 +1168,14 @@ int msk_model_check(const msk_model *m, int strict, msk_msgs *msgs)
 				MIRR("joints %s and %s are not mirror images (location in parent)", a->name, mn);
 				break;
 			}
+	}
+	for (i = 0; i < m->nmark; i++) {
+		const msk_marker *mk = &m->mark[i];
+		if (mk->body <= 0 || mk->body >= m->nbody) ERR("marker %s: bad body", mk->name);
+		else if (!(isfinite(mk->loc[0]) && isfinite(mk->loc[1]) && isfinite(mk->loc[2])))
+			ERR("marker %s: location not finite", mk->name);
+		for (k = 0; k < i; k++)
+			if (!strcmp(m->mark[k].name, mk->name)) ERR("marker %s: duplicate name", mk->name);
 	}
 #undef ERR
 #undef MIRR

@@ -53,6 +53,7 @@ void msk_model_free(msk_model *m)
 	for (i = 0; i < m->ngroup; i++) free(m->group[i].mus);
 	free(m->body); free(m->joint); free(m->coord); free(m->mus); free(m->lig);
 	free(m->wrap); free(m->pt); free(m->pw); free(m->group);
+	free(m->mark);
 	free(m);
 }
 
@@ -90,6 +91,30 @@ int msk_model_add_coord(msk_model *m, const msk_coord *c)
 	memset(&d->couple, 0, sizeof d->couple);
 	if (msk_fn_copy(&d->couple, &c->couple)) return MSK_ENOMEM;
 	return m->ncoord++;
+}
+
+int msk_model_add_marker(msk_model *m, const msk_marker *k)
+{
+	if (GROW(m, mark, nmark, cap_mark)) return MSK_ENOMEM;
+	m->mark[m->nmark] = *k;
+	return m->nmark++;
+}
+
+int msk_model_marker(const msk_model *m, const char *name)
+{
+	int i;
+	for (i = 0; i < m->nmark; i++)
+		if (!strcmp(m->mark[i].name, name)) return i;
+	return -1;
+}
+
+int msk_marker_mirror(const char *name, char *out, size_t n)
+{
+	if ((name[0] == 'R') && (name[1] == '.' || name[1] == '_') && name[2]) {
+		snprintf(out, n, "L%s", name + 1);
+		return 1;
+	}
+	return msk_side_mirror(name, out, n);
 }
 
 int msk_model_add_wrap(msk_model *m, const msk_wrap *w)

@@ -141,6 +141,12 @@ int msk_model_write(const msk_model *m, FILE *fp)
 		for (j = 0; j < g->n; j++) fprintf(fp, " %s", m->mus[g->mus[j]].name);
 		fputc('\n', fp);
 	}
+	for (i = 0; i < m->nmark; i++) {
+		const msk_marker *mk = &m->mark[i];
+		fprintf(fp, "marker %s %s", mk->name, m->body[mk->body].name);
+		for (k = 0; k < 3; k++) wnum(fp, mk->loc[k]);
+		fprintf(fp, " %d\n", mk->fixed);
+	}
 	fputs("end\n", fp);
 	return ferror(fp) ? MSK_EIO : 0;
 }
@@ -379,6 +385,8 @@ static int structure(const msk_model *m, const char *fname, const long *bline, m
 		for (j = 0; j < m->group[i].n; j++)
 			if (m->group[i].mus[j] < 0 || m->group[i].mus[j] >= m->nmus)
 				SBAD(0, "group %s: bad member", m->group[i].name);
+	for (i = 0; i < m->nmark; i++)
+		if (m->mark[i].body <= 0 || m->mark[i].body >= m->nbody) SBAD(0, "marker %s: bad body", m->mark[i].name);
 #undef SBAD
 	return 0;
 }
@@ -557,6 +565,14 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			for (i = 0; i < n && !rc; i++) rc = ref(&r, m, 4, "group member", &mus[i]);
 			if (!rc && msk_model_add_group(m, gn, n, mus) < 0) rc = MSK_ENOMEM;
 			free(mus);
+		} else if (!strcmp(rec, "marker")) {
+			msk_marker mk;
+			memset(&mk, 0, sizeof mk);
+			if ((rc = name(&r, mk.name, sizeof mk.name)) || (rc = ref(&r, m, 0, "marker", &mk.body)) ||
+			    (rc = nums(&r, mk.loc, 3)) || (rc = irange(&r, &mk.fixed, 0, 1, "fixed"))) break;
+			if (mk.body == 0) { rc = bad(&r, "marker on ground"); break; }
+			if (msk_model_marker(m, mk.name) >= 0) { rc = bad(&r, "duplicate marker"); break; }
+			if (msk_model_add_marker(m, &mk) < 0) rc = MSK_ENOMEM;
 		} else {
 			rc = msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "unknown record '%s'", rec);
 		}

@@ -167,6 +167,14 @@ typedef struct msk_group {
 	int *mus;               /* muscle indices */
 } msk_group;
 
+/* ---- markers (markers.tsv, .osim MarkerSet) ---- */
+typedef struct msk_marker {
+	char name[MSK_NAME];    /* e.g. R.ASIS */
+	int body;
+	double loc[3];          /* m, in the body frame */
+	int fixed;              /* 1: kept where it is by marker placement (scaling) */
+} msk_marker;
+
 typedef struct msk_model {
 	char name[128];
 	char source[256];       /* where it came from (tables folder, .osim file) */
@@ -183,6 +191,8 @@ typedef struct msk_model {
 	msk_group *group;
 	/* capacities (growth by the msk_model_add_* functions) */
 	int cap_body, cap_joint, cap_coord, cap_mus, cap_lig, cap_wrap, cap_pt, cap_pw, cap_group;
+	int nmark, cap_mark;    /* markers */
+	msk_marker *mark;
 } msk_model;
 
 msk_model *msk_model_new(void);          /* empty model with body 0 = ground */
@@ -199,6 +209,14 @@ int msk_model_add_pathwrap(msk_model *m, const msk_pathwrap *pw);
 int msk_model_add_muscle(msk_model *m, const msk_muscle *mu);   /* p0/np, w0/nw as set by caller */
 int msk_model_add_ligament(msk_model *m, const msk_ligament *l);
 int msk_model_add_group(msk_model *m, const char *name, int n, const int *mus);
+
+int msk_model_add_marker(msk_model *m, const msk_marker *k);
+/* Marker index by name, -1 when absent. */
+int msk_model_marker(const msk_model *m, const char *name);
+/* Mirror a marker name to the left side: "R.ASIS" -> "L.ASIS" (lab style
+ * "R." / "R_" prefix), else the "_r" rule of msk_side_mirror; 0 when the
+ * name has no right-side marker. */
+int msk_marker_mirror(const char *name, char *out, size_t n);
 
 /* Index by name, -1 when absent. */
 int msk_model_body(const msk_model *m, const char *name);

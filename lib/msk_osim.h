@@ -9,6 +9,7 @@ typedef struct msk_osim_report {
 	/* counts of what was imported */
 	int nbody, njoint, ncoord, nmus, nwrap, nconstraint, nlig;
 	int version;            /* OpenSimDocument Version */
+	int nmark;              /* markers */
 } msk_osim_report;
 
 /* Import an OpenSim model (format 2.x, Version 2xxxx, or 4.x, 3xxxx/4xxxx).
@@ -16,5 +17,10 @@ typedef struct msk_osim_report {
  * msk_osim_report_clear(). */
 int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk_err *err);
 void msk_osim_report_clear(msk_osim_report *rep);
+/* Read the markers of an OpenSim <MarkerSet> file (root <MarkerSet>, or an
+ * OpenSimDocument holding one, or a model's) onto model m: bodies by name;
+ * a marker of the same name is replaced, others added; a marker on a body
+ * m lacks is left out with a line in rep.  0 or MSK_EPARSE with file:line. */
+int msk_osim_markers(const char *path, msk_model *m, msk_osim_report *rep, msk_err *err);
 
 #endif

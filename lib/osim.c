@@ -1573,6 +1573,69 @@ static int read_forces(ctx *c)
 
 /* ---------------------------------------------------------------- model */
 
+/* ---------------------------------------------------------------- markers */
+
+/* One <Marker>: its frame (4.x socket_parent_frame, 2.x body) resolved to a
+ * body of the model being read (c->b, offset frames composed) or, when the
+ * document is a marker-set file (c->b empty), to a body of c->m by name. */
+static int read_marker(ctx *c, xmlNode *n, int replace)
+{
+	msk_marker mk;
+	char ref[256], *s;
+	double p[3] = { 0, 0, 0 }, R[9], v[3];
+	int k, rc, b, at;
+	xmlNode *bn = kid(n, "socket_parent_frame");
+	memset(&mk, 0, sizeof mk);
+	ident(R);
+	if (!bn) bn = kid(n, "body");
+	attr_name(n, ref, sizeof ref);
+	if (!ref[0]) return fail(c, n, MSK_EPARSE, "marker without a name");
+	if ((rc = copy_name(c, n, mk.name, ref))) return rc;
+	s = bn ? text(bn) : NULL;
+	scpy(ref, sizeof ref, s ? s : "");
+	free(s);
+	if (!ref[0]) return fail(c, n, MSK_EPARSE, "marker '%s' has no body", mk.name);
+	if (c->nb) {
+		if (resolve(c, ref, NULL, &b, p, R, NULL, 0)) {
+			if (c->rc) return c->rc;
+			return fail(c, bn, MSK_EPARSE, "body '%s' of marker '%s' not found", ref, mk.name);
+		}
+		mk.body = c->b[b].idx;
+	} else {
+		mk.body = msk_model_body(c->m, last_comp(ref));
+		if (mk.body < 0) {
+			note(c, bn, "marker '%s': the model has no body '%s': left out", mk.name, last_comp(ref));
+			unmapped(c, "Marker");
+			return 0;
+		}
+	}
+	if (mk.body <= 0) return fail(c, bn, MSK_EPARSE, "marker '%s' is on ground", mk.name);
+	if ((rc = kid_nums(c, n, "location", mk.loc, 3)) < 0) return rc;
+	if (rc == 1) return fail(c, n, MSK_EPARSE, "marker '%s' has no location", mk.name);
+	mat_vec(R, mk.loc, v);
+	for (k = 0; k < 3; k++) mk.loc[k] = p[k] + v[k];
+	if (kid(n, "fixed") && (rc = kid_bool(c, n, "fixed", &mk.fixed))) return rc;
+	at = msk_model_marker(c->m, mk.name);
+	if (at >= 0) {
+		if (!replace) return fail(c, n, MSK_EPARSE, "duplicate marker '%s'", mk.name);
+		c->m->mark[at] = mk;
+		return 0;
+	}
+	if (msk_model_add_marker(c->m, &mk) < 0) return fail(c, n, MSK_ENOMEM, "out of memory");
+	return 0;
+}
+
+static int read_markerset(ctx *c, xmlNode *set, int replace)
+{
+	xmlNode *n;
+	int rc;
+	for (n = objects(set); n; n = next_el(n)) {
+		if (!tag_is(n, "Marker")) { unmapped(c, tag(n)); continue; }
+		if ((rc = read_marker(c, n, replace))) return rc;
+	}
+	return 0;
+}
+
 static void count_set(ctx *c, xmlNode *set)
 {
 	xmlNode *n;
@@ -1584,7 +1647,7 @@ static int read_model(ctx *c)
 {
 	static const char *done[] = { "defaults", "credits", "publications", "force_units",
 		"gravity", "Ground", "BodySet", "JointSet", "ConstraintSet", "ForceSet",
-		"assembly_accuracy", "ModelVisualPreferences", NULL };
+		"assembly_accuracy", "ModelVisualPreferences", "MarkerSet", NULL };
 	xmlNode *n;
 	char nm[256], u[64];
 	int rc, i;
@@ -1606,6 +1669,7 @@ static int read_model(ctx *c)
 	if ((rc = read_wraps(c))) return rc;
 	if ((rc = read_constraints(c))) return rc;
 	if ((rc = read_forces(c))) return rc;
+	if (kid(c->model, "MarkerSet") && (rc = read_markerset(c, kid(c->model, "MarkerSet"), 0))) return rc;
 
 	for (n = first_el(c->model); n; n = next_el(n)) {
 		int known = 0;
@@ -1705,30 +1769,19 @@ static void finish_report(ctx *c)
 	c->rep->nmus = c->m->nmus;
 	c->rep->nwrap = c->m->nwrap;
 	c->rep->nlig = c->m->nlig;
+	c->rep->nmark = c->m->nmark;
 }
 
-int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk_err *err)
+/* Read and parse path (no network, errors caught): 0 or MSK_E* with err set. */
+static int parse_doc(const char *path, xmlParserCtxtPtr *pxo, xmlDocPtr *doco, msk_err *err)
 {
-	ctx c;
-	msk_osim_report local;
-	xmlParserCtxtPtr px = NULL;
-	xmlDocPtr doc = NULL;
-	xmlNode *root;
+	xmlParserCtxtPtr px;
+	xmlDocPtr doc;
 	xerr xe;
 	char *buf = NULL;
 	size_t len;
 	int rc;
-	locale_t cl, old = (locale_t)0;
-
-	if (out) *out = NULL;
-	if (!path || !out) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no file or no result");
-	memset(&c, 0, sizeof c);
-	memset(&local, 0, sizeof local);
-	c.path = path;
-	c.err = err;
-	c.rep = rep ? rep : &local;
-	memset(c.rep, 0, sizeof *c.rep);
-
+	*pxo = NULL; *doco = NULL;
 	if ((rc = read_file(path, &buf, &len, err))) return rc;
 	if (len > (size_t)0x7fffffff) { free(buf); return msk_err_set(err, MSK_EPARSE, path, 0, 0, "file too large"); }
 	px = xmlNewParserCtxt();
@@ -1748,9 +1801,35 @@ int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk
 			while (len && isspace((unsigned char)xe.msg[len - 1])) xe.msg[--len] = 0;
 		}
 		one_line(xe.msg);
-		rc = msk_err_set(err, MSK_EPARSE, path, xe.line, 0, "not XML: %s", xe.msg);
-		goto done;
+		if (doc) xmlFreeDoc(doc);
+		xmlFreeParserCtxt(px);
+		return msk_err_set(err, MSK_EPARSE, path, xe.line, 0, "not XML: %s", xe.msg);
 	}
+	px->_private = NULL;
+	*pxo = px; *doco = doc;
+	return 0;
+}
+
+int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk_err *err)
+{
+	ctx c;
+	msk_osim_report local;
+	xmlParserCtxtPtr px = NULL;
+	xmlDocPtr doc = NULL;
+	xmlNode *root;
+	int rc;
+	locale_t cl, old = (locale_t)0;
+
+	if (out) *out = NULL;
+	if (!path || !out) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no file or no result");
+	memset(&c, 0, sizeof c);
+	memset(&local, 0, sizeof local);
+	c.path = path;
+	c.err = err;
+	c.rep = rep ? rep : &local;
+	memset(c.rep, 0, sizeof *c.rep);
+
+	if ((rc = parse_doc(path, &px, &doc, err))) return rc;
 	root = xmlDocGetRootElement(doc);
 	if (!root || !tag_is(root, "OpenSimDocument")) {
 		rc = msk_err_set(err, MSK_EPARSE, path, lineno(root), 0, "not an OpenSimDocument (root <%s>)",
@@ -1787,6 +1866,53 @@ done:
 	if (!rep) msk_osim_report_clear(&local);
 	free(c.b); free(c.j); free(c.f); free(c.t);
 	if (doc) xmlFreeDoc(doc);
+	xmlFreeParserCtxt(px);
+	return rc;
+}
+
+int msk_osim_markers(const char *path, msk_model *m, msk_osim_report *rep, msk_err *err)
+{
+	ctx c;
+	msk_osim_report local;
+	xmlParserCtxtPtr px = NULL;
+	xmlDocPtr doc = NULL;
+	xmlNode *root, *set;
+	int rc;
+	locale_t cl, old = (locale_t)0;
+
+	if (!path || !m) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no file or no model");
+	memset(&c, 0, sizeof c);
+	memset(&local, 0, sizeof local);
+	c.path = path;
+	c.err = err;
+	c.m = m;
+	c.rep = rep ? rep : &local;
+	memset(c.rep, 0, sizeof *c.rep);
+	if ((rc = parse_doc(path, &px, &doc, err))) return rc;
+	root = xmlDocGetRootElement(doc);
+	set = root && tag_is(root, "MarkerSet") ? root : kid(root, "MarkerSet");
+	if (!set && root && kid(root, "Model")) set = kid(kid(root, "Model"), "MarkerSet");
+	if (!set) {
+		rc = msk_err_set(err, MSK_EPARSE, path, lineno(root), 0, "no <MarkerSet> (root <%s>)", root ? tag(root) : "");
+		goto done;
+	}
+	cl = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+	if (cl) old = uselocale(cl);
+	rc = read_markerset(&c, set, 1);
+	if (cl) { uselocale(old); freelocale(cl); }
+	if (!rc) rc = c.rc;
+	if (!rc && c.nt) {
+		char line[1024];
+		size_t at = (size_t)snprintf(line, sizeof line, "not mapped:");
+		int i;
+		for (i = 0; i < c.nt && at < sizeof line; i++)
+			at += (size_t)snprintf(line + at, sizeof line - at, "%s %d %s", i ? "," : "", c.t[i].n, c.t[i].tag);
+		note(&c, NULL, "%s", line);
+	}
+done:
+	if (!rep) msk_osim_report_clear(&local);
+	free(c.t);
+	xmlFreeDoc(doc);
 	xmlFreeParserCtxt(px);
 	return rc;
 }

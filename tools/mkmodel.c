@@ -118,6 +118,7 @@ static void summary(const msk_model *m)
 	printf("## ligaments\t%d (right %d, left %d)\n", m->nlig, ligr, ligl);
 	printf("## wrap_surfaces\t%d\n", m->nwrap);
 	printf("## groups\t%d\n", m->ngroup);
+	printf("## markers\t%d\n", m->nmark);
 	printf("# muscle\tside\tf0[N]\tlopt[cm]\tlts[cm]\tpennation[deg]\tlmt_max[cm]\tpoints\twraps\tplaceholder\n");
 	for (i = 0; i < m->nmus; i++) {
 		const msk_muscle *u = &m->mus[i];

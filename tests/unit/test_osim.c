@@ -234,8 +234,14 @@ static void test_2x(void)
 	ok(has_line(&r, "line ", "StepFunction"), "2.x: report names the unsupported StepFunction with its line");
 	ok(has_line(&r, "group 'knee_ext_r'", "not muscles"), "2.x: report: group member that is no muscle");
 	ok(has_line(&r, "not mapped:", "1 PointConstraint") && has_line(&r, "not mapped:", "1 CoordinateActuator") &&
-	   has_line(&r, "not mapped:", "2 Marker") && has_line(&r, "not mapped:", "1 FooBar"),
-	   "2.x: report: not mapped: PointConstraint, CoordinateActuator, 2 Marker, FooBar");
+	   !has_line(&r, "not mapped:", "Marker") && has_line(&r, "not mapped:", "1 FooBar"),
+	   "2.x: report: not mapped: PointConstraint, CoordinateActuator, FooBar (markers are mapped)");
+	k = msk_model_marker(m, "RKNE");
+	ok(m->nmark == 2 && k >= 0 && m->mark[k].body == msk_model_body(m, "femur_r") && !m->mark[k].fixed,
+	   "2.x: MarkerSet: 2 markers, RKNE on femur_r, free");
+	if (k >= 0) near(m->mark[k].loc[1], -0.4, 1e-15, "2.x: RKNE y");
+	k = msk_model_marker(m, "RASI");
+	if (k >= 0) near(m->mark[k].loc[2], 0.12, 1e-15, "2.x: RASI z");
 	ok(!has_line(&r, "Thelen2003Muscle", NULL), "2.x: <defaults> ignored");
 out:
 	msk_osim_report_clear(&r);
@@ -367,8 +373,11 @@ static void test_4x(void)
 	}
 	ok(m->ngroup == 1 && m->group[0].n == 1 && m->group[0].mus[0] == mi, "4.x: group knee_ext_r");
 	ok(has_line(&r, "not mapped:", "1 CoordinateActuator") && has_line(&r, "not mapped:", "1 ExpressionBasedCoordinateForce") &&
-	   has_line(&r, "not mapped:", "1 Marker") && has_line(&r, "not mapped:", "1 ContactHalfSpace"),
-	   "4.x: report: not mapped CoordinateActuator, ExpressionBasedCoordinateForce, Marker, ContactHalfSpace");
+	   !has_line(&r, "not mapped:", "Marker") && has_line(&r, "not mapped:", "1 ContactHalfSpace"),
+	   "4.x: report: not mapped CoordinateActuator, ExpressionBasedCoordinateForce, ContactHalfSpace (markers are mapped)");
+	ok(m->nmark == 1 && m->mark[0].body == msk_model_body(m, "femur_r") && !strcmp(m->mark[0].name, "RKNE"),
+	   "4.x: MarkerSet: RKNE on /bodyset/femur_r");
+	if (m->nmark == 1) near(m->mark[0].loc[2], 0.05, 1e-15, "4.x: RKNE z");
 	ok(r.n == 1, "4.x: nothing else reported (%d lines)", r.n);
 out:
 	msk_osim_report_clear(&r);
