@@ -89,4 +89,33 @@ int msk_afile_open(msk_afile *a, const char *path, msk_err *err);
 int msk_afile_commit(msk_afile *a, msk_err *err);   /* fclose + rename */
 void msk_afile_abort(msk_afile *a);                  /* fclose + unlink */
 
+/* Marker trajectories from a .trc file (PathFileType 4: the header keys
+ * line and its values with DataRate, NumFrames, NumMarkers and Units, a
+ * "Frame#  Time  name ..." line, an "X1 Y1 Z1 ..." line, then one frame a
+ * line).  Positions are converted to metres (Units mm, cm or m; any other
+ * unit is an error naming file:line:col); an empty field, a NaN or a frame
+ * line that ends early is a gap: the marker's three coordinates are NaN in
+ * that frame.  Times must increase. */
+typedef struct msk_trc {
+	char file[256];
+	double rate;           /* DataRate, Hz (0 when absent) */
+	char unit[16];         /* Units as written */
+	double units;          /* factor to metres */
+	long nframe_hdr;       /* NumFrames as written (-1 absent) */
+	int nmark_hdr;
+	int nmark;
+	char **name;           /* marker names */
+	long nframe;
+	int *frame;            /* Frame# of each frame */
+	double *time;          /* s */
+	double *xyz;           /* xyz[(f * nmark + k) * 3 + i], m, NaN in a gap */
+	long *line;            /* source line of each frame */
+} msk_trc;
+int msk_trc_read(const char *path, msk_trc **out, msk_err *err);   /* "-" = stdin */
+int msk_trc_read_fp(FILE *fp, const char *name, msk_trc **out, msk_err *err);
+void msk_trc_free(msk_trc *t);
+int msk_trc_marker(const msk_trc *t, const char *name);           /* -1 when absent */
+/* Length unit of a .trc header to metres: mm, cm, m; MSK_ENOTFOUND else. */
+int msk_trc_unit_factor(const char *u, double *f);
+
 #endif

@@ -983,3 +983,180 @@ const char *msk_rd_comment(const msk_rd *r, int i)
 	if (!r || i < 0 || i >= r->h.ncomment) return NULL;
 	return r->h.comment[i];
 }
+
+/* ------------------------------------------------------------------ */
+/* .trc marker trajectories (Vicon/OpenSim PathFileType 4) */
+
+void msk_trc_free(msk_trc *t)
+{
+	if (!t) return;
+	free_strv(t->name, t->nmark);
+	free(t->frame); free(t->time); free(t->xyz); free(t->line);
+	free(t);
+}
+
+int msk_trc_marker(const msk_trc *t, const char *name)
+{
+	int i;
+	for (i = 0; t && i < t->nmark; i++)
+		if (!strcmp(t->name[i], name)) return i;
+	return -1;
+}
+
+int msk_trc_unit_factor(const char *u, double *f)
+{
+	if (!strcmp(u, "mm")) *f = 0.001;
+	else if (!strcmp(u, "cm")) *f = 0.01;
+	else if (!strcmp(u, "m")) *f = 1;
+	else return MSK_ENOTFOUND;
+	return 0;
+}
+
+/* the header line (keys) and its values: DataRate, NumFrames, NumMarkers, Units */
+static int trc_keys(msk_trc *t, char **k, int nk, char **v, int nv, long line, msk_err *err)
+{
+	int i, got = 0;
+	for (i = 0; i < nk; i++) {
+		const char *val = i < nv ? v[i] : "";
+		double x;
+		if (!strcmp(k[i], "Units")) {
+			if (msk_trc_unit_factor(val, &t->units))
+				return msk_err_set(err, MSK_EPARSE, t->file, line, i + 1,
+				                   "Units '%s': unknown (mm, cm or m)", val);
+			snprintf(t->unit, sizeof t->unit, "%s", val);
+			got |= 1;
+			continue;
+		}
+		if (strcmp(k[i], "DataRate") && strcmp(k[i], "NumFrames") && strcmp(k[i], "NumMarkers")) continue;
+		if (parse_num(val, &x) || !isfinite(x) || x < 0)
+			return msk_err_set(err, MSK_EPARSE, t->file, line, i + 1, "%s: bad number '%s'", k[i], val);
+		if (!strcmp(k[i], "DataRate")) { t->rate = x; got |= 2; }
+		else if (!strcmp(k[i], "NumFrames")) t->nframe_hdr = (long)x;
+		else { if (x != floor(x) || x > 100000) return msk_err_set(err, MSK_EPARSE, t->file, line, i + 1, "NumMarkers: bad count '%s'", val);
+		       t->nmark_hdr = (int)x; got |= 4; }
+	}
+	if (!(got & 1)) return msk_err_set(err, MSK_EPARSE, t->file, line, 0, "no Units in the header");
+	if (!(got & 4)) return msk_err_set(err, MSK_EPARSE, t->file, line, 0, "no NumMarkers in the header");
+	return 0;
+}
+
+int msk_trc_read_fp(FILE *fp, const char *name, msk_trc **out, msk_err *err)
+{
+	struct lr l;
+	msk_trc *t;
+	char *s, **f = NULL, **keys = NULL;
+	int nl, fcap = 0, n, nkeys = 0, rc = 0, i, stage = 0;
+	long cap = 0;
+	*out = NULL;
+	lr_init(&l, fp, name);
+	if (!(t = calloc(1, sizeof *t))) return MSK_ENOMEM;
+	snprintf(t->file, sizeof t->file, "%s", l.name);
+	t->nframe_hdr = -1;
+	/* header: PathFileType line, keys, values, marker names, X1 Y1 Z1 ... */
+	while (stage < 5 && (rc = lr_get(&l, &s, &nl, err)) == 1) {
+		rc = 0;
+		if (stage == 0) {
+			if (strncmp(s, "PathFileType", 12)) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 1, "not a .trc file (no PathFileType line)"); break; }
+			stage = 1;
+			continue;
+		}
+		if ((n = split(s, 0, &f, &fcap)) < 0) { rc = nomem(err, &l); break; }
+		if (stage == 1) {
+			keys = calloc((size_t)(n ? n : 1), sizeof *keys);
+			if (!keys) { rc = nomem(err, &l); break; }
+			for (i = 0; i < n; i++) if (!(keys[i] = dupstr(f[i]))) { rc = nomem(err, &l); break; }
+			nkeys = n;
+			if (rc) break;
+			stage = 2;
+		} else if (stage == 2) {
+			if ((rc = trc_keys(t, keys, nkeys, f, n, l.line, err))) break;
+			stage = 3;
+		} else if (stage == 3) {
+			int k = 0;
+			if (n < 2 || strcmp(f[0], "Frame#") || strcmp(f[1], "Time")) {
+				rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 1, "expected 'Frame#<TAB>Time<TAB>marker names'");
+				break;
+			}
+			t->name = calloc((size_t)(t->nmark_hdr ? t->nmark_hdr : 1), sizeof *t->name);
+			if (!t->name) { rc = nomem(err, &l); break; }
+			for (i = 2; i < n && !rc; i++) {
+				if (!*f[i]) continue;
+				if (k >= t->nmark_hdr) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, i + 1, "more marker names than NumMarkers (%d)", t->nmark_hdr); break; }
+				if (msk_trc_marker(t, f[i]) >= 0) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, i + 1, "marker '%s' named twice", f[i]); break; }
+				if (!(t->name[k] = dupstr(f[i]))) { rc = nomem(err, &l); break; }
+				t->nmark = ++k;
+			}
+			if (rc) break;
+			if (k < t->nmark_hdr) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 0, "%d marker names, NumMarkers says %d", k, t->nmark_hdr); break; }
+			stage = 4;
+		} else if (stage == 4) {
+			int k = 0;
+			for (i = 0; i < n; i++) if (*f[i]) k++;
+			if (k != 3 * t->nmark) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 0, "%d coordinate labels (X1 Y1 Z1 ...), want 3 per marker (%d)", k, 3 * t->nmark); break; }
+			stage = 5;
+		}
+	}
+	if (!rc && stage < 5) rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 0, "truncated .trc header");
+	/* frames */
+	while (!rc && (rc = lr_get(&l, &s, &nl, err)) == 1) {
+		double *x;
+		double fr, tm;
+		rc = 0;
+		if (is_blank(s, 1)) continue;
+		if ((n = split(s, 0, &f, &fcap)) < 0) { rc = nomem(err, &l); break; }
+		while (n > 2 && !*f[n - 1]) n--;   /* trailing empty fields: missing markers */
+		if (n > 2 + 3 * t->nmark) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 3 + 3 * t->nmark, "%d fields, more than Frame#, Time and 3 x %d markers", n, t->nmark); break; }
+		if (t->nframe == cap) {
+			long nc = cap ? 2 * cap : 256;
+			int *nf = realloc(t->frame, (size_t)nc * sizeof *nf);
+			double *nt = nf ? realloc(t->time, (size_t)nc * sizeof *nt) : NULL;
+			long *nli;
+			double *nx;
+			if (nf) t->frame = nf;
+			if (nt) t->time = nt;
+			nli = nt ? realloc(t->line, (size_t)nc * sizeof *nli) : NULL;
+			if (nli) t->line = nli;
+			nx = nli ? realloc(t->xyz, (size_t)nc * 3 * (size_t)(t->nmark ? t->nmark : 1) * sizeof *nx) : NULL;
+			if (!nx) { rc = nomem(err, &l); break; }
+			t->xyz = nx;
+			cap = nc;
+		}
+		if (n < 2 || parse_num(f[0], &fr) || fr != floor(fr) || fabs(fr) > 2e9) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 1, "bad frame number '%s'", n ? f[0] : ""); break; }
+		if (parse_num(f[1], &tm) || !isfinite(tm)) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 2, "bad time '%s'", f[1]); break; }
+		if (t->nframe && !(tm > t->time[t->nframe - 1])) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, 2, "time %g does not increase (previous %g)", tm, t->time[t->nframe - 1]); break; }
+		x = t->xyz + (size_t)t->nframe * 3 * (size_t)t->nmark;
+		for (i = 0; i < 3 * t->nmark; i++) {
+			int c = 2 + i;
+			if (c >= n || !*f[c]) { x[i] = NAN; continue; }
+			if (parse_num(f[c], &x[i]) || isinf(x[i])) { rc = msk_err_set(err, MSK_EPARSE, l.name, l.line, c + 1, "marker %s %c: bad number '%s'", t->name[i / 3], "XYZ"[i % 3], f[c]); break; }
+			x[i] *= t->units;
+		}
+		if (rc) break;
+		/* a marker is there with all three coordinates or missing */
+		for (i = 0; i < t->nmark; i++)
+			if (isnan(x[3 * i]) || isnan(x[3 * i + 1]) || isnan(x[3 * i + 2])) x[3 * i] = x[3 * i + 1] = x[3 * i + 2] = NAN;
+		t->frame[t->nframe] = (int)fr;
+		t->time[t->nframe] = tm;
+		t->line[t->nframe] = l.line;
+		t->nframe++;
+	}
+	free(l.buf);
+	free(f);
+	free_strv(keys, nkeys);
+	if (rc < 0) { msk_trc_free(t); return rc; }
+	if (t->nframe == 0) { msk_trc_free(t); return msk_err_set(err, MSK_EPARSE, l.name, l.line, 0, "no frames"); }
+	*out = t;
+	return 0;
+}
+
+int msk_trc_read(const char *path, msk_trc **out, msk_err *err)
+{
+	FILE *fp;
+	int rc;
+	*out = NULL;
+	if (!strcmp(path, "-")) return msk_trc_read_fp(stdin, "<stdin>", out, err);
+	if (!(fp = fopen(path, "r"))) return msk_err_set(err, MSK_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
+	rc = msk_trc_read_fp(fp, path, out, err);
+	fclose(fp);
+	return rc;
+}
