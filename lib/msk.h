@@ -78,6 +78,7 @@ int msk_print_num(FILE *fp, double v);
 #include "msk_iso.h"
 #include "msk_surrogate.h"
 #include "msk_fit.h"
+#include "msk_ik.h"
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,92 @@
+/* msk_ik.h -- marker-based inverse kinematics (included by msk.h only).
+ *
+ * Per frame, the weighted least squares OpenSim's InverseKinematicsTool
+ * solves:
+ *     min_q  sum_k w_k |p_k(q) - x_k|^2  +  sum_c w_c (q_c - v_c)^2
+ * over the model's free coordinates (neither locked nor coupled; coupled
+ * coordinates follow the one they depend on, locked ones keep their value),
+ * with the range of every clamped coordinate as a bound.  p_k is model
+ * marker k in ground, x_k its measured position (a missing marker drops out
+ * of the sum for that frame), v_c a coordinate task's value.  The solver is
+ * Levenberg-Marquardt on the analytic Jacobian (joint rates from
+ * msk_kin_joint_rate), active-set bounds, Eigen's LDLT for the normal
+ * equations; each frame starts from the q it is given (the previous frame's
+ * solution: warm start).
+ */
+#ifndef MSK_IK_H
+#define MSK_IK_H
+
+typedef struct msk_ik_opts {
+	int max_iter;       /* LM iterations per frame [100] */
+	double tol;         /* stop when the largest step is below tol, rad or m [1e-11] */
+	int min_per_body;   /* a frame where a body that carries marker tasks has
+	                     * fewer present is flagged [3] */
+} msk_ik_opts;
+void msk_ik_opts_default(msk_ik_opts *o);
+
+typedef struct msk_ik msk_ik;
+/* A solver for model m (kept by pointer: m must outlive it and not change
+ * shape).  Every marker of the model is a task of weight 1 at first. */
+msk_ik *msk_ik_new(const msk_model *m, const msk_ik_opts *o);
+void msk_ik_free(msk_ik *ik);
+/* Weight of model marker k (0 removes the task).  0 or MSK_EINVAL. */
+int msk_ik_set_marker(msk_ik *ik, int k, double w);
+/* Coordinate task on coordinate c: value v (rad or m) with weight w (0
+ * removes it).  A locked coordinate's task has no effect.  0 or MSK_EINVAL. */
+int msk_ik_set_coord(msk_ik *ik, int c, double w, double v);
+/* Number of free coordinates the solver moves. */
+int msk_ik_nfree(const msk_ik *ik);
+
+typedef struct msk_ik_frame {
+	double rms;         /* marker error over the markers used, m (root mean square) */
+	double max;         /* largest marker error, m */
+	int worst;          /* model marker of the largest error, -1 when none */
+	int nused;          /* marker tasks present in the frame */
+	int iters;          /* LM iterations */
+	double cost;        /* the weighted sum above at the solution */
+	int nsparse;        /* bodies carrying marker tasks with fewer than
+	                     * min_per_body of them present */
+	int sparse_body;    /* the first such body, -1 when none */
+	int sparse_n;       /* how many markers it had */
+} msk_ik_frame;
+
+/* Solve one frame.  x[3 * m->nmark]: measured position of each model marker
+ * in ground, m (NaN: missing in this frame).  q[m->ncoord]: the start on
+ * entry, the solution on return (coupled coordinates set).  err (may be
+ * NULL) receives each marker's distance to its measurement (NaN when it is
+ * missing or not a task).  0, MSK_EINVAL (NaN in q, no marker present),
+ * MSK_ECONVERGE (singular system: fewer markers than the free coordinates
+ * need; q is left at the best point found). */
+int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_frame *res);
+
+/* Model marker positions in ground at q (coupled set): x[3 * m->nmark]. */
+void msk_ik_markers(const msk_model *m, const double *q, double *x);
+
+/* ---- OpenSim InverseKinematicsTool set-up files (lib/ik_setup.c) ---- */
+typedef struct msk_ik_task {
+	char name[MSK_NAME];
+	int coord;          /* 0 marker task (IKMarkerTask), 1 coordinate task */
+	int apply;
+	double weight;
+	int value_type;     /* coordinate tasks: 0 default_value, 1 manual_value, 2 from_file */
+	double value;       /* manual value, in the model's units as written (deg for rotations) */
+	long line;
+} msk_ik_task;
+
+typedef struct msk_ik_setup {
+	char file[256];
+	char name[MSK_NAME];
+	char model_file[512], marker_file[512], coordinate_file[512], output_file[512];
+	double t0, t1;      /* time_range (t0 > t1: not given) */
+	int has_range;
+	double accuracy;
+	int ntask;
+	msk_ik_task *task;
+} msk_ik_setup;
+/* Read an <InverseKinematicsTool> (or a bare <IKTaskSet> file).  File names
+ * are kept as written, relative to the set-up's folder (the caller resolves
+ * them).  0 or MSK_EPARSE with file:line. */
+int msk_ik_setup_read(const char *path, msk_ik_setup **out, msk_err *err);
+void msk_ik_setup_free(msk_ik_setup *s);
+
+#endif
