@@ -126,6 +126,11 @@ int msk_ik_set_marker(msk_ik *ik, int k, double w)
 	return 0;
 }
 
+double msk_ik_marker_weight(const msk_ik *ik, int k)
+{
+	return ik && k >= 0 && k < ik->m->nmark ? ik->wm[k] : 0;
+}
+
 int msk_ik_set_coord(msk_ik *ik, int c, double w, double v)
 {
 	if (!ik || c < 0 || c >= ik->m->ncoord || !(w >= 0) || !isfinite(w) || !isfinite(v)) return MSK_EINVAL;
@@ -331,4 +336,47 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 	}
 	if (res) *res = fr;
 	return rc;
+}
+
+int msk_ik_map_trc(const msk_model *m, const msk_trc *trc, int *trc_of)
+{
+	int k, n = 0;
+	for (k = 0; k < m->nmark; k++) {
+		trc_of[k] = msk_trc_marker(trc, m->mark[k].name);
+		n += trc_of[k] >= 0;
+	}
+	return n;
+}
+
+void msk_ik_targets(const msk_model *m, const msk_trc *trc, const int *trc_of, long f, double *x)
+{
+	int k, i;
+	for (k = 0; k < m->nmark; k++)
+		for (i = 0; i < 3; i++)
+			x[3 * k + i] = trc_of[k] < 0 ? NAN : trc->xyz[((size_t)f * (size_t)trc->nmark + (size_t)trc_of[k]) * 3 + (size_t)i];
+}
+
+int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int n, const char *file,
+                       msk_msgs *unknown, msk_err *err)
+{
+	int i, k, nu = 0;
+	for (k = 0; k < m->nmark; k++) msk_ik_set_marker(ik, k, 0);
+	for (i = 0; i < n; i++) {
+		if (!t[i].apply) continue;
+		if (!t[i].coord) {
+			k = msk_model_marker(m, t[i].name);
+			if (k < 0) { nu++; msk_msgs_add(unknown, "%s:%ld: marker task '%s': the model has no such marker", file, t[i].line, t[i].name); continue; }
+			msk_ik_set_marker(ik, k, t[i].weight);
+		} else {
+			double v;
+			k = msk_model_coord(m, t[i].name);
+			if (k < 0) { nu++; msk_msgs_add(unknown, "%s:%ld: coordinate task '%s': the model has no such coordinate", file, t[i].line, t[i].name); continue; }
+			if (t[i].value_type == 2)
+				return msk_err_set(err, MSK_EUNSUP, file, t[i].line, 0, "coordinate task '%s': value_type from_file is not supported (give manual_value or default_value)", t[i].name);
+			v = t[i].value_type == 1 ? t[i].value : m->coord[k].def;
+			if (msk_ik_set_coord(ik, k, t[i].weight, v))
+				return msk_err_set(err, MSK_EINVAL, file, t[i].line, 0, "coordinate task '%s': bad weight or value", t[i].name);
+		}
+	}
+	return nu;
 }

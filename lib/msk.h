@@ -79,6 +79,7 @@ int msk_print_num(FILE *fp, double v);
 #include "msk_surrogate.h"
 #include "msk_fit.h"
 #include "msk_ik.h"
+#include "msk_scale.h"
 
 #ifdef __cplusplus
 }

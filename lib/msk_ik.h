@@ -31,6 +31,7 @@ msk_ik *msk_ik_new(const msk_model *m, const msk_ik_opts *o);
 void msk_ik_free(msk_ik *ik);
 /* Weight of model marker k (0 removes the task).  0 or MSK_EINVAL. */
 int msk_ik_set_marker(msk_ik *ik, int k, double w);
+double msk_ik_marker_weight(const msk_ik *ik, int k);   /* 0 when not a task */
 /* Coordinate task on coordinate c: value v (rad or m) with weight w (0
  * removes it).  A locked coordinate's task has no effect.  0 or MSK_EINVAL. */
 int msk_ik_set_coord(msk_ik *ik, int c, double w, double v);
@@ -62,7 +63,14 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 /* Model marker positions in ground at q (coupled set): x[3 * m->nmark]. */
 void msk_ik_markers(const msk_model *m, const double *q, double *x);
 
-/* ---- OpenSim InverseKinematicsTool set-up files (lib/ik_setup.c) ---- */
+/* ---- driving the solver from a .trc and a task list ---- */
+/* trc_of[k] for every model marker k: its column in trc, -1 when the trial
+ * lacks it.  Returns how many model markers the trial has. */
+int msk_ik_map_trc(const msk_model *m, const msk_trc *trc, int *trc_of);
+/* Targets of frame f: x[3 * m->nmark] (NaN for markers the trial lacks or
+ * has a gap for). */
+void msk_ik_targets(const msk_model *m, const msk_trc *trc, const int *trc_of, long f, double *x);
+
 typedef struct msk_ik_task {
 	char name[MSK_NAME];
 	int coord;          /* 0 marker task (IKMarkerTask), 1 coordinate task */
@@ -88,5 +96,14 @@ typedef struct msk_ik_setup {
  * them).  0 or MSK_EPARSE with file:line. */
 int msk_ik_setup_read(const char *path, msk_ik_setup **out, msk_err *err);
 void msk_ik_setup_free(msk_ik_setup *s);
+
+/* Set the tasks of a set-up on ik: every marker weight 0 first, then each
+ * applied IKMarkerTask's weight; IKCoordinateTasks with their value
+ * (default_value: the coordinate's default).  A task that names a marker or
+ * coordinate the model lacks goes to unknown (one line each, with the
+ * set-up's file:line) and is ignored; from_file tasks fail with MSK_EUNSUP.
+ * Returns the number of unknown names, or a negative MSK_E*. */
+int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int n, const char *file,
+                       msk_msgs *unknown, msk_err *err);
 
 #endif

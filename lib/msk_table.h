@@ -117,5 +117,9 @@ void msk_trc_free(msk_trc *t);
 int msk_trc_marker(const msk_trc *t, const char *name);           /* -1 when absent */
 /* Length unit of a .trc header to metres: mm, cm, m; MSK_ENOTFOUND else. */
 int msk_trc_unit_factor(const char *u, double *f);
+/* Frames f0..f1 (inclusive) of trc inside the time range t0..t1 (a small
+ * tolerance of 1e-6 s + 1e-3 frame).  A range that holds no frame fails
+ * with MSK_ERANGE naming the file, its first and last times. */
+int msk_trc_frames(const msk_trc *trc, double t0, double t1, long *f0, long *f1, msk_err *err);
 
 #endif

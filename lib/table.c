@@ -1160,3 +1160,20 @@ int msk_trc_read(const char *path, msk_trc **out, msk_err *err)
 	fclose(fp);
 	return rc;
 }
+
+int msk_trc_frames(const msk_trc *trc, double t0, double t1, long *f0, long *f1, msk_err *err)
+{
+	double dt = trc->nframe > 1 ? (trc->time[trc->nframe - 1] - trc->time[0]) / (double)(trc->nframe - 1) : 0;
+	double tol = 1e-6 + 1e-3 * dt;
+	long f;
+	*f0 = -1; *f1 = -2;
+	for (f = 0; f < trc->nframe; f++)
+		if (trc->time[f] >= t0 - tol && trc->time[f] <= t1 + tol) {
+			if (*f0 < 0) *f0 = f;
+			*f1 = f;
+		}
+	if (*f0 < 0)
+		return msk_err_set(err, MSK_ERANGE, trc->file, 0, 0, "time range %g..%g s holds no frame (the file runs %g..%g s)",
+		                   t0, t1, trc->time[0], trc->time[trc->nframe - 1]);
+	return 0;
+}

@@ -1,0 +1,315 @@
+/*
+ * markerik -- joint angles from marker trajectories (inverse kinematics).
+ *
+ *   markerik [-m MODEL] [-s SETUP.xml] [-k TASKS.xml] [-r T0:T1] [-o OUT]
+ *            [-e ERRORS.tsv] [-n ITER] [-a] [-u] [-q] [-v] [FILE.trc]
+ *
+ * Per frame, the weighted least squares of OpenSim's IK (marker tasks,
+ * coordinate tasks, clamped ranges, couplers, locked coordinates) solved by
+ * msk_ik_solve, each frame warm-started from the one before.  Reads
+ * OpenSim's InverseKinematicsTool set-up (its IKTaskSet, time range, marker
+ * and output files); options override it.
+ */
+#include "msk.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#define PROG "markerik"
+#include "tool.h"
+#define PI 3.14159265358979323846
+#define DEG (PI / 180)
+
+struct opts {
+	const char *model, *setup, *tasks, *range, *out, *errfile, *trc;
+	int maxit, allow, flush, quiet, verbose;
+};
+
+static void usage(FILE *fp)
+{
+	fputs("usage: markerik [-m MODEL] [-s SETUP.xml] [-k TASKS.xml] [-r T0:T1] [-o OUT]\n"
+	      "                [-e ERRORS.tsv] [-n ITER] [-a] [-u] [-q] [-v] [FILE.trc]\n", fp);
+}
+
+static void help(void)
+{
+	usage(stdout);
+	fputs("\nJoint angles from marker trajectories: per frame, the weighted least squares of\n"
+	      "OpenSim's inverse kinematics (marker and coordinate tasks, clamped ranges, couplers,\n"
+	      "locked coordinates), Levenberg-Marquardt on the analytic Jacobian, warm-started\n"
+	      "from the previous frame.  Marker errors per frame against OpenSim's best practice\n"
+	      "(largest under 2 cm, RMS about 1 cm) are summed up on stderr.\n\n"
+	      "  -m MODEL   model name, .msk file, table folder or .osim file\n"
+	      "             [the set-up's model_file, else default]\n"
+	      "  -s FILE    OpenSim InverseKinematicsTool set-up (.xml): IKTaskSet, time_range,\n"
+	      "             marker_file, output_motion_file (paths relative to the set-up)\n"
+	      "  -k FILE    IKTaskSet file (as OpenSim's Tasks_IK.xml); replaces the set-up's tasks\n"
+	      "             [no set-up, no tasks: every model marker, weight 1]\n"
+	      "  -r T0:T1   time range, s [the set-up's, else the whole file]\n"
+	      "  -o FILE    output: .mot/.sto (OpenSim, degrees) or TSV [the set-up's, else stdout]\n"
+	      "  -e FILE    marker errors per frame (TSV: time, rms, max, worst marker, flags)\n"
+	      "  -n ITER    iterations per frame at most [100]\n"
+	      "  -a         allow tasks on markers or coordinates the model lacks (listed, ignored)\n"
+	      "  -u  flush every row;  -q  quiet (no summary);  -v  verbose (every frame's errors)\n"
+	      "  -h  help;  -V  version\n\n"
+	      "example:\n"
+	      "  markerik -m subject.msk -s Setup_IK.xml -o run_ik.mot run.trc\n", stdout);
+}
+
+static int parse(int argc, char **argv, struct opts *o)
+{
+	int ch;
+	char *end;
+	memset(o, 0, sizeof *o);
+	o->maxit = 100;
+	while ((ch = getopt(argc, argv, "m:s:k:r:o:e:n:auqvhV")) != -1) {
+		switch (ch) {
+		case 'm': o->model = optarg; break;
+		case 's': o->setup = optarg; break;
+		case 'k': o->tasks = optarg; break;
+		case 'r': o->range = optarg; break;
+		case 'o': o->out = optarg; break;
+		case 'e': o->errfile = optarg; break;
+		case 'n':
+			errno = 0;
+			o->maxit = (int)strtol(optarg, &end, 10);
+			if (*end || end == optarg || o->maxit < 1 || o->maxit > 100000) {
+				fprintf(stderr, PROG ": -n: iterations must be 1..100000, not '%s'\n", optarg);
+				usage(stderr);
+				return 2;
+			}
+			break;
+		case 'a': o->allow = 1; break;
+		case 'u': o->flush = 1; break;
+		case 'q': o->quiet = 1; break;
+		case 'v': o->verbose = 1; break;
+		case 'h': help(); exit(msk_cli_stdout_status() ? (fprintf(stderr, PROG ": write error\n"), 1) : 0);
+		case 'V': printf("markerik (msk) %s\n", MSK_VERSION); exit(msk_cli_stdout_status() ? 1 : 0);
+		default: usage(stderr); return 2;
+		}
+	}
+	if (optind < argc) o->trc = argv[optind++];
+	if (optind < argc) { fprintf(stderr, PROG ": one marker file only\n"); usage(stderr); return 2; }
+	return 0;
+}
+
+/* a path named in a set-up: relative to the set-up's folder */
+static void rel(const char *setup, const char *name, char *out, size_t n)
+{
+	const char *sl = setup ? strrchr(setup, '/') : NULL;
+	if (!name[0] || name[0] == '/' || !sl) snprintf(out, n, "%s", name);
+	else snprintf(out, n, "%.*s/%s", (int)(sl - setup), setup, name);
+}
+
+static int ends(const char *s, const char *e)
+{
+	size_t a = strlen(s), b = strlen(e);
+	return a >= b && !strcmp(s + a - b, e);
+}
+
+static void perr(const msk_err *e)
+{
+	char buf[1024];
+	msk_err_format(e, buf, sizeof buf);
+	fprintf(stderr, PROG ": %s\n", buf);
+}
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	msk_ik_setup *su = NULL, *tk = NULL;
+	msk_model *m = NULL;
+	msk_trc *trc = NULL;
+	msk_ik *ik = NULL;
+	msk_ik_opts io;
+	msk_err err;
+	msk_msgs un = { 0 };
+	msk_afile af, ae;
+	FILE *out = stdout, *ef = NULL;
+	msk_wr *wr = NULL;
+	char mpath[1024], tpath[1024], opath[1024];
+	const char **names = NULL;
+	char (*lab)[MSK_NAME + 8] = NULL;
+	double *q = NULL, *x = NULL, *row = NULL, *e = NULL, t0 = -INFINITY, t1 = INFINITY;
+	int *trc_of = NULL, rc, i, k, status = 1, have_af = 0, have_ae = 0, format, nfree;
+	long f, f0, f1, nbad = 0, nsparse = 0, nfail = 0, nfr = 0;
+	double rms_sum = 0, rms_max = 0, max_max = 0, t_worst = 0;
+	int k_worst = -1;
+
+	memset(&err, 0, sizeof err);
+	if ((rc = parse(argc, argv, &o))) return rc;
+	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { perr(&err); goto done; }
+	if (o.tasks && msk_ik_setup_read(o.tasks, &tk, &err)) { perr(&err); goto done; }
+	/* model */
+	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
+	else if (su && su->model_file[0]) rel(o.setup, su->model_file, mpath, sizeof mpath);
+	else snprintf(mpath, sizeof mpath, "default");
+	if (msk_model_open(mpath, &m, &err)) { perr(&err); goto done; }
+	if (!m->nmark) { fprintf(stderr, PROG ": %s: the model has no markers\n", mpath); goto done; }
+	/* marker file */
+	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
+	else if (su && su->marker_file[0]) rel(o.setup, su->marker_file, tpath, sizeof tpath);
+	else snprintf(tpath, sizeof tpath, "-");
+	if (msk_trc_read(tpath, &trc, &err)) { perr(&err); goto done; }
+	/* time range */
+	if (o.range) {
+		double step;
+		if (msk_cli_range(o.range, &t0, &t1, &step) || !(t1 >= t0)) {
+			fprintf(stderr, PROG ": -r: time range must be T0:T1 with T0 <= T1, not '%s'\n", o.range);
+			usage(stderr);
+			status = 2;
+			goto done;
+		}
+	} else if (su && su->has_range) { t0 = su->t0; t1 = su->t1; }
+	if (msk_trc_frames(trc, t0, t1, &f0, &f1, &err)) {
+		if (!o.range && su) fprintf(stderr, PROG ": %s: <time_range> %g %g: ", o.setup, t0, t1);
+		perr(&err);
+		goto done;
+	}
+	if (isfinite(t0) && (t0 < trc->time[0] - 1e-6 || t1 > trc->time[trc->nframe - 1] + 1e-6) && !o.quiet)
+		fprintf(stderr, PROG ": warning: time range %g..%g s reaches beyond %s (%g..%g s): frames %g..%g s used\n",
+		        t0, t1, tpath, trc->time[0], trc->time[trc->nframe - 1], trc->time[f0], trc->time[f1]);
+	/* the solver and its tasks */
+	msk_ik_opts_default(&io);
+	io.max_iter = o.maxit;
+	if (!(ik = msk_ik_new(m, &io))) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
+	{
+		msk_ik_setup *ts = tk ? tk : su;
+		if (ts && ts->ntask) {
+			rc = msk_ik_apply_tasks(ik, m, ts->task, ts->ntask, ts->file, &un, &err);
+			if (rc < 0) { perr(&err); goto done; }
+			for (i = 0; i < un.n; i++) fprintf(stderr, PROG ": %s%s\n", o.allow ? "warning: " : "", un.line[i]);
+			if (rc > 0 && !o.allow) {
+				fprintf(stderr, PROG ": %d task(s) name what the model lacks (-a ignores them)\n", rc);
+				goto done;
+			}
+		}
+	}
+	trc_of = malloc(sizeof *trc_of * (size_t)m->nmark);
+	if (!trc_of) goto done;
+	msk_ik_map_trc(m, trc, trc_of);
+	{
+		int nt = 0, nmiss = 0;
+		for (k = 0; k < m->nmark; k++) {
+			if (!(msk_ik_marker_weight(ik, k) > 0)) continue;
+			if (trc_of[k] >= 0) { nt++; continue; }
+			if (!o.quiet && nmiss++ < 10) fprintf(stderr, PROG ": warning: marker task '%s' has no data in %s: not used\n", m->mark[k].name, tpath);
+		}
+		if (!o.quiet && nmiss > 10) fprintf(stderr, PROG ": warning: %d marker tasks in all have no data in %s\n", nmiss, tpath);
+		if (!nt) { fprintf(stderr, PROG ": %s: none of the marker tasks is in the file\n", tpath); goto done; }
+	}
+	nfree = msk_ik_nfree(ik);
+	/* output */
+	if (o.out) snprintf(opath, sizeof opath, "%s", o.out);
+	else if (su && su->output_file[0]) rel(o.setup, su->output_file, opath, sizeof opath);
+	else opath[0] = 0;
+	format = ends(opath, ".mot") ? MSK_FMT_MOT : ends(opath, ".sto") ? MSK_FMT_STO : MSK_FMT_TSV;
+	if (opath[0] && strcmp(opath, "-")) {
+		if (msk_afile_open(&af, opath, &err)) { perr(&err); goto done; }
+		have_af = 1;
+		out = af.fp;
+	}
+	if (o.errfile) {
+		if (msk_afile_open(&ae, o.errfile, &err)) { perr(&err); goto done; }
+		have_ae = 1;
+		ef = ae.fp;
+		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tflag\n", ef);
+		fprintf(ef, "## markerik: %s on %s; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", tpath, mpath);
+	}
+	names = malloc(sizeof *names * (size_t)(m->ncoord + 1));
+	lab = malloc(sizeof *lab * (size_t)(m->ncoord + 1));
+	row = malloc(sizeof *row * (size_t)(m->ncoord + 1));
+	q = malloc(sizeof *q * (size_t)m->ncoord);
+	x = malloc(sizeof *x * 3 * (size_t)m->nmark);
+	e = malloc(sizeof *e * (size_t)m->nmark);
+	if (!names || !lab || !row || !q || !x || !e) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
+	snprintf(lab[0], sizeof lab[0], "time[s]");
+	for (i = 0; i < m->ncoord; i++)
+		snprintf(lab[i + 1], sizeof lab[i + 1], "%s[%s]", m->coord[i].name, m->coord[i].type == MSK_COORD_TRANS ? "m" : "deg");
+	for (i = 0; i <= m->ncoord; i++) names[i] = lab[i];
+	wr = msk_wr_new(out, format, m->ncoord + 1, names, 1);
+	if (!wr) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
+	if (format == MSK_FMT_TSV) {
+		char c[2300];
+		snprintf(c, sizeof c, "markerik -m %s %s (frames %ld..%ld, %d free coordinates)", mpath, tpath, f0 + 1, f1 + 1, nfree);
+		msk_wr_comment(wr, c);
+	}
+	msk_wr_flush_each(wr, o.flush);
+	msk_model_default_q(m, q);
+	for (f = f0; f <= f1; f++) {
+		msk_ik_frame fr;
+		msk_ik_targets(m, trc, trc_of, f, x);
+		rc = msk_ik_solve(ik, x, q, e, &fr);
+		nfr++;
+		if (rc == MSK_EINVAL) {
+			fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): no marker task present%s\n", tpath, trc->line[f], trc->frame[f], trc->time[f],
+			        " : the frame is written as NaN");
+			for (i = 0; i < m->ncoord; i++) row[i + 1] = NAN;
+			nfail++;
+		} else {
+			if (rc == MSK_ECONVERGE) {
+				nfail++;
+				fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): too few markers for the free coordinates (singular)\n", tpath, trc->line[f], trc->frame[f], trc->time[f]);
+			}
+			for (i = 0; i < m->ncoord; i++) row[i + 1] = m->coord[i].type == MSK_COORD_TRANS ? q[i] : q[i] / DEG;
+			if (fr.nsparse) {
+				nsparse++;
+				if (o.verbose || nsparse <= 3)
+					fprintf(stderr, PROG ": warning: %s:%ld: frame %d (t = %g s): %d body(ies) with fewer than 3 markers (%s: %d): solved from the rest\n",
+					        tpath, trc->line[f], trc->frame[f], trc->time[f], fr.nsparse, m->body[fr.sparse_body].name, fr.sparse_n);
+			}
+			rms_sum += fr.rms;
+			if (fr.rms > rms_max) rms_max = fr.rms;
+			if (fr.max > max_max) { max_max = fr.max; k_worst = fr.worst; t_worst = trc->time[f]; }
+			if (fr.max >= 0.02 || fr.rms >= 0.01) nbad++;
+			if (o.verbose)
+				fprintf(stderr, PROG ": t = %g s: rms %.2f cm, max %.2f cm (%s), %d markers, %d iterations\n", trc->time[f], 100 * fr.rms,
+				        100 * fr.max, fr.worst >= 0 ? m->mark[fr.worst].name : "-", fr.nused, fr.iters);
+		}
+		row[0] = trc->time[f];
+		if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto done; }
+		if (ef) {
+			char b[64];
+			msk_fmt_num(b, sizeof b, trc->time[f]); fprintf(ef, "%s\t", b);
+			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.rms); fprintf(ef, "%s\t", b);
+			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.max); fprintf(ef, "%s\t", b);
+			fprintf(ef, "%s\t%d\t%s\n", rc == MSK_EINVAL || fr.worst < 0 ? "-" : m->mark[fr.worst].name, rc == MSK_EINVAL ? 0 : fr.nused,
+			        rc ? "failed" : fr.nsparse ? "sparse" : (fr.max >= 0.02 || fr.rms >= 0.01) ? "over" : "best_practice");
+		}
+		if (isatty(2) && !o.quiet && !o.verbose && (nfr % 200 == 0))
+			fprintf(stderr, "\r" PROG ": frame %ld of %ld", nfr, f1 - f0 + 1);
+	}
+	if (isatty(2) && !o.quiet && !o.verbose && nfr >= 200) fputc('\n', stderr);
+	if (nsparse > 3 && !o.verbose)
+		fprintf(stderr, PROG ": warning: %ld frames in all had a body with fewer than 3 markers\n", nsparse);
+	rc = msk_wr_close(wr);
+	wr = NULL;
+	if (rc) { fprintf(stderr, PROG ": %s: write error\n", opath[0] ? opath : "stdout"); goto done; }
+	if (have_af) { have_af = 0; if (msk_afile_commit(&af, &err)) { perr(&err); goto done; } }
+	else if (fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
+	if (have_ae) { have_ae = 0; if (msk_afile_commit(&ae, &err)) { perr(&err); goto done; } }
+	if (!o.quiet) {
+		long ok_ = nfr - nfail;
+		fprintf(stderr, PROG ": %ld frames (%.6g..%.6g s), %d free coordinates: marker RMS mean %.2f cm, worst frame %.2f cm;"
+		        " largest error %.2f cm (%s at %g s); %ld frame(s) beyond best practice (max 2 cm, RMS 1 cm)%s\n",
+		        nfr, trc->time[f0], trc->time[f1], nfree, ok_ ? 100 * rms_sum / (double)ok_ : 0.0, 100 * rms_max, 100 * max_max,
+		        k_worst >= 0 ? m->mark[k_worst].name : "-", t_worst, nbad, nfail ? "; some frames failed" : "");
+	}
+	status = nfail ? 1 : 0;
+done:
+	if (wr) msk_wr_close(wr);
+	if (have_af) msk_afile_abort(&af);
+	if (have_ae) msk_afile_abort(&ae);
+	msk_msgs_clear(&un);
+	msk_ik_free(ik);
+	msk_trc_free(trc);
+	msk_model_free(m);
+	msk_ik_setup_free(su);
+	msk_ik_setup_free(tk);
+	free(trc_of); free(names); free(lab); free(row); free(q); free(x); free(e);
+	return status;
+}
