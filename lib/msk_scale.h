@@ -101,4 +101,20 @@ int msk_scale_mass(msk_model *m, const double *s, double M, int preserve);
 int msk_scale_place_markers(msk_model *m, const msk_trc *trc, const long *frames, int nf,
                             const int *trc_of, const double *q, double max_move);
 
+/* Scale factors s[3 * nbody] from a set-up: 1 everywhere, then the steps of
+ * <scaling_order> in order: measurements (each applied measurement's factor
+ * on the axes of the bodies it lists; trc over t0..t1 at the default pose)
+ * and manual scales (each applied <Scale>).  A body the model lacks goes to
+ * warn and is skipped.  0 or MSK_E* with err (file:line of the set-up). */
+int msk_scale_factors(const msk_model *m, const msk_scale_setup *su, const msk_trc *trc, double t0, double t1,
+                      double *s, msk_msgs *warn, msk_err *err);
+/* Marker placement on the static trial: the markers' mean over frames
+ * f0..f1 (OpenSim's MarkerPlacer), one IK solve with the given tasks (all
+ * markers, weight 1 when ntask = 0; unknown names go to warn), the free
+ * markers moved onto their measured places.  q[ncoord] receives the static
+ * pose; res the IK's marker errors (before the move).  Returns the number
+ * of markers moved or a negative MSK_E*. */
+int msk_scale_place(msk_model *m, const msk_trc *trc, long f0, long f1, const msk_ik_task *task, int ntask,
+                    const char *file, double max_move, double *q, msk_ik_frame *res, msk_msgs *warn, msk_err *err);
+
 #endif

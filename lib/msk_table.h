@@ -121,5 +121,8 @@ int msk_trc_unit_factor(const char *u, double *f);
  * tolerance of 1e-6 s + 1e-3 frame).  A range that holds no frame fails
  * with MSK_ERANGE naming the file, its first and last times. */
 int msk_trc_frames(const msk_trc *trc, double t0, double t1, long *f0, long *f1, msk_err *err);
+/* One frame holding each marker's mean over frames f0..f1 (gaps left out;
+ * NaN when missing in all), at the middle time (OpenSim's averageFrames). */
+int msk_trc_average(const msk_trc *t, long f0, long f1, msk_trc **out);
 
 #endif

@@ -1177,3 +1177,42 @@ int msk_trc_frames(const msk_trc *trc, double t0, double t1, long *f0, long *f1,
 		                   t0, t1, trc->time[0], trc->time[trc->nframe - 1]);
 	return 0;
 }
+
+int msk_trc_average(const msk_trc *t, long f0, long f1, msk_trc **out)
+{
+	msk_trc *a;
+	long f;
+	int k, i;
+	*out = NULL;
+	if (f0 < 0 || f1 >= t->nframe || f1 < f0) return MSK_EINVAL;
+	if (!(a = calloc(1, sizeof *a))) return MSK_ENOMEM;
+	*a = *t;
+	a->name = calloc((size_t)t->nmark + 1, sizeof *a->name);
+	a->frame = malloc(sizeof *a->frame);
+	a->time = malloc(sizeof *a->time);
+	a->line = malloc(sizeof *a->line);
+	a->xyz = calloc((size_t)t->nmark * 3 + 1, sizeof *a->xyz);
+	a->nmark = 0;
+	if (!a->name || !a->frame || !a->time || !a->line || !a->xyz) { msk_trc_free(a); return MSK_ENOMEM; }
+	for (k = 0; k < t->nmark; k++) {
+		if (!(a->name[k] = dupstr(t->name[k]))) { msk_trc_free(a); return MSK_ENOMEM; }
+		a->nmark = k + 1;
+	}
+	a->nframe = 1;
+	a->frame[0] = t->frame[f0];
+	a->time[0] = (t->time[f0] + t->time[f1]) / 2;
+	a->line[0] = t->line[f0];
+	for (k = 0; k < t->nmark; k++) {
+		double s[3] = { 0, 0, 0 };
+		long n = 0;
+		for (f = f0; f <= f1; f++) {
+			const double *x = t->xyz + ((size_t)f * (size_t)t->nmark + (size_t)k) * 3;
+			if (isnan(x[0])) continue;
+			for (i = 0; i < 3; i++) s[i] += x[i];
+			n++;
+		}
+		for (i = 0; i < 3; i++) a->xyz[3 * k + i] = n ? s[i] / (double)n : NAN;
+	}
+	*out = a;
+	return 0;
+}

@@ -1,0 +1,279 @@
+/*
+ * scalemodel -- a model scaled to a subject, markers placed on a static trial.
+ *
+ *   scalemodel [-m MODEL] [-s SETUP.xml] [-k MARKERS.xml] [-M MASS] [-d]
+ *              [-S BODY=F[:FY:FZ],...] [-r T0:T1] [-R T0:T1] [-n]
+ *              [-f FACTORS.tsv] [-a] [-o OUT.msk] [-q] [-v] [STATIC.trc]
+ *
+ * OpenSim's ScaleTool: scale factors from marker-pair distances over the
+ * static trial (or by hand), every length of a body scaled with it, masses
+ * to the subject's mass (preserving the mass distribution, or by volume),
+ * fibre and tendon slack lengths with the MTU length; then IK on the
+ * static trial and the free markers moved onto their measured places.
+ */
+#include "msk.h"
+
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define PROG "scalemodel"
+#include "tool.h"
+
+struct opts {
+	const char *model, *setup, *markers, *manual, *range, *prange, *factors, *out, *trc;
+	double mass;
+	int volume, noplace, allow, quiet, verbose;
+};
+
+static void usage(FILE *fp)
+{
+	fputs("usage: scalemodel [-m MODEL] [-s SETUP.xml] [-k MARKERS.xml] [-M MASS] [-d]\n"
+	      "                  [-S BODY=F[:FY:FZ],...] [-r T0:T1] [-R T0:T1] [-n] [-f FACTORS.tsv]\n"
+	      "                  [-a] [-o OUT.msk] [-q] [-v] [STATIC.trc]\n", fp);
+}
+
+static void help(void)
+{
+	usage(stdout);
+	fputs("\nScale a model to a subject as OpenSim's ScaleTool does: factors from marker-pair\n"
+	      "distances on a static trial (the set-up's MeasurementSet) and by hand (its ScaleSet,\n"
+	      "or -S), every length in a body scaled with it (COM, joint frames, path points, wrap\n"
+	      "surfaces, ligament attachments, markers), masses to the subject's mass, inertias with\n"
+	      "them, optimal fibre and tendon slack lengths by the change of MTU length at the\n"
+	      "default pose; then IK on the static trial and the free markers moved onto their\n"
+	      "measured places (the set-up's MarkerPlacer).\n\n"
+	      "  -m MODEL   generic model: name, .msk, table folder or .osim [set-up's, else default]\n"
+	      "  -s FILE    OpenSim ScaleTool set-up (.xml); paths relative to it\n"
+	      "  -k FILE    OpenSim <MarkerSet> file put on the model first [set-up's marker_set_file]\n"
+	      "  -M MASS    subject mass, kg [set-up's <mass>, else the model's]\n"
+	      "  -d         masses by volume change, then to MASS (do not preserve the mass\n"
+	      "             distribution) [set-up's preserve_mass_distribution, else preserve]\n"
+	      "  -S LIST    manual factors BODY=F or BODY=FX:FY:FZ, comma-separated, applied last\n"
+	      "  -r T0:T1   time range for the measurements, s [set-up's, else the whole trial]\n"
+	      "  -R T0:T1   time range for marker placement, s [set-up's, else the whole trial]\n"
+	      "  -n         no marker placement\n"
+	      "  -f FILE    write the scale factors and masses (TSV)\n"
+	      "  -a         allow placement tasks on markers the model lacks (listed, ignored)\n"
+	      "  -o FILE    the scaled model (.msk, atomically) [stdout]\n"
+	      "  -q  quiet;  -v  verbose;  -h  help;  -V  version\n\n"
+	      "example:\n"
+	      "  scalemodel -m generic.osim -s Setup_Scale.xml -o subject.msk static.trc\n", stdout);
+}
+
+static int parse(int argc, char **argv, struct opts *o)
+{
+	int ch;
+	char *end;
+	memset(o, 0, sizeof *o);
+	o->mass = -1;
+	while ((ch = getopt(argc, argv, "m:s:k:M:dS:r:R:nf:ao:qvhV")) != -1) {
+		switch (ch) {
+		case 'm': o->model = optarg; break;
+		case 's': o->setup = optarg; break;
+		case 'k': o->markers = optarg; break;
+		case 'M':
+			errno = 0;
+			o->mass = strtod(optarg, &end);
+			if (*end || end == optarg || !(o->mass > 0) || !isfinite(o->mass)) {
+				fprintf(stderr, PROG ": -M: mass must be a positive number of kg, not '%s'\n", optarg);
+				usage(stderr);
+				return 2;
+			}
+			break;
+		case 'd': o->volume = 1; break;
+		case 'S': o->manual = optarg; break;
+		case 'r': o->range = optarg; break;
+		case 'R': o->prange = optarg; break;
+		case 'n': o->noplace = 1; break;
+		case 'f': o->factors = optarg; break;
+		case 'a': o->allow = 1; break;
+		case 'o': o->out = optarg; break;
+		case 'q': o->quiet = 1; break;
+		case 'v': o->verbose = 1; break;
+		case 'h': help(); exit(msk_cli_stdout_status() ? (fprintf(stderr, PROG ": write error\n"), 1) : 0);
+		case 'V': printf("scalemodel (msk) %s\n", MSK_VERSION); exit(msk_cli_stdout_status() ? 1 : 0);
+		default: usage(stderr); return 2;
+		}
+	}
+	if (optind < argc) o->trc = argv[optind++];
+	if (optind < argc) { fprintf(stderr, PROG ": one static trial only\n"); usage(stderr); return 2; }
+	return 0;
+}
+
+static void rel(const char *setup, const char *name, char *out, size_t n)
+{
+	const char *sl = setup ? strrchr(setup, '/') : NULL;
+	if (!name[0] || name[0] == '/' || !sl) snprintf(out, n, "%s", name);
+	else snprintf(out, n, "%.*s/%s", (int)(sl - setup), setup, name);
+}
+
+static void perr(const msk_err *e)
+{
+	char buf[1024];
+	msk_err_format(e, buf, sizeof buf);
+	fprintf(stderr, PROG ": %s\n", buf);
+}
+
+/* -S BODY=F[:FY:FZ],... onto s; 0, 2 (malformed) or 1 (unknown body) */
+static int manual(const msk_model *m, const char *spec, double *s)
+{
+	char *dup = strdup(spec), *save = NULL, *it;
+	int rc = 0;
+	if (!dup) return 1;
+	for (it = strtok_r(dup, ",", &save); it && !rc; it = strtok_r(NULL, ",", &save)) {
+		char *eq = strchr(it, '='), *p, *end;
+		double f[3];
+		int b, k = 0;
+		if (!eq) { fprintf(stderr, PROG ": -S: '%s': expected BODY=F or BODY=FX:FY:FZ\n", it); rc = 2; break; }
+		*eq = 0;
+		for (p = eq + 1; k < 3; k++) {
+			f[k] = strtod(p, &end);
+			if (end == p || !(f[k] > 0) || !isfinite(f[k])) break;
+			p = end;
+			if (*p == ':') p++;
+			else { k++; break; }
+		}
+		if (*p || (k != 1 && k != 3)) { fprintf(stderr, PROG ": -S: '%s': factors must be positive numbers F or FX:FY:FZ\n", eq + 1); rc = 2; break; }
+		if (k == 1) f[1] = f[2] = f[0];
+		if ((b = msk_model_body(m, it)) < 0) { fprintf(stderr, PROG ": -S: the model has no body '%s'\n", it); rc = 1; break; }
+		s[3 * b] = f[0]; s[3 * b + 1] = f[1]; s[3 * b + 2] = f[2];
+	}
+	free(dup);
+	return rc;
+}
+
+static int range(const char *opt, const char *spec, double *t0, double *t1)
+{
+	double step;
+	if (msk_cli_range(spec, t0, t1, &step) || !(*t1 >= *t0)) {
+		fprintf(stderr, PROG ": %s: time range must be T0:T1 with T0 <= T1, not '%s'\n", opt, spec);
+		usage(stderr);
+		return 2;
+	}
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	msk_scale_setup *su = NULL;
+	msk_model *m = NULL;
+	msk_trc *trc = NULL, *ptrc = NULL;
+	msk_err err;
+	msk_msgs warn = { 0 };
+	char mpath[1024], tpath[1024], ppath[1024], kpath[1024];
+	double *s = NULL, *q = NULL, mass0, t0 = -INFINITY, t1 = INFINITY, pt0 = -INFINITY, pt1 = INFINITY, M;
+	int status = 1, i, rc, preserve = 1, need_trc = 0;
+
+	memset(&err, 0, sizeof err);
+	if ((rc = parse(argc, argv, &o))) return rc;
+	if (o.range && (rc = range("-r", o.range, &t0, &t1))) return rc;
+	if (o.prange && (rc = range("-R", o.prange, &pt0, &pt1))) return rc;
+	if (o.setup && msk_scale_setup_read(o.setup, &su, &err)) { perr(&err); goto done; }
+	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
+	else if (su && su->model_file[0]) rel(o.setup, su->model_file, mpath, sizeof mpath);
+	else snprintf(mpath, sizeof mpath, "default");
+	if (msk_model_open(mpath, &m, &err)) { perr(&err); goto done; }
+	if (o.markers) snprintf(kpath, sizeof kpath, "%s", o.markers);
+	else if (su && su->marker_set_file[0]) rel(o.setup, su->marker_set_file, kpath, sizeof kpath);
+	else kpath[0] = 0;
+	if (kpath[0]) {
+		msk_osim_report rep;
+		if (msk_osim_markers(kpath, m, &rep, &err)) { perr(&err); goto done; }
+		for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", kpath, rep.line[i]);
+		msk_osim_report_clear(&rep);
+	}
+	/* the static trial(s) */
+	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
+	else if (su && su->marker_file[0]) rel(o.setup, su->marker_file, tpath, sizeof tpath);
+	else tpath[0] = 0;
+	if (o.trc) snprintf(ppath, sizeof ppath, "%s", o.trc);
+	else if (su && su->placer_marker_file[0]) rel(o.setup, su->placer_marker_file, ppath, sizeof ppath);
+	else snprintf(ppath, sizeof ppath, "%s", tpath);
+	if (su && su->scaler_apply)
+		for (i = 0; i < su->norder; i++) if (su->order[i] == 0) need_trc = 1;
+	if (need_trc && !tpath[0]) { fprintf(stderr, PROG ": measurements need a static trial (operand or the set-up's marker_file)\n"); goto done; }
+	if (tpath[0] && (need_trc || (!o.noplace && su && su->placer_apply && !strcmp(tpath, ppath))) &&
+	    msk_trc_read(tpath, &trc, &err)) { perr(&err); goto done; }
+	if (!o.range && su && su->has_range) { t0 = su->t0; t1 = su->t1; }
+	/* factors */
+	if (!(s = malloc(sizeof *s * 3 * (size_t)m->nbody)) || !(q = malloc(sizeof *q * (size_t)(m->ncoord + 1)))) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
+	for (i = 0; i < 3 * m->nbody; i++) s[i] = 1;
+	if (su && su->scaler_apply && (rc = msk_scale_factors(m, su, trc, t0, t1, s, &warn, &err))) { tool_warnings(&warn); perr(&err); goto done; }
+	tool_warnings(&warn);
+	if (o.manual && (rc = manual(m, o.manual, s))) { status = rc; goto done; }
+	mass0 = msk_model_total_mass(m);
+	if (su && su->scaler_apply) preserve = su->preserve_mass;
+	if (o.volume) preserve = 0;
+	M = o.mass > 0 ? o.mass : su && su->mass > 0 ? su->mass : mass0;
+	if (msk_scale_apply(m, s, &err) || msk_scale_mass(m, s, M, preserve)) { perr(&err); goto done; }
+	if (o.verbose)
+		for (i = 1; i < m->nbody; i++)
+			fprintf(stderr, PROG ": %s: factors %.6g %.6g %.6g, mass %.6g kg\n", m->body[i].name, s[3 * i], s[3 * i + 1], s[3 * i + 2], m->body[i].mass);
+	/* marker placement */
+	if (!o.noplace && (!su || su->placer_apply) && ppath[0]) {
+		long f0, f1;
+		msk_ik_frame fr;
+		int moved;
+		if (!o.prange && su && su->placer_has_range) { pt0 = su->pt0; pt1 = su->pt1; }
+		if (!trc || strcmp(tpath, ppath)) {
+			if (msk_trc_read(ppath, &ptrc, &err)) { perr(&err); goto done; }
+		}
+		{
+			const msk_trc *pt = ptrc ? ptrc : trc;
+			if (msk_trc_frames(pt, pt0, pt1, &f0, &f1, &err)) { perr(&err); goto done; }
+			moved = msk_scale_place(m, pt, f0, f1, su ? su->task : NULL, su ? su->ntask : 0, su ? su->file : "", su ? su->max_marker_movement : -1,
+			                        q, &fr, &warn, &err);
+			for (i = 0; i < warn.n; i++) fprintf(stderr, PROG ": %s%s\n", o.allow ? "warning: " : "", warn.line[i]);
+			if (warn.n && !o.allow && moved >= 0) {
+				fprintf(stderr, PROG ": %d placement task(s) name what the model lacks (-a ignores them)\n", warn.n);
+				msk_msgs_clear(&warn);
+				goto done;
+			}
+			msk_msgs_clear(&warn);
+			if (moved < 0) { perr(&err); goto done; }
+			if (!o.quiet)
+				fprintf(stderr, PROG ": static pose from %s (%g..%g s, mean of %ld frames): marker RMS %.2f cm, largest %.2f cm (%s); %d markers moved\n",
+				        pt->file, pt->time[f0], pt->time[f1], f1 - f0 + 1, 100 * fr.rms, 100 * fr.max, fr.worst >= 0 ? m->mark[fr.worst].name : "-", moved);
+		}
+	}
+	if (o.factors) {
+		msk_afile af;
+		char b[64];
+		int k;
+		if (msk_afile_open(&af, o.factors, &err)) { perr(&err); goto done; }
+		fputs("# body\tsx\tsy\tsz\tmass[kg]\n", af.fp);
+		fprintf(af.fp, "## scalemodel -m %s: total mass %s kg\n", mpath, (msk_fmt_num(b, sizeof b, msk_model_total_mass(m)), b));
+		for (i = 1; i < m->nbody; i++) {
+			fprintf(af.fp, "%s", m->body[i].name);
+			for (k = 0; k < 3; k++) { msk_fmt_num(b, sizeof b, s[3 * i + k]); fprintf(af.fp, "\t%s", b); }
+			msk_fmt_num(b, sizeof b, m->body[i].mass);
+			fprintf(af.fp, "\t%s\n", b);
+		}
+		if (ferror(af.fp)) { msk_afile_abort(&af); fprintf(stderr, PROG ": %s: write error\n", o.factors); goto done; }
+		if (msk_afile_commit(&af, &err)) { perr(&err); goto done; }
+	}
+	if (o.out && strcmp(o.out, "-")) {
+		size_t n = strlen(o.out);
+		if (n > 5 && !strcmp(o.out + n - 5, ".osim")) {
+			fprintf(stderr, PROG ": %s: writing .osim is not supported yet (no OpenSim exporter in msk): write .msk\n", o.out);
+			goto done;
+		}
+		if (msk_model_save(m, o.out, &err)) { perr(&err); goto done; }
+	} else {
+		if (msk_model_write(m, stdout) || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
+	}
+	if (!o.quiet) fprintf(stderr, PROG ": %s scaled: mass %.6g -> %.6g kg (%s)\n", mpath, mass0, msk_model_total_mass(m), preserve ? "mass distribution preserved" : "masses by volume");
+	status = 0;
+done:
+	msk_msgs_clear(&warn);
+	msk_scale_setup_free(su);
+	msk_model_free(m);
+	msk_trc_free(trc);
+	msk_trc_free(ptrc);
+	free(s); free(q);
+	return status;
+}
