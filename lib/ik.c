@@ -24,6 +24,7 @@ struct msk_ik {
 	msk_pose *pose;
 	double *q, *qt, *H, *g, *A, *dz, *z, *zt;
 	double (*rw)[6];    /* per pair: angular rate in ground, linear rate in ground */
+	double cscale;      /* coordinate task weights times this: 2 x the frame's total marker weight */
 	int *bodycnt, *bodyhas;
 };
 
@@ -228,11 +229,11 @@ static double eval(msk_ik *ik, const double *x, double *q, int want, double *err
 		c = driver(ik, i);
 		if (c < 0) continue;
 		rr = q[i] - ik->vc[i];
-		cost += ik->wc[i] * rr * rr;
+		cost += ik->cscale * ik->wc[i] * rr * rr;
 		if (!want) continue;
 		if (ik->fc[c] != i) msk_fn_eval(&m->coord[i].couple, q[ik->fc[c]], &dq, NULL);
-		ik->g[c] += ik->wc[i] * dq * rr;
-		ik->H[c * n + c] += ik->wc[i] * dq * dq;
+		ik->g[c] += ik->cscale * ik->wc[i] * dq * rr;
+		ik->H[c * n + c] += ik->cscale * ik->wc[i] * dq * dq;
 	}
 	return cost;
 }
@@ -246,7 +247,8 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 	memset(&fr, 0, sizeof fr);
 	fr.worst = -1; fr.sparse_body = -1;
 	for (i = 0; i < m->ncoord; i++) if (!isfinite(q[i])) return MSK_EINVAL;
-	for (k = 0; k < m->nmark; k++) if (ik->wm[k] > 0 && !isnan(x[3 * k])) nused++;
+	ik->cscale = 0;
+	for (k = 0; k < m->nmark; k++) if (ik->wm[k] > 0 && !isnan(x[3 * k])) { nused++; ik->cscale += 2 * ik->wm[k]; }
 	if (!nused) return MSK_EINVAL;
 	/* bodies that carry marker tasks and have few of them present */
 	memset(ik->bodycnt, 0, sizeof *ik->bodycnt * (size_t)m->nbody);

@@ -1,8 +1,11 @@
 /* msk_ik.h -- marker-based inverse kinematics (included by msk.h only).
  *
  * Per frame, the weighted least squares OpenSim's InverseKinematicsTool
- * solves:
- *     min_q  sum_k w_k |p_k(q) - x_k|^2  +  sum_c w_c (q_c - v_c)^2
+ * solves.  Simbody's Assembler, which OpenSim's IK drives, minimises
+ *     sum_k w_k |p_k(q) - x_k|^2 / (2 W)  +  sum_c w_c (q_c - v_c)^2,
+ * W = sum_k w_k over the markers present in the frame (its Markers goal is a
+ * weighted mean, its QValue goals are not); msk minimises 2 W times it,
+ *     sum_k w_k |p_k(q) - x_k|^2  +  2 W sum_c w_c (q_c - v_c)^2,
  * over the model's free coordinates (neither locked nor coupled; coupled
  * coordinates follow the one they depend on, locked ones keep their value),
  * with the range of every clamped coordinate as a bound.  p_k is model
@@ -44,7 +47,7 @@ typedef struct msk_ik_frame {
 	int worst;          /* model marker of the largest error, -1 when none */
 	int nused;          /* marker tasks present in the frame */
 	int iters;          /* LM iterations */
-	double cost;        /* the weighted sum above at the solution */
+	double cost;        /* the weighted sum above (the second form) at the solution */
 	int nsparse;        /* bodies carrying marker tasks with fewer than
 	                     * min_per_body of them present */
 	int sparse_body;    /* the first such body, -1 when none */
