@@ -100,6 +100,16 @@ typedef struct msk_ik_setup {
 int msk_ik_setup_read(const char *path, msk_ik_setup **out, msk_err *err);
 void msk_ik_setup_free(msk_ik_setup *s);
 
+/* A motion of model m from a table (TSV with units, or .mot/.sto with
+ * inDegrees): a time column and any of the model's coordinates by name
+ * (rotations in deg or rad, translations in m, cm or mm; a .mot/.sto column
+ * without unit follows inDegrees).  Coordinates the table lacks keep their
+ * default; coupled ones follow.  *time[nrow], *q[nrow * ncoord] (caller
+ * frees).  Columns that are not coordinates are counted in *nskip.  0 or
+ * MSK_E* with file:line:col. */
+int msk_ik_motion_read(const msk_model *m, const char *path, long *nrow, double **time, double **q,
+                       int *nskip, msk_err *err);
+
 /* Set the tasks of a set-up on ik: every marker weight 0 first, then each
  * applied IKMarkerTask's weight; IKCoordinateTasks with their value
  * (default_value: the coordinate's default).  A task that names a marker or

@@ -124,5 +124,9 @@ int msk_trc_frames(const msk_trc *trc, double t0, double t1, long *f0, long *f1,
 /* One frame holding each marker's mean over frames f0..f1 (gaps left out;
  * NaN when missing in all), at the middle time (OpenSim's averageFrames). */
 int msk_trc_average(const msk_trc *t, long f0, long f1, msk_trc **out);
+/* Write marker trajectories as a .trc (PathFileType 4, Units mm): names[k]
+ * of nmark markers, x[(f * nmark + k) * 3 + i] in m (NaN: empty fields). */
+int msk_trc_write(FILE *fp, const char *fname, double rate, int nmark, const char *const *names, long nframe,
+                  const double *time, const double *x);
 
 #endif

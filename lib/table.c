@@ -1216,3 +1216,32 @@ int msk_trc_average(const msk_trc *t, long f0, long f1, msk_trc **out)
 	*out = a;
 	return 0;
 }
+
+int msk_trc_write(FILE *fp, const char *fname, double rate, int nmark, const char *const *names, long nframe,
+                  const double *time, const double *x)
+{
+	long f;
+	int k, i;
+	char b[64];
+	fprintf(fp, "PathFileType\t4\t(X/Y/Z)\t%s\n", fname);
+	fputs("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames\n", fp);
+	msk_fmt_num(b, sizeof b, rate);
+	fprintf(fp, "%s\t%s\t%ld\t%d\tmm\t%s\t1\t%ld\n", b, b, nframe, nmark, b, nframe);
+	fputs("Frame#\tTime", fp);
+	for (k = 0; k < nmark; k++) fprintf(fp, "\t%s\t\t", names[k]);
+	fputs("\n\t", fp);
+	for (k = 0; k < nmark; k++) fprintf(fp, "\tX%d\tY%d\tZ%d", k + 1, k + 1, k + 1);
+	fputs("\n\n", fp);
+	for (f = 0; f < nframe; f++) {
+		msk_fmt_num(b, sizeof b, time[f]);
+		fprintf(fp, "%ld\t%s", f + 1, b);
+		for (k = 0; k < nmark; k++)
+			for (i = 0; i < 3; i++) {
+				double v = x[((size_t)f * (size_t)nmark + (size_t)k) * 3 + (size_t)i];
+				if (isnan(v)) fputs("\t", fp);
+				else { msk_fmt_num(b, sizeof b, 1000 * v); fprintf(fp, "\t%s", b); }
+			}
+		fputc('\n', fp);
+	}
+	return ferror(fp) ? MSK_EIO : 0;
+}

@@ -25,14 +25,15 @@
 #define DEG (PI / 180)
 
 struct opts {
-	const char *model, *setup, *tasks, *range, *out, *errfile, *trc;
+	const char *model, *setup, *tasks, *range, *out, *errfile, *trc, *gen, *init;
 	int maxit, allow, flush, quiet, verbose;
 };
 
 static void usage(FILE *fp)
 {
 	fputs("usage: markerik [-m MODEL] [-s SETUP.xml] [-k TASKS.xml] [-r T0:T1] [-o OUT]\n"
-	      "                [-e ERRORS.tsv] [-n ITER] [-a] [-u] [-q] [-v] [FILE.trc]\n", fp);
+	      "                [-e ERRORS.tsv] [-i MOTION] [-n ITER] [-a] [-u] [-q] [-v] [FILE.trc]\n"
+	      "       markerik -G MOTION [-m MODEL] [-o OUT.trc]\n", fp);
 }
 
 static void help(void)
@@ -52,7 +53,11 @@ static void help(void)
 	      "  -r T0:T1   time range, s [the set-up's, else the whole file]\n"
 	      "  -o FILE    output: .mot/.sto (OpenSim, degrees) or TSV [the set-up's, else stdout]\n"
 	      "  -e FILE    marker errors per frame (TSV: time, rms, max, worst marker, flags)\n"
-	      "  -n ITER    iterations per frame at most [100]\n"
+	      "  -i MOTION  start each frame from this motion's pose (nearest time) instead of\n"
+	      "             the previous frame's solution; with -n 0 the motion's marker errors\n"
+	      "  -n ITER    iterations per frame at most, 0..100000 [100]\n"
+	      "  -G MOTION  generate: write the model's markers along MOTION (.mot/.sto/TSV) as a\n"
+	      "             .trc (mm) and exit\n"
 	      "  -a         allow tasks on markers or coordinates the model lacks (listed, ignored)\n"
 	      "  -u  flush every row;  -q  quiet (no summary);  -v  verbose (every frame's errors)\n"
 	      "  -h  help;  -V  version\n\n"
@@ -66,7 +71,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	char *end;
 	memset(o, 0, sizeof *o);
 	o->maxit = 100;
-	while ((ch = getopt(argc, argv, "m:s:k:r:o:e:n:auqvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:s:k:r:o:e:n:i:G:auqvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 's': o->setup = optarg; break;
@@ -74,11 +79,13 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'r': o->range = optarg; break;
 		case 'o': o->out = optarg; break;
 		case 'e': o->errfile = optarg; break;
+		case 'i': o->init = optarg; break;
+		case 'G': o->gen = optarg; break;
 		case 'n':
 			errno = 0;
 			o->maxit = (int)strtol(optarg, &end, 10);
-			if (*end || end == optarg || o->maxit < 1 || o->maxit > 100000) {
-				fprintf(stderr, PROG ": -n: iterations must be 1..100000, not '%s'\n", optarg);
+			if (*end || end == optarg || o->maxit < 0 || o->maxit > 100000) {
+				fprintf(stderr, PROG ": -n: iterations must be 0..100000, not '%s'\n", optarg);
 				usage(stderr);
 				return 2;
 			}
@@ -118,6 +125,43 @@ static void perr(const msk_err *e)
 	fprintf(stderr, PROG ": %s\n", buf);
 }
 
+/* -G: the model's markers along a motion, as a .trc */
+static int generate(const struct opts *o)
+{
+	msk_model *m = NULL;
+	msk_err err;
+	msk_afile af;
+	double *t = NULL, *q = NULL, *x = NULL, rate;
+	const char **names = NULL;
+	long n, f;
+	int nskip, k, status = 1, rc;
+	FILE *out = stdout;
+	if (msk_model_open(o->model ? o->model : "default", &m, &err)) { perr(&err); return 1; }
+	if (!m->nmark) { fprintf(stderr, PROG ": the model has no markers\n"); goto done; }
+	if (msk_ik_motion_read(m, o->gen, &n, &t, &q, &nskip, &err)) { perr(&err); goto done; }
+	if (n < 1) { fprintf(stderr, PROG ": %s: no rows\n", o->gen); goto done; }
+	x = malloc(sizeof *x * 3 * (size_t)m->nmark * (size_t)n);
+	names = malloc(sizeof *names * (size_t)m->nmark);
+	if (!x || !names) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
+	for (k = 0; k < m->nmark; k++) names[k] = m->mark[k].name;
+	for (f = 0; f < n; f++) msk_ik_markers(m, q + (size_t)f * (size_t)m->ncoord, x + (size_t)f * 3 * (size_t)m->nmark);
+	rate = n > 1 ? (double)(n - 1) / (t[n - 1] - t[0]) : 0;
+	if (o->out && strcmp(o->out, "-")) {
+		if (msk_afile_open(&af, o->out, &err)) { perr(&err); goto done; }
+		out = af.fp;
+	}
+	rc = msk_trc_write(out, o->out ? o->out : "stdout", rate, m->nmark, names, n, t, x);
+	if (out != stdout) {
+		if (rc) { msk_afile_abort(&af); fprintf(stderr, PROG ": %s: write error\n", o->out); goto done; }
+		if (msk_afile_commit(&af, &err)) { perr(&err); goto done; }
+	} else if (rc || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
+	status = 0;
+done:
+	msk_model_free(m);
+	free(t); free(q); free(x); free(names);
+	return status;
+}
+
 int main(int argc, char **argv)
 {
 	struct opts o;
@@ -134,7 +178,8 @@ int main(int argc, char **argv)
 	char mpath[1024], tpath[1024], opath[1024];
 	const char **names = NULL;
 	char (*lab)[MSK_NAME + 8] = NULL;
-	double *q = NULL, *x = NULL, *row = NULL, *e = NULL, t0 = -INFINITY, t1 = INFINITY;
+	double *q = NULL, *x = NULL, *row = NULL, *e = NULL, t0 = -INFINITY, t1 = INFINITY, *tinit = NULL, *qinit = NULL;
+	long ninit = 0;
 	int *trc_of = NULL, rc, i, k, status = 1, have_af = 0, have_ae = 0, format, nfree;
 	long f, f0, f1, nbad = 0, nsparse = 0, nfail = 0, nfr = 0;
 	double rms_sum = 0, rms_max = 0, max_max = 0, t_worst = 0;
@@ -142,6 +187,7 @@ int main(int argc, char **argv)
 
 	memset(&err, 0, sizeof err);
 	if ((rc = parse(argc, argv, &o))) return rc;
+	if (o.gen) return generate(&o);
 	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { perr(&err); goto done; }
 	if (o.tasks && msk_ik_setup_read(o.tasks, &tk, &err)) { perr(&err); goto done; }
 	/* model */
@@ -217,8 +263,8 @@ int main(int argc, char **argv)
 		if (msk_afile_open(&ae, o.errfile, &err)) { perr(&err); goto done; }
 		have_ae = 1;
 		ef = ae.fp;
-		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tflag\n", ef);
-		fprintf(ef, "## markerik: %s on %s; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", tpath, mpath);
+		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tcost[m^2]\tflag\n", ef);
+		fprintf(ef, "## markerik: %s on %s; cost: sum of w |error|^2 + 2 W sum of w_c (q - v)^2; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", tpath, mpath);
 	}
 	names = malloc(sizeof *names * (size_t)(m->ncoord + 1));
 	lab = malloc(sizeof *lab * (size_t)(m->ncoord + 1));
@@ -240,8 +286,19 @@ int main(int argc, char **argv)
 	}
 	msk_wr_flush_each(wr, o.flush);
 	msk_model_default_q(m, q);
+	if (o.init) {
+		int nskip;
+		if (msk_ik_motion_read(m, o.init, &ninit, &tinit, &qinit, &nskip, &err)) { perr(&err); goto done; }
+		if (ninit < 1) { fprintf(stderr, PROG ": %s: no rows\n", o.init); goto done; }
+	}
 	for (f = f0; f <= f1; f++) {
 		msk_ik_frame fr;
+		if (o.init) {   /* nearest row of the start motion */
+			long a = 0, b = ninit - 1;
+			while (b - a > 1) { long c = (a + b) / 2; if (tinit[c] <= trc->time[f]) a = c; else b = c; }
+			if (fabs(tinit[b] - trc->time[f]) < fabs(tinit[a] - trc->time[f])) a = b;
+			memcpy(q, qinit + (size_t)a * (size_t)m->ncoord, sizeof *q * (size_t)m->ncoord);
+		}
 		msk_ik_targets(m, trc, trc_of, f, x);
 		rc = msk_ik_solve(ik, x, q, e, &fr);
 		nfr++;
@@ -277,7 +334,9 @@ int main(int argc, char **argv)
 			msk_fmt_num(b, sizeof b, trc->time[f]); fprintf(ef, "%s\t", b);
 			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.rms); fprintf(ef, "%s\t", b);
 			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.max); fprintf(ef, "%s\t", b);
-			fprintf(ef, "%s\t%d\t%s\n", rc == MSK_EINVAL || fr.worst < 0 ? "-" : m->mark[fr.worst].name, rc == MSK_EINVAL ? 0 : fr.nused,
+			fprintf(ef, "%s\t%d\t", rc == MSK_EINVAL || fr.worst < 0 ? "-" : m->mark[fr.worst].name, rc == MSK_EINVAL ? 0 : fr.nused);
+			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.cost);
+			fprintf(ef, "%s\t%s\n", b,
 			        rc ? "failed" : fr.nsparse ? "sparse" : (fr.max >= 0.02 || fr.rms >= 0.01) ? "over" : "best_practice");
 		}
 		if (isatty(2) && !o.quiet && !o.verbose && (nfr % 200 == 0))
@@ -310,6 +369,6 @@ done:
 	msk_model_free(m);
 	msk_ik_setup_free(su);
 	msk_ik_setup_free(tk);
-	free(trc_of); free(names); free(lab); free(row); free(q); free(x); free(e);
+	free(trc_of); free(names); free(lab); free(row); free(q); free(x); free(e); free(tinit); free(qinit);
 	return status;
 }
