@@ -270,6 +270,12 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 	}
 	set_q(ik, ik->z, ik->q);
 	cost = eval(ik, x, ik->q, 1, NULL);
+	{   /* fewer equations than the coordinates the tasks see: no unique pose */
+		int nobs = 0, nres = 3 * nused;
+		for (i = 0; i < n; i++) nobs += ik->H[i * n + i] > 0;
+		for (i = 0; i < m->ncoord; i++) nres += ik->wc[i] > 0 && driver(ik, i) >= 0;
+		if (nres < nobs) rc = MSK_ECONVERGE;
+	}
 	for (it = 0; it < ik->o.max_iter; it++) {
 		double step = 0, ct;
 		int free_ = 0;
