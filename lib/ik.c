@@ -32,7 +32,8 @@ struct msk_ik {
 void msk_ik_opts_default(msk_ik_opts *o)
 {
 	o->max_iter = 100;
-	o->tol = 1e-11;
+	o->tol = 1e-9;
+	o->rtol = 1e-9;
 	o->min_per_body = 3;
 }
 
@@ -317,7 +318,7 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 			cost = ct;
 			lambda = lambda > 1e-12 ? lambda * 0.1 : lambda;
 			fr.iters = it + 1;
-			if (step < ik->o.tol || dec <= 1e-16 * cost) break;
+			if (step < ik->o.tol || dec <= ik->o.rtol * cost) break;
 		} else {
 			/* H, g of the rejected point: back to the accepted one */
 			cost = eval(ik, x, ik->q, 1, NULL);

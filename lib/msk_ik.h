@@ -21,7 +21,11 @@
 
 typedef struct msk_ik_opts {
 	int max_iter;       /* LM iterations per frame [100] */
-	double tol;         /* stop when the largest step is below tol, rad or m [1e-11] */
+	double tol;         /* stop when the largest step is below tol, rad or m [1e-9] */
+	double rtol;        /* ... or when a step lowers the objective by less than rtol
+	                     * times its value [1e-9]: with marker residuals Gauss-Newton
+	                     * converges linearly, and beyond this the pose changes by
+	                     * less than 1e-3 deg (Hamner trial) */
 	int min_per_body;   /* a frame where a body that carries marker tasks has
 	                     * fewer present is flagged [3] */
 } msk_ik_opts;
