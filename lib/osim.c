@@ -1751,18 +1751,22 @@ void msk_osim_report_clear(msk_osim_report *rep)
 	memset(rep, 0, sizeof *rep);
 }
 
-static void finish_report(ctx *c)
+/* one line "not mapped: N Tag, ..." for the elements counted by unmapped() */
+static void note_unmapped(ctx *c)
 {
 	char line[1024];
-	size_t at = 0;
+	size_t at;
 	int i;
-	if (c->nt) {
-		at = (size_t)snprintf(line, sizeof line, "not mapped:");
-		for (i = 0; i < c->nt && at < sizeof line; i++)
-			at += (size_t)snprintf(line + at, sizeof line - at, "%s %d %s", i ? "," : "",
-			                       c->t[i].n, c->t[i].tag);
-		note(c, NULL, "%s", line);
-	}
+	if (!c->nt) return;
+	at = (size_t)snprintf(line, sizeof line, "not mapped:");
+	for (i = 0; i < c->nt && at < sizeof line; i++)
+		at += (size_t)snprintf(line + at, sizeof line - at, "%s %d %s", i ? "," : "", c->t[i].n, c->t[i].tag);
+	note(c, NULL, "%s", line);
+}
+
+static void finish_report(ctx *c)
+{
+	note_unmapped(c);
 	c->rep->nbody = c->m->nbody;
 	c->rep->njoint = c->m->njoint;
 	c->rep->ncoord = c->m->ncoord;
@@ -1901,14 +1905,7 @@ int msk_osim_markers(const char *path, msk_model *m, msk_osim_report *rep, msk_e
 	rc = read_markerset(&c, set, 1);
 	if (cl) { uselocale(old); freelocale(cl); }
 	if (!rc) rc = c.rc;
-	if (!rc && c.nt) {
-		char line[1024];
-		size_t at = (size_t)snprintf(line, sizeof line, "not mapped:");
-		int i;
-		for (i = 0; i < c.nt && at < sizeof line; i++)
-			at += (size_t)snprintf(line + at, sizeof line - at, "%s %d %s", i ? "," : "", c.t[i].n, c.t[i].tag);
-		note(&c, NULL, "%s", line);
-	}
+	if (!rc) note_unmapped(&c);
 done:
 	if (!rep) msk_osim_report_clear(&local);
 	free(c.t);

@@ -104,25 +104,10 @@ static int parse(int argc, char **argv, struct opts *o)
 	return 0;
 }
 
-/* a path named in a set-up: relative to the set-up's folder */
-static void rel(const char *setup, const char *name, char *out, size_t n)
-{
-	const char *sl = setup ? strrchr(setup, '/') : NULL;
-	if (!name[0] || name[0] == '/' || !sl) snprintf(out, n, "%s", name);
-	else snprintf(out, n, "%.*s/%s", (int)(sl - setup), setup, name);
-}
-
 static int ends(const char *s, const char *e)
 {
 	size_t a = strlen(s), b = strlen(e);
 	return a >= b && !strcmp(s + a - b, e);
-}
-
-static void perr(const msk_err *e)
-{
-	char buf[1024];
-	msk_err_format(e, buf, sizeof buf);
-	fprintf(stderr, PROG ": %s\n", buf);
 }
 
 /* -G: the model's markers along a motion, as a .trc */
@@ -136,9 +121,9 @@ static int generate(const struct opts *o)
 	long n, f;
 	int nskip, k, status = 1, rc;
 	FILE *out = stdout;
-	if (msk_model_open(o->model ? o->model : "default", &m, &err)) { perr(&err); return 1; }
+	if (msk_model_open(o->model ? o->model : "default", &m, &err)) { tool_err(&err); return 1; }
 	if (!m->nmark) { fprintf(stderr, PROG ": the model has no markers\n"); goto done; }
-	if (msk_ik_motion_read(m, o->gen, &n, &t, &q, &nskip, &err)) { perr(&err); goto done; }
+	if (msk_ik_motion_read(m, o->gen, &n, &t, &q, &nskip, &err)) { tool_err(&err); goto done; }
 	if (n < 1) { fprintf(stderr, PROG ": %s: no rows\n", o->gen); goto done; }
 	x = malloc(sizeof *x * 3 * (size_t)m->nmark * (size_t)n);
 	names = malloc(sizeof *names * (size_t)m->nmark);
@@ -147,13 +132,13 @@ static int generate(const struct opts *o)
 	for (f = 0; f < n; f++) msk_ik_markers(m, q + (size_t)f * (size_t)m->ncoord, x + (size_t)f * 3 * (size_t)m->nmark);
 	rate = n > 1 ? (double)(n - 1) / (t[n - 1] - t[0]) : 0;
 	if (o->out && strcmp(o->out, "-")) {
-		if (msk_afile_open(&af, o->out, &err)) { perr(&err); goto done; }
+		if (msk_afile_open(&af, o->out, &err)) { tool_err(&err); goto done; }
 		out = af.fp;
 	}
 	rc = msk_trc_write(out, o->out ? o->out : "stdout", rate, m->nmark, names, n, t, x);
 	if (out != stdout) {
 		if (rc) { msk_afile_abort(&af); fprintf(stderr, PROG ": %s: write error\n", o->out); goto done; }
-		if (msk_afile_commit(&af, &err)) { perr(&err); goto done; }
+		if (msk_afile_commit(&af, &err)) { tool_err(&err); goto done; }
 	} else if (rc || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
 	status = 0;
 done:
@@ -188,19 +173,19 @@ int main(int argc, char **argv)
 	memset(&err, 0, sizeof err);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.gen) return generate(&o);
-	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { perr(&err); goto done; }
-	if (o.tasks && msk_ik_setup_read(o.tasks, &tk, &err)) { perr(&err); goto done; }
+	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }
+	if (o.tasks && msk_ik_setup_read(o.tasks, &tk, &err)) { tool_err(&err); goto done; }
 	/* model */
 	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
-	else if (su && su->model_file[0]) rel(o.setup, su->model_file, mpath, sizeof mpath);
+	else if (su && su->model_file[0]) tool_relpath(o.setup, su->model_file, mpath, sizeof mpath);
 	else snprintf(mpath, sizeof mpath, "default");
-	if (msk_model_open(mpath, &m, &err)) { perr(&err); goto done; }
+	if (msk_model_open(mpath, &m, &err)) { tool_err(&err); goto done; }
 	if (!m->nmark) { fprintf(stderr, PROG ": %s: the model has no markers\n", mpath); goto done; }
 	/* marker file */
 	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
-	else if (su && su->marker_file[0]) rel(o.setup, su->marker_file, tpath, sizeof tpath);
+	else if (su && su->marker_file[0]) tool_relpath(o.setup, su->marker_file, tpath, sizeof tpath);
 	else snprintf(tpath, sizeof tpath, "-");
-	if (msk_trc_read(tpath, &trc, &err)) { perr(&err); goto done; }
+	if (msk_trc_read(tpath, &trc, &err)) { tool_err(&err); goto done; }
 	/* time range */
 	if (o.range) {
 		double step;
@@ -213,7 +198,7 @@ int main(int argc, char **argv)
 	} else if (su && su->has_range) { t0 = su->t0; t1 = su->t1; }
 	if (msk_trc_frames(trc, t0, t1, &f0, &f1, &err)) {
 		if (!o.range && su) fprintf(stderr, PROG ": %s: <time_range> %g %g: ", o.setup, t0, t1);
-		perr(&err);
+		tool_err(&err);
 		goto done;
 	}
 	if (isfinite(t0) && (t0 < trc->time[0] - 1e-6 || t1 > trc->time[trc->nframe - 1] + 1e-6) && !o.quiet)
@@ -227,7 +212,7 @@ int main(int argc, char **argv)
 		msk_ik_setup *ts = tk ? tk : su;
 		if (ts && ts->ntask) {
 			rc = msk_ik_apply_tasks(ik, m, ts->task, ts->ntask, ts->file, &un, &err);
-			if (rc < 0) { perr(&err); goto done; }
+			if (rc < 0) { tool_err(&err); goto done; }
 			for (i = 0; i < un.n; i++) fprintf(stderr, PROG ": %s%s\n", o.allow ? "warning: " : "", un.line[i]);
 			if (rc > 0 && !o.allow) {
 				fprintf(stderr, PROG ": %d task(s) name what the model lacks (-a ignores them)\n", rc);
@@ -251,16 +236,16 @@ int main(int argc, char **argv)
 	nfree = msk_ik_nfree(ik);
 	/* output */
 	if (o.out) snprintf(opath, sizeof opath, "%s", o.out);
-	else if (su && su->output_file[0]) rel(o.setup, su->output_file, opath, sizeof opath);
+	else if (su && su->output_file[0]) tool_relpath(o.setup, su->output_file, opath, sizeof opath);
 	else opath[0] = 0;
 	format = ends(opath, ".mot") ? MSK_FMT_MOT : ends(opath, ".sto") ? MSK_FMT_STO : MSK_FMT_TSV;
 	if (opath[0] && strcmp(opath, "-")) {
-		if (msk_afile_open(&af, opath, &err)) { perr(&err); goto done; }
+		if (msk_afile_open(&af, opath, &err)) { tool_err(&err); goto done; }
 		have_af = 1;
 		out = af.fp;
 	}
 	if (o.errfile) {
-		if (msk_afile_open(&ae, o.errfile, &err)) { perr(&err); goto done; }
+		if (msk_afile_open(&ae, o.errfile, &err)) { tool_err(&err); goto done; }
 		have_ae = 1;
 		ef = ae.fp;
 		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tcost[m^2]\tflag\n", ef);
@@ -288,7 +273,7 @@ int main(int argc, char **argv)
 	msk_model_default_q(m, q);
 	if (o.init) {
 		int nskip;
-		if (msk_ik_motion_read(m, o.init, &ninit, &tinit, &qinit, &nskip, &err)) { perr(&err); goto done; }
+		if (msk_ik_motion_read(m, o.init, &ninit, &tinit, &qinit, &nskip, &err)) { tool_err(&err); goto done; }
 		if (ninit < 1) { fprintf(stderr, PROG ": %s: no rows\n", o.init); goto done; }
 	}
 	for (f = f0; f <= f1; f++) {
@@ -303,13 +288,12 @@ int main(int argc, char **argv)
 		rc = msk_ik_solve(ik, x, q, e, &fr);
 		nfr++;
 		if (rc == MSK_EINVAL) {
-			fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): no marker task present%s\n", tpath, trc->line[f], trc->frame[f], trc->time[f],
-			        " : the frame is written as NaN");
+			if (++nfail <= 3)
+				fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): no marker task present: the frame is written as NaN\n",
+				        tpath, trc->line[f], trc->frame[f], trc->time[f]);
 			for (i = 0; i < m->ncoord; i++) row[i + 1] = NAN;
-			nfail++;
 		} else {
-			if (rc == MSK_ECONVERGE) {
-				nfail++;
+			if (rc == MSK_ECONVERGE && ++nfail <= 3) {
 				fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): too few markers for the free coordinates (singular)\n", tpath, trc->line[f], trc->frame[f], trc->time[f]);
 			}
 			for (i = 0; i < m->ncoord; i++) row[i + 1] = m->coord[i].type == MSK_COORD_TRANS ? q[i] : q[i] / DEG;
@@ -343,14 +327,16 @@ int main(int argc, char **argv)
 			fprintf(stderr, "\r" PROG ": frame %ld of %ld", nfr, f1 - f0 + 1);
 	}
 	if (isatty(2) && !o.quiet && !o.verbose && nfr >= 200) fputc('\n', stderr);
+	if (nfail > 3)
+		fprintf(stderr, PROG ": %ld frames in all failed (no marker present, or too few markers for the free coordinates)\n", nfail);
 	if (nsparse > 3 && !o.verbose)
 		fprintf(stderr, PROG ": warning: %ld frames in all had a body with fewer than 3 markers\n", nsparse);
 	rc = msk_wr_close(wr);
 	wr = NULL;
 	if (rc) { fprintf(stderr, PROG ": %s: write error\n", opath[0] ? opath : "stdout"); goto done; }
-	if (have_af) { have_af = 0; if (msk_afile_commit(&af, &err)) { perr(&err); goto done; } }
+	if (have_af) { have_af = 0; if (msk_afile_commit(&af, &err)) { tool_err(&err); goto done; } }
 	else if (fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
-	if (have_ae) { have_ae = 0; if (msk_afile_commit(&ae, &err)) { perr(&err); goto done; } }
+	if (have_ae) { have_ae = 0; if (msk_afile_commit(&ae, &err)) { tool_err(&err); goto done; } }
 	if (!o.quiet) {
 		long ok_ = nfr - nfail;
 		fprintf(stderr, PROG ": %ld frames (%.6g..%.6g s), %d free coordinates: marker RMS mean %.2f cm, worst frame %.2f cm;"

@@ -103,20 +103,6 @@ static int parse(int argc, char **argv, struct opts *o)
 	return 0;
 }
 
-static void rel(const char *setup, const char *name, char *out, size_t n)
-{
-	const char *sl = setup ? strrchr(setup, '/') : NULL;
-	if (!name[0] || name[0] == '/' || !sl) snprintf(out, n, "%s", name);
-	else snprintf(out, n, "%.*s/%s", (int)(sl - setup), setup, name);
-}
-
-static void perr(const msk_err *e)
-{
-	char buf[1024];
-	msk_err_format(e, buf, sizeof buf);
-	fprintf(stderr, PROG ": %s\n", buf);
-}
-
 /* -S BODY=F[:FY:FZ],... onto s; 0, 2 (malformed) or 1 (unknown body) */
 static int manual(const msk_model *m, const char *spec, double *s)
 {
@@ -172,44 +158,44 @@ int main(int argc, char **argv)
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.range && (rc = range("-r", o.range, &t0, &t1))) return rc;
 	if (o.prange && (rc = range("-R", o.prange, &pt0, &pt1))) return rc;
-	if (o.setup && msk_scale_setup_read(o.setup, &su, &err)) { perr(&err); goto done; }
+	if (o.setup && msk_scale_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }
 	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
-	else if (su && su->model_file[0]) rel(o.setup, su->model_file, mpath, sizeof mpath);
+	else if (su && su->model_file[0]) tool_relpath(o.setup, su->model_file, mpath, sizeof mpath);
 	else snprintf(mpath, sizeof mpath, "default");
-	if (msk_model_open(mpath, &m, &err)) { perr(&err); goto done; }
+	if (msk_model_open(mpath, &m, &err)) { tool_err(&err); goto done; }
 	if (o.markers) snprintf(kpath, sizeof kpath, "%s", o.markers);
-	else if (su && su->marker_set_file[0]) rel(o.setup, su->marker_set_file, kpath, sizeof kpath);
+	else if (su && su->marker_set_file[0]) tool_relpath(o.setup, su->marker_set_file, kpath, sizeof kpath);
 	else kpath[0] = 0;
 	if (kpath[0]) {
 		msk_osim_report rep;
-		if (msk_osim_markers(kpath, m, &rep, &err)) { perr(&err); goto done; }
+		if (msk_osim_markers(kpath, m, &rep, &err)) { tool_err(&err); goto done; }
 		for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", kpath, rep.line[i]);
 		msk_osim_report_clear(&rep);
 	}
 	/* the static trial(s) */
 	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
-	else if (su && su->marker_file[0]) rel(o.setup, su->marker_file, tpath, sizeof tpath);
+	else if (su && su->marker_file[0]) tool_relpath(o.setup, su->marker_file, tpath, sizeof tpath);
 	else tpath[0] = 0;
 	if (o.trc) snprintf(ppath, sizeof ppath, "%s", o.trc);
-	else if (su && su->placer_marker_file[0]) rel(o.setup, su->placer_marker_file, ppath, sizeof ppath);
+	else if (su && su->placer_marker_file[0]) tool_relpath(o.setup, su->placer_marker_file, ppath, sizeof ppath);
 	else snprintf(ppath, sizeof ppath, "%s", tpath);
 	if (su && su->scaler_apply)
 		for (i = 0; i < su->norder; i++) if (su->order[i] == 0) need_trc = 1;
 	if (need_trc && !tpath[0]) { fprintf(stderr, PROG ": measurements need a static trial (operand or the set-up's marker_file)\n"); goto done; }
 	if (tpath[0] && (need_trc || (!o.noplace && su && su->placer_apply && !strcmp(tpath, ppath))) &&
-	    msk_trc_read(tpath, &trc, &err)) { perr(&err); goto done; }
+	    msk_trc_read(tpath, &trc, &err)) { tool_err(&err); goto done; }
 	if (!o.range && su && su->has_range) { t0 = su->t0; t1 = su->t1; }
 	/* factors */
 	if (!(s = malloc(sizeof *s * 3 * (size_t)m->nbody)) || !(q = malloc(sizeof *q * (size_t)(m->ncoord + 1)))) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
 	for (i = 0; i < 3 * m->nbody; i++) s[i] = 1;
-	if (su && su->scaler_apply && (rc = msk_scale_factors(m, su, trc, t0, t1, s, &warn, &err))) { tool_warnings(&warn); perr(&err); goto done; }
+	if (su && su->scaler_apply && (rc = msk_scale_factors(m, su, trc, t0, t1, s, &warn, &err))) { tool_warnings(&warn); tool_err(&err); goto done; }
 	tool_warnings(&warn);
 	if (o.manual && (rc = manual(m, o.manual, s))) { status = rc; goto done; }
 	mass0 = msk_model_total_mass(m);
 	if (su && su->scaler_apply) preserve = su->preserve_mass;
 	if (o.volume) preserve = 0;
 	M = o.mass > 0 ? o.mass : su && su->mass > 0 ? su->mass : mass0;
-	if (msk_scale_apply(m, s, &err) || msk_scale_mass(m, s, M, preserve)) { perr(&err); goto done; }
+	if (msk_scale_apply(m, s, &err) || msk_scale_mass(m, s, M, preserve)) { tool_err(&err); goto done; }
 	if (o.verbose)
 		for (i = 1; i < m->nbody; i++)
 			fprintf(stderr, PROG ": %s: factors %.6g %.6g %.6g, mass %.6g kg\n", m->body[i].name, s[3 * i], s[3 * i + 1], s[3 * i + 2], m->body[i].mass);
@@ -220,11 +206,11 @@ int main(int argc, char **argv)
 		int moved;
 		if (!o.prange && su && su->placer_has_range) { pt0 = su->pt0; pt1 = su->pt1; }
 		if (!trc || strcmp(tpath, ppath)) {
-			if (msk_trc_read(ppath, &ptrc, &err)) { perr(&err); goto done; }
+			if (msk_trc_read(ppath, &ptrc, &err)) { tool_err(&err); goto done; }
 		}
 		{
 			const msk_trc *pt = ptrc ? ptrc : trc;
-			if (msk_trc_frames(pt, pt0, pt1, &f0, &f1, &err)) { perr(&err); goto done; }
+			if (msk_trc_frames(pt, pt0, pt1, &f0, &f1, &err)) { tool_err(&err); goto done; }
 			moved = msk_scale_place(m, pt, f0, f1, su ? su->task : NULL, su ? su->ntask : 0, su ? su->file : "", su ? su->max_marker_movement : -1,
 			                        q, &fr, &warn, &err);
 			for (i = 0; i < warn.n; i++) fprintf(stderr, PROG ": %s%s\n", o.allow ? "warning: " : "", warn.line[i]);
@@ -234,7 +220,7 @@ int main(int argc, char **argv)
 				goto done;
 			}
 			msk_msgs_clear(&warn);
-			if (moved < 0) { perr(&err); goto done; }
+			if (moved < 0) { tool_err(&err); goto done; }
 			if (!o.quiet)
 				fprintf(stderr, PROG ": static pose from %s (%g..%g s, mean of %ld frames): marker RMS %.2f cm, largest %.2f cm (%s); %d markers moved\n",
 				        pt->file, pt->time[f0], pt->time[f1], f1 - f0 + 1, 100 * fr.rms, 100 * fr.max, fr.worst >= 0 ? m->mark[fr.worst].name : "-", moved);
@@ -244,7 +230,7 @@ int main(int argc, char **argv)
 		msk_afile af;
 		char b[64];
 		int k;
-		if (msk_afile_open(&af, o.factors, &err)) { perr(&err); goto done; }
+		if (msk_afile_open(&af, o.factors, &err)) { tool_err(&err); goto done; }
 		fputs("# body\tsx\tsy\tsz\tmass[kg]\n", af.fp);
 		fprintf(af.fp, "## scalemodel -m %s: total mass %s kg\n", mpath, (msk_fmt_num(b, sizeof b, msk_model_total_mass(m)), b));
 		for (i = 1; i < m->nbody; i++) {
@@ -254,7 +240,7 @@ int main(int argc, char **argv)
 			fprintf(af.fp, "\t%s\n", b);
 		}
 		if (ferror(af.fp)) { msk_afile_abort(&af); fprintf(stderr, PROG ": %s: write error\n", o.factors); goto done; }
-		if (msk_afile_commit(&af, &err)) { perr(&err); goto done; }
+		if (msk_afile_commit(&af, &err)) { tool_err(&err); goto done; }
 	}
 	if (o.out && strcmp(o.out, "-")) {
 		size_t n = strlen(o.out);
@@ -262,7 +248,7 @@ int main(int argc, char **argv)
 			fprintf(stderr, PROG ": %s: writing .osim is not supported yet (no OpenSim exporter in msk): write .msk\n", o.out);
 			goto done;
 		}
-		if (msk_model_save(m, o.out, &err)) { perr(&err); goto done; }
+		if (msk_model_save(m, o.out, &err)) { tool_err(&err); goto done; }
 	} else {
 		if (msk_model_write(m, stdout) || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
 	}

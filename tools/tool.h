@@ -24,4 +24,21 @@ static inline int tool_pose(const msk_model *m, const char *s, double *q, int fl
 	return rc == 0 ? 0 : rc == MSK_EPARSE ? 2 : 1;
 }
 
+/* A file named in an OpenSim set-up: relative to the set-up's folder
+ * (absolute names and names without a set-up as they are). */
+static inline void tool_relpath(const char *setup, const char *name, char *out, size_t n)
+{
+	const char *sl = setup ? strrchr(setup, '/') : NULL;
+	if (!name[0] || name[0] == '/' || !sl) snprintf(out, n, "%s", name);
+	else snprintf(out, n, "%.*s/%s", (int)(sl - setup), setup, name);
+}
+
+/* "PROG: file:line:col: message" on stderr. */
+static inline void tool_err(const msk_err *e)
+{
+	char buf[1024];
+	msk_err_format(e, buf, sizeof buf);
+	fprintf(stderr, PROG ": %s\n", buf);
+}
+
 #endif
