@@ -86,6 +86,8 @@ msk_numstr msk_num(double v);
 #include "msk_invdyn.h"
 #include "msk_surrogate.h"
 #include "msk_fit.h"
+#include "msk_ik.h"
+#include "msk_scale.h"
 
 #ifdef __cplusplus
 }

@@ -187,6 +187,14 @@ typedef struct msk_csphere {
 	msk_contact_par par;
 } msk_csphere;
 
+/* ---- markers (markers.tsv, .osim MarkerSet) ---- */
+typedef struct msk_marker {
+	char name[MSK_NAME];    /* e.g. R.ASIS */
+	int body;
+	double loc[3];          /* m, in the body frame */
+	int fixed;              /* 1: kept where it is by marker placement (scaling) */
+} msk_marker;
+
 typedef struct msk_model {
 	char name[128];
 	char source[256];       /* where it came from (tables folder, .osim file) */
@@ -206,6 +214,8 @@ typedef struct msk_model {
 	/* contact spheres (contact.tsv; none in a model without one) */
 	int nsphere, cap_sphere;
 	msk_csphere *sphere;
+	int nmark, cap_mark;    /* markers */
+	msk_marker *mark;
 } msk_model;
 
 msk_model *msk_model_new(void);          /* empty model with body 0 = ground */
@@ -223,6 +233,14 @@ int msk_model_add_muscle(msk_model *m, const msk_muscle *mu);   /* p0/np, w0/nw 
 int msk_model_add_ligament(msk_model *m, const msk_ligament *l);
 int msk_model_add_group(msk_model *m, const char *name, int n, const int *mus);
 int msk_model_add_sphere(msk_model *m, const msk_csphere *sp);
+
+int msk_model_add_marker(msk_model *m, const msk_marker *k);
+/* Marker index by name, -1 when absent. */
+int msk_model_marker(const msk_model *m, const char *name);
+/* Mirror a marker name to the left side: "R.ASIS" -> "L.ASIS" (lab style
+ * "R." / "R_" prefix), else the "_r" rule of msk_side_mirror; 0 when the
+ * name has no right-side marker. */
+int msk_marker_mirror(const char *name, char *out, size_t n);
 
 /* Index by name, -1 when absent. */
 int msk_model_body(const msk_model *m, const char *name);

@@ -1569,6 +1569,69 @@ static int read_forces(ctx *c)
 
 /* ---------------------------------------------------------------- model */
 
+/* ---------------------------------------------------------------- markers */
+
+/* One <Marker>: its frame (4.x socket_parent_frame, 2.x body) resolved to a
+ * body of the model being read (c->b, offset frames composed) or, when the
+ * document is a marker-set file (c->b empty), to a body of c->m by name. */
+static int read_marker(ctx *c, xmlNode *n, int replace)
+{
+	msk_marker mk;
+	char ref[256], *s;
+	double p[3] = { 0, 0, 0 }, R[9], v[3];
+	int k, rc, b, at;
+	xmlNode *bn = kid(n, "socket_parent_frame");
+	memset(&mk, 0, sizeof mk);
+	ident(R);
+	if (!bn) bn = kid(n, "body");
+	attr_name(n, ref, sizeof ref);
+	if (!ref[0]) return fail(c, n, MSK_EPARSE, "marker without a name");
+	if ((rc = copy_name(c, n, mk.name, ref))) return rc;
+	s = bn ? text(bn) : NULL;
+	scpy(ref, sizeof ref, s ? s : "");
+	free(s);
+	if (!ref[0]) return fail(c, n, MSK_EPARSE, "marker '%s' has no body", mk.name);
+	if (c->nb) {
+		if (resolve(c, ref, NULL, &b, p, R, NULL, 0)) {
+			if (c->rc) return c->rc;
+			return fail(c, bn, MSK_EPARSE, "body '%s' of marker '%s' not found", ref, mk.name);
+		}
+		mk.body = c->b[b].idx;
+	} else {
+		mk.body = msk_model_body(c->m, last_comp(ref));
+		if (mk.body < 0) {
+			note(c, bn, "marker '%s': the model has no body '%s': left out", mk.name, last_comp(ref));
+			unmapped(c, "Marker");
+			return 0;
+		}
+	}
+	if (mk.body <= 0) return fail(c, bn, MSK_EPARSE, "marker '%s' is on ground", mk.name);
+	if ((rc = kid_nums(c, n, "location", mk.loc, 3)) < 0) return rc;
+	if (rc == 1) return fail(c, n, MSK_EPARSE, "marker '%s' has no location", mk.name);
+	mat_vec(R, mk.loc, v);
+	for (k = 0; k < 3; k++) mk.loc[k] = p[k] + v[k];
+	if (kid(n, "fixed") && (rc = kid_bool(c, n, "fixed", &mk.fixed))) return rc;
+	at = msk_model_marker(c->m, mk.name);
+	if (at >= 0) {
+		if (!replace) return fail(c, n, MSK_EPARSE, "duplicate marker '%s'", mk.name);
+		c->m->mark[at] = mk;
+		return 0;
+	}
+	if (msk_model_add_marker(c->m, &mk) < 0) return fail(c, n, MSK_ENOMEM, "out of memory");
+	return 0;
+}
+
+static int read_markerset(ctx *c, xmlNode *set, int replace)
+{
+	xmlNode *n;
+	int rc;
+	for (n = objects(set); n; n = next_el(n)) {
+		if (!tag_is(n, "Marker")) { unmapped(c, tag(n)); continue; }
+		if ((rc = read_marker(c, n, replace))) return rc;
+	}
+	return 0;
+}
+
 static void count_set(ctx *c, xmlNode *set)
 {
 	xmlNode *n;
@@ -1580,7 +1643,7 @@ static int read_model(ctx *c)
 {
 	static const char *done[] = { "defaults", "credits", "publications", "force_units",
 		"gravity", "Ground", "BodySet", "JointSet", "ConstraintSet", "ForceSet",
-		"assembly_accuracy", "ModelVisualPreferences", NULL };
+		"assembly_accuracy", "ModelVisualPreferences", "MarkerSet", NULL };
 	xmlNode *n;
 	char nm[256], u[64];
 	int rc, i;
@@ -1602,6 +1665,7 @@ static int read_model(ctx *c)
 	if ((rc = read_wraps(c))) return rc;
 	if ((rc = read_constraints(c))) return rc;
 	if ((rc = read_forces(c))) return rc;
+	if (kid(c->model, "MarkerSet") && (rc = read_markerset(c, kid(c->model, "MarkerSet"), 0))) return rc;
 
 	for (n = first_el(c->model); n; n = next_el(n)) {
 		int known = 0;
@@ -1718,24 +1782,69 @@ void msk_osim_report_clear(msk_osim_report *rep)
 	memset(rep, 0, sizeof *rep);
 }
 
-static void finish_report(ctx *c)
+/* one line "not mapped: N Tag, ..." for the elements counted by unmapped() */
+static void note_unmapped(ctx *c)
 {
 	char line[1024];
-	size_t at = 0;
+	size_t at;
 	int i;
-	if (c->nt) {
-		at = (size_t)snprintf(line, sizeof line, "not mapped:");
-		for (i = 0; i < c->nt && at < sizeof line; i++)
-			at += (size_t)snprintf(line + at, sizeof line - at, "%s %d %s", i ? "," : "",
-			                       c->t[i].n, c->t[i].tag);
-		note(c, NULL, "%s", line);
-	}
+	if (!c->nt) return;
+	at = (size_t)snprintf(line, sizeof line, "not mapped:");
+	for (i = 0; i < c->nt && at < sizeof line; i++)
+		at += (size_t)snprintf(line + at, sizeof line - at, "%s %d %s", i ? "," : "", c->t[i].n, c->t[i].tag);
+	note(c, NULL, "%s", line);
+}
+
+static void finish_report(ctx *c)
+{
+	note_unmapped(c);
 	c->rep->nbody = c->m->nbody;
 	c->rep->njoint = c->m->njoint;
 	c->rep->ncoord = c->m->ncoord;
 	c->rep->nmus = c->m->nmus;
 	c->rep->nwrap = c->m->nwrap;
 	c->rep->nlig = c->m->nlig;
+	c->rep->nmark = c->m->nmark;
+}
+
+/* Parse a document in memory (no network, entities refused, errors caught):
+ * 0 or MSK_E* with err set; on success the caller frees *doco and *pxo. */
+static int parse_mem(const char *buf, size_t len, const char *path, xmlParserCtxtPtr *pxo,
+                     xmlDocPtr *doco, msk_err *err)
+{
+	xmlParserCtxtPtr px;
+	xmlDocPtr doc;
+	xerr xe;
+	*pxo = NULL; *doco = NULL;
+	if (!buf) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no document");
+	if (len > (size_t)0x7fffffff) return msk_err_set(err, MSK_EPARSE, path, 0, 0, "file too large");
+	px = xmlNewParserCtxt();
+	if (!px) return msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory");
+	memset(&xe, 0, sizeof xe);
+	px->_private = &xe;
+	px->sax->serror = on_xml_error;
+	px->sax->entityDecl = on_entity_decl;
+	px->sax->getEntity = on_get_entity;
+	px->sax->getParameterEntity = on_get_param_entity;
+	doc = xmlCtxtReadMemory(px, buf, (int)len, path, NULL,
+	                        XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOWARNING);
+	if (!doc || !px->wellFormed || xe.set) {
+		if (!xe.set) {
+			const xmlError *e = xmlCtxtGetLastError(px);
+			size_t l;
+			xe.line = e ? e->line : 0;
+			scpy(xe.msg, sizeof xe.msg, e && e->message ? e->message : "not well-formed XML");
+			l = strlen(xe.msg);
+			while (l && isspace((unsigned char)xe.msg[l - 1])) xe.msg[--l] = 0;
+		}
+		one_line(xe.msg);
+		if (doc) xmlFreeDoc(doc);
+		xmlFreeParserCtxt(px);
+		return msk_err_set(err, MSK_EPARSE, path, xe.line, 0, "%s%s", xe.own ? "" : "not XML: ", xe.msg);
+	}
+	px->_private = NULL;
+	*pxo = px; *doco = doc;
+	return 0;
 }
 
 int msk_osim_import(const char *path, msk_model **out, msk_osim_report *rep, msk_err *err)
@@ -1759,7 +1868,6 @@ int msk_osim_import_buf(const char *buf, size_t len, const char *path, msk_model
 	xmlParserCtxtPtr px = NULL;
 	xmlDocPtr doc = NULL;
 	xmlNode *root;
-	xerr xe;
 	int rc;
 	locale_t cl, old = (locale_t)0;
 
@@ -1772,30 +1880,7 @@ int msk_osim_import_buf(const char *buf, size_t len, const char *path, msk_model
 	c.rep = rep ? rep : &local;
 	memset(c.rep, 0, sizeof *c.rep);
 
-	if (!buf) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no document");
-	if (len > (size_t)0x7fffffff) return msk_err_set(err, MSK_EPARSE, path, 0, 0, "file too large");
-	px = xmlNewParserCtxt();
-	if (!px) return msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory");
-	memset(&xe, 0, sizeof xe);
-	px->_private = &xe;
-	px->sax->serror = on_xml_error;
-	px->sax->entityDecl = on_entity_decl;
-	px->sax->getEntity = on_get_entity;
-	px->sax->getParameterEntity = on_get_param_entity;
-	doc = xmlCtxtReadMemory(px, buf, (int)len, path, NULL,
-	                        XML_PARSE_NONET | XML_PARSE_BIG_LINES | XML_PARSE_NOWARNING);
-	if (!doc || !px->wellFormed || xe.set) {
-		if (!xe.set) {
-			const xmlError *e = xmlCtxtGetLastError(px);
-			xe.line = e ? e->line : 0;
-			scpy(xe.msg, sizeof xe.msg, e && e->message ? e->message : "not well-formed XML");
-			len = strlen(xe.msg);
-			while (len && isspace((unsigned char)xe.msg[len - 1])) xe.msg[--len] = 0;
-		}
-		one_line(xe.msg);
-		rc = msk_err_set(err, MSK_EPARSE, path, xe.line, 0, "%s%s", xe.own ? "" : "not XML: ", xe.msg);
-		goto done;
-	}
+	if ((rc = parse_mem(buf, len, path, &px, &doc, err))) return rc;
 	root = xmlDocGetRootElement(doc);
 	if (!root || !tag_is(root, "OpenSimDocument")) {
 		rc = msk_err_set(err, MSK_EPARSE, path, lineno(root), 0, "not an OpenSimDocument (root <%s>)",
@@ -1832,6 +1917,53 @@ done:
 	if (!rep) msk_osim_report_clear(&local);
 	free(c.b); free(c.j); free(c.f); free(c.t);
 	if (doc) xmlFreeDoc(doc);
+	xmlFreeParserCtxt(px);
+	return rc;
+}
+
+int msk_osim_markers(const char *path, msk_model *m, msk_osim_report *rep, msk_err *err)
+{
+	ctx c;
+	msk_osim_report local;
+	xmlParserCtxtPtr px = NULL;
+	xmlDocPtr doc = NULL;
+	xmlNode *root, *set;
+	int rc;
+	locale_t cl, old = (locale_t)0;
+
+	if (!path || !m) return msk_err_set(err, MSK_EINVAL, path, 0, 0, "no file or no model");
+	memset(&c, 0, sizeof c);
+	memset(&local, 0, sizeof local);
+	c.path = path;
+	c.err = err;
+	c.m = m;
+	c.rep = rep ? rep : &local;
+	memset(c.rep, 0, sizeof *c.rep);
+	{
+		char *buf = NULL;
+		size_t len;
+		if ((rc = read_file(path, &buf, &len, err))) return rc;
+		rc = parse_mem(buf, len, path, &px, &doc, err);
+		free(buf);
+		if (rc) return rc;
+	}
+	root = xmlDocGetRootElement(doc);
+	set = root && tag_is(root, "MarkerSet") ? root : kid(root, "MarkerSet");
+	if (!set && root && kid(root, "Model")) set = kid(kid(root, "Model"), "MarkerSet");
+	if (!set) {
+		rc = msk_err_set(err, MSK_EPARSE, path, lineno(root), 0, "no <MarkerSet> (root <%s>)", root ? tag(root) : "");
+		goto done;
+	}
+	cl = newlocale(LC_NUMERIC_MASK, "C", (locale_t)0);
+	if (cl) old = uselocale(cl);
+	rc = read_markerset(&c, set, 1);
+	if (cl) { uselocale(old); freelocale(cl); }
+	if (!rc) rc = c.rc;
+	if (!rc) note_unmapped(&c);
+done:
+	if (!rep) msk_osim_report_clear(&local);
+	free(c.t);
+	xmlFreeDoc(doc);
 	xmlFreeParserCtxt(px);
 	return rc;
 }

@@ -30,6 +30,24 @@ static inline int tool_close_table(msk_wr *w)
 	if (!msk_wr_close(w)) return 0;
 	fprintf(stderr, PROG ": write error: %s\n", strerror(errno ? errno : EIO));
 	return 1;
+
+}
+
+/* A file named in an OpenSim set-up: relative to the set-up's folder
+ * (absolute names and names without a set-up as they are). */
+static inline void tool_relpath(const char *setup, const char *name, char *out, size_t n)
+{
+	const char *sl = setup ? strrchr(setup, '/') : NULL;
+	if (!name[0] || name[0] == '/' || !sl) snprintf(out, n, "%s", name);
+	else snprintf(out, n, "%.*s/%s", (int)(sl - setup), setup, name);
+}
+
+/* "PROG: file:line:col: message" on stderr. */
+static inline void tool_err(const msk_err *e)
+{
+	char buf[1024];
+	msk_err_format(e, buf, sizeof buf);
+	fprintf(stderr, PROG ": %s\n", buf);
 }
 
 #endif
