@@ -120,3 +120,63 @@ int msk_cli_stdout_status(void)
 {
 	return (fflush(stdout) != 0 || ferror(stdout) || fclose(stdout) != 0) ? 1 : 0;
 }
+
+/* ---- msk-state lines ---- */
+static char *join(char *old, const char *add, char sep)
+{
+	size_t a = old ? strlen(old) : 0, b = strlen(add);
+	char *p = realloc(old, a + b + 2);
+	if (!p) { free(old); return NULL; }
+	if (a) p[a++] = sep;
+	memcpy(p + a, add, b + 1);
+	return p;
+}
+
+void msk_cli_state_free(msk_cli_state *st)
+{
+	if (!st) return;
+	free(st->pose); free(st->speeds); free(st->lock);
+	memset(st, 0, sizeof *st);
+}
+
+int msk_cli_state_read(const char *file, const char *const *c, int n, msk_cli_state *st, msk_err *err)
+{
+	int i;
+	size_t L = strlen(MSK_CLI_STATE);
+	memset(st, 0, sizeof *st);
+	for (i = 0; i < n; i++) {
+		char *dup, *save = NULL, *t, *v;
+		if (!c[i] || strncmp(c[i], MSK_CLI_STATE, L)) continue;
+		if (!(dup = strdup(c[i] + L))) { msk_cli_state_free(st); return MSK_ENOMEM; }
+		for (t = strtok_r(dup, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
+			char **dst = NULL, sep = ',';
+			if (strlen(t) != 2 || t[0] != '-' || !strchr("kdpwK", t[1]) || !(v = strtok_r(NULL, " \t", &save))) {
+				msk_err_set(err, MSK_EPARSE, file, 0, 0, "'## %s' line: expected -k STEP, -d DT, -p C=V,.., -w C=V,.. or -K C,.., found '%s'",
+				            MSK_CLI_STATE, t);
+				free(dup); msk_cli_state_free(st);
+				return MSK_EPARSE;
+			}
+			switch (t[1]) {
+			case 'k': case 'd': {
+				char *e;
+				double h = strtod(v, &e);
+				if (e == v || *e || !isfinite(h) || !(h > 0) || (t[1] == 'k' && h > 0.1) || h > 1e6) {
+					msk_err_set(err, MSK_EPARSE, file, 0, 0, "'## %s' line: -%c: %s must be in (0, %g] s, found '%s'", MSK_CLI_STATE,
+					            t[1], t[1] == 'k' ? "step" : "interval", t[1] == 'k' ? 0.1 : 1e6, v);
+					free(dup); msk_cli_state_free(st);
+					return MSK_EPARSE;
+				}
+				if (t[1] == 'k') st->step = h;
+				else st->dt = h;
+				continue;
+			}
+			case 'p': dst = &st->pose; break;
+			case 'w': dst = &st->speeds; break;
+			default: dst = &st->lock; break;
+			}
+			if (!(*dst = join(*dst, v, sep))) { free(dup); msk_cli_state_free(st); return MSK_ENOMEM; }
+		}
+		free(dup);
+	}
+	return 0;
+}

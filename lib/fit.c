@@ -712,6 +712,7 @@ void msk_fit_initial(const msk_fit *F, const double **q0, const double **qd0, in
 	if (nuse) *nuse = F->nu;
 	if (use) *use = F->use;
 }
+const msk_model *msk_fit_model(const msk_fit *F) { return F->m; }
 int msk_fit_nparams(const msk_fit *F) { return F->nch * F->K; }
 double msk_fit_time(const msk_fit *F, int f) { return F->T * f / (F->nf - 1); }
 

@@ -1,6 +1,9 @@
 /* model.c -- the in-memory model: creation, growth, look-up, couplers. */
+#define _GNU_SOURCE
 #include "msk.h"
 
+#include <dlfcn.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -198,26 +201,60 @@ double msk_model_total_mass(const msk_model *m)
 	return s;
 }
 
-/* $MSK_SHAREDIR; else the folder fixed at build time when it exists; else
- * share/msk beside the program's bin/ folder (an installed tree moved
- * elsewhere, or installed with another PREFIX than it was built with). */
+/* The folder of the object (program or shared library) that holds this
+ * code: dladdr on one of its functions, /proc/self/exe as a fall-back. */
+static int code_dir(char *dir, size_t n)
+{
+	Dl_info di;
+	char *slash;
+	size_t k;
+	if (dladdr((void *)msk_sharedir, &di) && di.dli_fname && strchr(di.dli_fname, '/')) {
+		char *rp = realpath(di.dli_fname, NULL);
+		if (rp) {
+			k = (size_t)snprintf(dir, n, "%s", rp);
+			free(rp);
+		} else k = (size_t)snprintf(dir, n, "%s", di.dli_fname);
+	} else {
+		ssize_t r = readlink("/proc/self/exe", dir, n - 1);
+		if (r <= 0) return -1;
+		dir[r] = 0;
+		k = (size_t)r;
+	}
+	if (k >= n || !(slash = strrchr(dir, '/'))) return -1;
+	*slash = 0;
+	return 0;
+}
+
+static int is_sharedir(const char *d)
+{
+	char p[1200];
+	struct stat st;
+	snprintf(p, sizeof p, "%s/models", d);
+	return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+/* $MSK_SHAREDIR; else, from the folder of the code (the program, or
+ * libmsk.so when the library is shared): PREFIX/share/msk for PREFIX/bin or
+ * PREFIX/lib (an installed tree, wherever it was moved), or share/ of a
+ * source tree for its build/bin, build/tests or build/bench; else the folder
+ * fixed at build time. */
 const char *msk_sharedir(void)
 {
-	static char rel[1040];
+	static char rel[1100];
+	static int done;
 	const char *s = getenv("MSK_SHAREDIR");
-	struct stat st;
 	if (s && *s) return s;
-	if (stat(MSK_DEFAULT_SHAREDIR, &st) == 0 && S_ISDIR(st.st_mode)) return MSK_DEFAULT_SHAREDIR;
-	if (!rel[0]) {
-		char exe[1000];
-		ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
-		char *slash;
-		if (n > 0) {
-			exe[n] = 0;
-			if ((slash = strrchr(exe, '/'))) *slash = 0;          /* .../bin */
-			if ((slash = strrchr(exe, '/'))) *slash = 0;          /* ... */
-			snprintf(rel, sizeof rel, "%s/share/msk", exe);
-			if (stat(rel, &st) != 0 || !S_ISDIR(st.st_mode)) rel[0] = 0;
+	if (!done) {
+		char dir[1000], *slash;
+		done = 1;
+		if (code_dir(dir, sizeof dir) == 0 && (slash = strrchr(dir, '/'))) {
+			*slash = 0;                                          /* PREFIX or build */
+			snprintf(rel, sizeof rel, "%s/share/msk", dir);
+			if (!is_sharedir(rel)) {
+				if ((slash = strrchr(dir, '/'))) *slash = 0;     /* the source tree */
+				snprintf(rel, sizeof rel, "%s/share", slash ? dir : ".");
+				if (!slash || !is_sharedir(rel)) rel[0] = 0;
+			}
 		}
 	}
 	return rel[0] ? rel : MSK_DEFAULT_SHAREDIR;

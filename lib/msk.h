@@ -65,6 +65,14 @@ void msk_err_format(const msk_err *err, char *buf, size_t n);
 int msk_fmt_num(char *buf, size_t n, double v);
 int msk_print_num(FILE *fp, double v);
 
+/* Provenance: the command line of the running tool, shell-quoted, with the
+ * msk version as a shell comment ("simulate -f -o 'a b.tsv'  # msk 0.1.0").
+ * msk_prov_set keeps it (a tool calls it first thing in main); every table
+ * writer (msk_wr_new) then writes it as its first "##" line, and tools that
+ * write text tables by hand print "## " msk_prov_command() the same way. */
+void msk_prov_set(int argc, char *const *argv);
+const char *msk_prov_command(void);     /* "" when not set */
+
 #include "msk_table.h"
 #include "msk_model.h"
 #include "msk_muscle.h"

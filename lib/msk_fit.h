@@ -132,6 +132,10 @@ int msk_fit_nparams(const msk_fit *F);
  * the model: the smoothed reference at 0 %; locked coordinates at their
  * values) and the fit's muscles: *nuse muscle indices in *use. */
 void msk_fit_initial(const msk_fit *F, const double **q0, const double **qd0, int *nuse, const int **use);
+/* The fit's own copy of the model: the coordinates it does not fit locked
+ * at their values (coord.locked, coord.def), the muscles it does not use
+ * left out (placeholder). */
+const msk_model *msk_fit_model(const msk_fit *F);
 /* Frame times t_f = T f / (nf - 1), s. */
 double msk_fit_time(const msk_fit *F, int f);
 

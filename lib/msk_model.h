@@ -293,4 +293,23 @@ int msk_cli_grid(const msk_coord *c, const char *spec, double *lo, double *step,
  * the text could not be written (the caller prints the message). */
 int msk_cli_stdout_status(void);
 
+/* The state a table's simulation starts from, carried in the table itself
+ * ("## msk-state: OPTIONS" comment lines, msk-tables(5)): the options of
+ * simulate(1) that set it: -k STEP, -d DT (output interval), -p C=V,...,
+ * -w C=V,... and -K C,...
+ * gaitfit -F writes it so that simulate reproduces the fit.  The strings
+ * are the caller's (msk_cli_state_free); of several lines, later ones
+ * replace -k and -d, -p/-w values add up, -K lists join. */
+#define MSK_CLI_STATE "msk-state:"
+typedef struct msk_cli_state {
+	double step, dt;        /* 0: not given */
+	char *pose, *speeds, *lock;     /* NULL: not given */
+} msk_cli_state;
+/* Read every msk-state line of the comments c[n] (other lines are ignored)
+ * into st (msk_cli_state_free after use).  0, or MSK_EPARSE naming the
+ * file and the line's text when a line has an unknown option or a bad
+ * value, or MSK_ENOMEM. */
+int msk_cli_state_read(const char *file, const char *const *c, int n, msk_cli_state *st, msk_err *err);
+void msk_cli_state_free(msk_cli_state *st);
+
 #endif

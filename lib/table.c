@@ -723,6 +723,10 @@ msk_wr *msk_wr_new(FILE *fp, int format, int ncol, const char *const *names,
 	}
 	if (find_dup(ncol, base, &a, &b) != 0) goto fail;
 	free_strv(base, ncol);
+	if (*msk_prov_command() && msk_wr_comment(w, msk_prov_command()) == MSK_ENOMEM) {   /* provenance */
+		wr_free(w);
+		return NULL;
+	}
 	return w;
 fail:
 	free_strv(base, ncol);

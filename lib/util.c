@@ -4,6 +4,7 @@
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
+#include <stdlib.h>
 #include <string.h>
 
 const char *msk_strerror(int code)
@@ -181,4 +182,37 @@ int msk_print_num(FILE *fp, double v)
 	char b[40];
 	msk_fmt_num(b, sizeof b, v);
 	return fputs(b, fp) < 0 ? MSK_EIO : 0;
+}
+
+/* ---- provenance ---- */
+static char *cmdline;      /* set once by the tool at start */
+
+const char *msk_prov_command(void) { return cmdline ? cmdline : ""; }
+
+void msk_prov_set(int argc, char *const *argv)
+{
+	size_t n = 32, k = 0;
+	int i;
+	char *s;
+	const char *base;
+	for (i = 0; i < argc; i++) n += 4 * strlen(argv[i]) + 3;
+	free(cmdline);
+	if (!(cmdline = s = malloc(n))) return;
+	for (i = 0; i < argc; i++) {
+		const char *a = argv[i], *p;
+		int plain = *a != 0;
+		if (i == 0 && (base = strrchr(a, '/'))) a = base + 1;      /* the tool's name */
+		for (p = a; *p; p++)
+			if (!strchr("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-+=,.:/@%^", *p)) plain = 0;
+		if (i) s[k++] = ' ';
+		if (plain) { memcpy(s + k, a, strlen(a)); k += strlen(a); continue; }
+		s[k++] = '\'';
+		for (p = a; *p; p++) {
+			if (*p == '\'') { memcpy(s + k, "'\\''", 4); k += 4; }
+			else if (*p == '\n' || *p == '\r') s[k++] = ' ';        /* one line */
+			else s[k++] = *p;
+		}
+		s[k++] = '\'';
+	}
+	snprintf(s + k, n - k, "  # msk %s", MSK_VERSION);
 }

@@ -37,3 +37,6 @@ col() {
 skip() { echo "skipped: $*"; exit 77; }
 # the reference material beside the clone (../shared), when present
 SHARED=$(cd "$TESTDIR/../../.." 2>/dev/null && pwd)/shared
+# same_data A B: the files are the same apart from their provenance lines
+# (the "## <command>  # msk VERSION" line every tool writes first)
+same_data() { grep -v '  # msk [0-9.]*$' "$1" > "$1.nocmd"; grep -v '  # msk [0-9.]*$' "$2" > "$2.nocmd"; cmp -s "$1.nocmd" "$2.nocmd"; }

@@ -287,6 +287,7 @@ int main(int argc, char **argv)
 	char **names = NULL, path[1200];
 	long nrow;
 
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if ((rc = msk_model_open(o.model, &m, &err))) { errmsg(&err); return 1; }

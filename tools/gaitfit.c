@@ -486,6 +486,7 @@ static int write_band(FILE *fp, const struct opts *o, char **joint, int nj, cons
 		msk_gait_band(all + (size_t)j * (size_t)ncyc * NP, ncyc, NP, mean, sd + (size_t)j * NP);
 		memcpy(mn + (size_t)j * NP, mean, sizeof(double) * NP);
 	}
+	fprintf(fp, "## %s\n", msk_prov_command());
 	fprintf(fp, "## gaitfit band: mean and sample SD (n-1) over %d cycle%s from %d table%s; lo, hi = mean -+ %g SD\n",
 	        ncyc, ncyc == 1 ? "" : "s", nfile, nfile == 1 ? "" : "s", o->k);
 	fputs("# cycle[%]", fp);
@@ -526,6 +527,7 @@ static int write_report(FILE *out, const struct opts *o, char **joint, int nj, c
 			return 1;
 		}
 	}
+	fprintf(out, "## %s\n", msk_prov_command());
 	fprintf(out, "%s\n", what);
 	if (ref.ncyc > 1) fprintf(out, "## reference: mean of its %d cycles\n", ref.ncyc);
 	if (o->table10) {
@@ -656,6 +658,48 @@ out:
 	return rc;
 }
 
+/* The "msk-state:" line (msk_cli_state_read, msk-tables(5)) that makes
+ * simulate start where the fit's simulations start: the step, every free
+ * coordinate of the model at its initial value (the fitted ones and those
+ * the fit locks), the fitted ones' speeds, the locked ones as -K.  0 or -1
+ * (out of memory). */
+static int state_line(const msk_model *m, const msk_fit *F, double step, char **out)
+{
+	static const char *const opt[3] = { " -p ", " -w ", " -K " };
+	const double *q0, *qd0;
+	const msk_model *fm = msk_fit_model(F);
+	size_t cap = 256, len;
+	char *s = malloc(cap), piece[MSK_NAME + 64];
+	int pass, c, first;
+	if (!s) return -1;
+	msk_fit_initial(F, &q0, &qd0, NULL, NULL);
+	len = (size_t)snprintf(s, cap, MSK_CLI_STATE " -k %.17g -d %.17g", step, step);
+	for (pass = 0; pass < 3; pass++) {
+		first = 1;
+		for (c = 0; c < m->ncoord; c++) {
+			const msk_coord *mc = &m->coord[c];
+			double u = mc->type == MSK_COORD_ROT ? DEG_PER_RAD : 1;
+			size_t k;
+			if (mc->indep >= 0 || mc->locked) continue;             /* not a free coordinate of the model */
+			if (pass == 1 && fm->coord[c].locked) continue;          /* -w: the fitted ones */
+			if (pass == 2 && !fm->coord[c].locked) continue;         /* -K: those the fit locks */
+			if (pass == 2) k = (size_t)snprintf(piece, sizeof piece, "%s%s", first ? opt[pass] : ",", mc->name);
+			else k = (size_t)snprintf(piece, sizeof piece, "%s%s=%.17g", first ? opt[pass] : ",", mc->name,
+			                          (pass ? qd0[c] : q0[c]) * u);
+			if (len + k + 1 > cap) {
+				char *p = realloc(s, cap = 2 * (len + k + 1));
+				if (!p) { free(s); return -1; }
+				s = p;
+			}
+			memcpy(s + len, piece, k + 1);
+			len += k;
+			first = 0;
+		}
+	}
+	*out = s;
+	return 0;
+}
+
 static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, int nhs_ref)
 {
 	msk_model *m = NULL;
@@ -666,7 +710,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	msk_tab *rt = NULL;
 	struct curves ref, fixc;
 	msk_fit_result res;
-	char path[1100], what[2048], line[4096], **fix = NULL, **labels = NULL;
+	char path[1100], what[2048], line[4096], **fix = NULL, **labels = NULL, *line2 = NULL;
 	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, *row = NULL, phase[NP], T;
 	int ret = 1, rc, j, i, f, nfix = 0, np, nm, ncol, aopen = 0, copen = 0, nuse;
 	const double *q0, *qd0;
@@ -782,6 +826,8 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	if (len < sizeof line) snprintf(line + len, sizeof line - len, " all other coordinates locked (reference's values at 0 %% where it has them, else defaults)");
 	msk_wr_comment(wr, line);
+	if (state_line(m, F, o->fo.step, &line2)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	msk_wr_comment(wr, line2);
 	len = (size_t)snprintf(line, sizeof line, "base excitation: %s; %d muscles fitted (the others 0)",
 	                       o->init ? o->init : o->zero ? "zero" : "static optimisation (minimum sum of squared activations, activation dynamics inverted)", nuse);
 	msk_wr_comment(wr, line);
@@ -806,6 +852,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	if (o->curves_out) {
 		if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); goto out; }
 		copen = 1;
+		fprintf(cf.fp, "## %s\n", msk_prov_command());
 		fprintf(cf.fp, "## gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle\n", T);
 		fputs("# cycle[%]", cf.fp);
 		for (j = 0; j < nj; j++) fprintf(cf.fp, "\t%s[deg]", joint[j]);
@@ -839,6 +886,7 @@ out:
 	msk_model_free(m);
 	msk_tab_free(rt);
 	free(ref.y); free(fixc.y); free(refr); free(qfix); free(fix); free(x); free(sim); free(all); free(u);
+	free(line2);
 	return ret;
 }
 
@@ -857,6 +905,7 @@ int main(int argc, char **argv)
 	long n = 0;
 
 	memset(&ref, 0, sizeof ref);
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }

@@ -198,6 +198,7 @@ int main(int argc, char **argv)
 	const msk_coord *cc;
 	char buf[1400];
 
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if ((rc = msk_model_open(o.model, &m, &err))) {
@@ -270,6 +271,7 @@ int main(int argc, char **argv)
 		out = af.fp;
 		opened = 1;
 	}
+	fprintf(out, "## %s\n", msk_prov_command());
 	fprintf(out, "## isometric -m %s -c %s -r %g:%g:%g -a %g", o.model, cc->name, lo, lo + (nk - 1) * st, st, o.act);
 	if (o.group) fprintf(out, " -g %s", m->group[g].name);
 	if (o.pose) fprintf(out, " -p %s", o.pose);

@@ -106,6 +106,7 @@ static void summary(const msk_model *m)
 		if (m->lig[i].side == 'r') ligr++;
 		else if (m->lig[i].side == 'l') ligl++;
 	}
+	printf("## %s\n", msk_prov_command());
 	printf("## model\t%s\n", m->name);
 	printf("## source\t%s\n", m->source);
 	printf("## bodies\t%d\n", m->nbody - 1);
@@ -140,6 +141,7 @@ int main(int argc, char **argv)
 	char dir[1024], buf[1200];
 	int rc, ret = 1, i, nerr, from_tables = 0;
 
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if (o.osim) {

@@ -242,6 +242,7 @@ int main(int argc, char **argv)
 	double *q = NULL, *r = NULL, *L = NULL;
 	char buf[1400];
 
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (!o.flush) setvbuf(stdout, NULL, _IOFBF, 1 << 16);
 	memset(&err, 0, sizeof err);
@@ -298,6 +299,7 @@ int main(int argc, char **argv)
 			fprintf(stderr, PROG ": path evaluation failed: %s\n", msk_strerror(rc));
 			goto out;
 		}
+		fprintf(out, "## %s\n", msk_prov_command());
 		fprintf(out, "## momentarm -m %s -c %s -r %g:%g:%g\n", o.model, cc->name, lo, lo + (nk - 1) * st, st);
 		if (o.dl)
 			fprintf(out, "## moment arm r = -dL/dq in cm%s, fourth-order central difference, h = 0.5 %s\n",
@@ -319,6 +321,7 @@ int main(int argc, char **argv)
 	} else {
 		elem *all = NULL;
 		int na = 0;
+		fprintf(out, "## %s\n", msk_prov_command());
 		fprintf(out, "## momentarm -m %s -A: every muscle over every free coordinate it crosses, 1 deg grid\n", o.model);
 		fprintf(out, "# coordinate\tangle[deg]\tmuscle\tmoment_arm[cm]\tlength[cm]\n");
 		for (c = 0; c < m->ncoord; c++) {

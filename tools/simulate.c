@@ -27,11 +27,14 @@
 #include "tool.h"
 #define PI 3.14159265358979323846
 #define DEG (PI / 180)
+#define STR(x) #x
+#define XSTR(x) STR(x)
+#define DT_OUT 0.01     /* output interval the default -d is nearest to, s */
 
 struct opts {
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
 	double tend, step, dt, damp;
-	int free_pelvis, zero, rigid, realtime, flush, verbose, no_passive, exact, fast, step_set;
+	int free_pelvis, zero, rigid, realtime, flush, verbose, no_passive, exact, fast, step_set, dt_set;
 };
 
 static void usage(FILE *fp)
@@ -41,6 +44,14 @@ static void usage(FILE *fp)
 	      "                [-o FILE] [FILE]\n", fp);
 }
 
+/* the default output interval: the multiple of the step nearest DT_OUT,
+ * rounding up (0.01 s at 1 or 2 ms, 0.012 s at the fast mode's 4 ms) */
+static double default_dt(double step)
+{
+	double k = ceil(DT_OUT / step - 1e-9);
+	return (k < 1 ? 1 : k) * step;
+}
+
 static void help(void)
 {
 	usage(stdout);
@@ -48,8 +59,11 @@ static void help(void)
 	      "by muscle excitations read from FILE or stdin (time[s], <muscle>.excitation columns).\n\n"
 	      "  -m MODEL   model name, .msk file, table folder or .osim file [default]\n"
 	      "  -t END     stop at END s [when the input ends]\n"
-	      "  -k STEP    integration step, s [0.001; with -f 0.005]\n"
-	      "  -d DT      output interval, s (a multiple of STEP) [0.01]\n"
+	      "  -k STEP    integration step, s [" XSTR(MSK_SIM_STEP) "; with -f " XSTR(MSK_SIM_FAST_STEP) "]\n", stdout);
+	printf("  -d DT      output interval, s: a multiple of STEP [the multiple of STEP nearest\n"
+	       "             %g s, rounding up: %g s; with -f %g s]\n", DT_OUT, default_dt(MSK_SIM_STEP),
+	       default_dt(MSK_SIM_FAST_STEP));
+	fputs(
 	      "  -F         free pelvis (6 DoF body) [pelvis welded to ground]\n"
 	      "  -z         muscles missing from the input get zero excitation [error]\n"
 	      "  -r         rigid tendons [elastic tendons, fibre length as a state]\n"
@@ -62,6 +76,8 @@ static void help(void)
 	      "  -p C=V,..  initial coordinates C at V degrees (metres) [model defaults]\n"
 	      "  -w C=V,..  initial speeds of coordinates C, V deg/s (m/s) [0]\n"
 	      "  -K C,...   lock coordinates C at their initial values (-p or default) [none]\n"
+	      "             (the input's '## msk-state:' lines give -k, -d, -p, -w, -K defaults;\n"
+	      "             gaitfit -F writes them; options given here win)\n"
 	      "  -s LIST    output only the columns whose names start with one of the\n"
 	      "             comma-separated prefixes (time always) [all]\n"
 	      "  -R         pace the run to the wall clock (real time)\n"
@@ -82,6 +98,19 @@ static int num_arg(const char *s, double *v)
 	return e == s || *e || errno || !isfinite(*v) ? -1 : 0;
 }
 
+/* the output interval: given (a multiple of the step) or the default */
+static int check_dt(struct opts *o)
+{
+	double r;
+	if (!o->dt_set) o->dt = default_dt(o->step);
+	r = o->dt / o->step;
+	if (fabs(r - floor(r + 0.5)) > 1e-6 || r < 0.5) {
+		fprintf(stderr, PROG ": -d %g is not a multiple of the step %g\n", o->dt, o->step);
+		return 2;
+	}
+	return 0;
+}
+
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
@@ -89,7 +118,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->model = "default";
 	o->tend = -1;
 	o->step = MSK_SIM_STEP;
-	o->dt = 0.01;
+	o->dt = -1;
 	o->damp = -1;
 	o->chan_in = "MSK_EXCITATION";
 	o->chan_out = "MSK_STATE";
@@ -98,7 +127,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'm': o->model = optarg; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
 		case 'k': if (num_arg(optarg, &o->step) || !(o->step > 0) || o->step > 0.1) { fprintf(stderr, PROG ": -k: step must be in (0, 0.1] s, found '%s'\n", optarg); return 2; } o->step_set = 1; break;
-		case 'd': if (num_arg(optarg, &o->dt) || !(o->dt > 0)) { fprintf(stderr, PROG ": -d: bad interval '%s'\n", optarg); return 2; } break;
+		case 'd': if (num_arg(optarg, &o->dt) || !(o->dt > 0)) { fprintf(stderr, PROG ": -d: bad interval '%s'\n", optarg); return 2; } o->dt_set = 1; break;
 		case 'j': if (num_arg(optarg, &o->damp) || o->damp < 0) { fprintf(stderr, PROG ": -j: damping must be >= 0 N m s/rad, found '%s'\n", optarg); return 2; } break;
 		case 'P': o->no_passive = 1; break;
 		case 'x': o->exact = 1; break;
@@ -130,14 +159,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (o->in && o->lcm_in) { fprintf(stderr, PROG ": give either FILE or -l URL\n"); usage(stderr); return 2; }
 	if (o->fast && o->exact) { fprintf(stderr, PROG ": -f and -x exclude each other\n"); usage(stderr); return 2; }
 	if (o->fast && !o->step_set) o->step = MSK_SIM_FAST_STEP;
-	{
-		double r = o->dt / o->step;
-		if (fabs(r - floor(r + 0.5)) > 1e-6 || r < 0.5) {
-			fprintf(stderr, PROG ": -d %g is not a multiple of the step %g\n", o->dt, o->step);
-			return 2;
-		}
-	}
-	return 0;
+	return check_dt(o);
 }
 
 static double unit_of(const msk_coord *c) { return c->type == MSK_COORD_ROT ? DEG : 1; }
@@ -341,11 +363,21 @@ static int next_row(input *in, const msk_model *m, msk_err *err)
 	return 1;
 }
 
-static int open_table(input *in, FILE *fp, const msk_model *m, int zero, msk_err *err)
+/* The table's header and its msk-state lines (into st), then the columns. */
+static int open_table(input *in, FILE *fp, const msk_model *m, const struct opts *o, msk_cli_state *st, msk_err *err)
 {
-	int c, i, *seen = calloc((size_t)m->nmus, sizeof(int)), rc;
-	if (!seen) return MSK_ENOMEM;
-	if ((rc = msk_rd_open(fp, in->name, &in->rd, err))) { free(seen); return rc; }
+	int c, i, *seen, rc, zero = o->zero;
+	if ((rc = msk_rd_open(fp, in->name, &in->rd, err))) return rc;
+	{
+		int k, nc = msk_rd_ncomment(in->rd);
+		const char **cv = malloc(sizeof(char *) * (size_t)(nc + 1));
+		if (!cv) return MSK_ENOMEM;
+		for (k = 0; k < nc; k++) cv[k] = msk_rd_comment(in->rd, k);
+		rc = msk_cli_state_read(in->name, cv, nc, st, err);
+		free(cv);
+		if (rc) return rc;
+	}
+	if (!(seen = calloc((size_t)m->nmus + 1, sizeof(int)))) return MSK_ENOMEM;
 	in->ncol = msk_rd_ncol(in->rd);
 	in->map = malloc(sizeof(int) * (size_t)(in->ncol + 1));
 	in->row = malloc(sizeof(double) * (size_t)(in->ncol + 1));
@@ -466,8 +498,11 @@ int main(int argc, char **argv)
 	lcm_t *lout = NULL;
 	char buf[1400], prov[2048];
 	const char **labels = NULL;
+	msk_cli_state st;
 
 	memset(&in, 0, sizeof in);
+	memset(&st, 0, sizeof st);
+	msk_prov_set(argc, argv);
 	memset(&err, 0, sizeof err);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if ((rc = msk_model_open(o.model, &m, &err))) {
@@ -485,8 +520,26 @@ int main(int argc, char **argv)
 	in.lu = calloc((size_t)m->nmus + 1, sizeof(double));
 	if (!q0 || !qd0 || !klock || !u || !in.u0 || !in.u1 || !in.lu) goto out;
 	msk_model_default_q(m, q0);
+	if (!o.lcm_in) {
+		/* the table's header first: its msk-state lines set defaults */
+		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
+		if (o.in && strcmp(o.in, "-")) {
+			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
+		}
+		if ((rc = open_table(&in, fin ? fin : stdin, m, &o, &st, &err))) {
+			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+		}
+		if ((st.step > 0 && !o.step_set) || (st.dt > 0 && !o.dt_set)) {
+			if (st.step > 0 && !o.step_set) o.step = st.step;
+			if (st.dt > 0 && !o.dt_set) { o.dt = st.dt; o.dt_set = 1; }
+			if (check_dt(&o)) { fprintf(stderr, PROG ": %s: (-k, -d of its msk-state line)\n", in.name); ret = 1; goto out; }
+		}
+	}
+	if (st.pose && (rc = tool_pose(m, st.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = 1; goto out; }
 	if (o.pose && (rc = tool_pose(m, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
+	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
+	if (st.speeds && (rc = tool_pose(m, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
 	if (o.speeds && (rc = tool_pose(m, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
 
 	/* input */
@@ -502,13 +555,6 @@ int main(int argc, char **argv)
 		t0 = in.lt;
 		memcpy(u, in.lu, sizeof(double) * (size_t)m->nmus);
 	} else {
-		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
-		if (o.in && strcmp(o.in, "-")) {
-			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
-		}
-		if ((rc = open_table(&in, fin ? fin : stdin, m, o.zero, &err))) {
-			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-		}
 		rc = next_row(&in, m, &err);
 		if (rc < 0) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
 		if (rc == 0) { fprintf(stderr, PROG ": %s: no data rows\n", in.name); goto out; }
@@ -641,5 +687,6 @@ out:
 	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
 	msk_sim_free(s);
 	msk_model_free(m);
+	msk_cli_state_free(&st);
 	return ret;
 }

@@ -45,7 +45,7 @@ awk -F'\t' '
 	  e1 = tr(t, 0); e2 = tr(t, 0.1)
 	  if (($2 - e2)^2 > 1e-18 || ($3 - e1)^2 > 1e-18) { print "row " n " t=" t ": " $2 " " $3 " want " e2 " " e1; bad++ } }
 	END { if (n != 1501) { print "rows " n; bad++ }; exit bad > 0 }' s.tsv || die "row-by-row check"
-head -2 s.tsv | grep -q '^# time\[s\]	soleus_r.excitation\[-\]	tibant_r.excitation\[-\]$' || die "header: $(head -2 s.tsv)"
+grep '^# ' s.tsv | grep -q '^# time\[s\]	soleus_r.excitation\[-\]	tibant_r.excitation\[-\]$' || die "header: $(head -2 s.tsv)"
 pass "1501 streamed rows match the train formula row by row"
 # streaming: a long run cut by head returns at once
 start=$(date +%s)

@@ -20,7 +20,7 @@ gaitfit -r band.tsv s0.5.tsv > rep.tsv || die "band as reference"
 near "$(awk -v OFMT=%.15g '$1 == "hip_flexion_r" { print $2 }' rep.tsv)" 0.3 1e-7 "report against the band mean: RMSE 0.3"
 # -b beside a report, pooled over 5 files
 gaitfit -r s0.tsv -b b.tsv s-1.5.tsv s0.tsv s0.5.tsv s2.tsv s3.tsv > rep.tsv || die "-b run failed"
-cmp -s b.tsv band.tsv || die "-b band differs"; pass "-b writes the same band"
+same_data b.tsv band.tsv || die "-b band differs"; pass "-b writes the same band"
 near "$(awk -v OFMT=%.15g '$1 == "hip_flexion_r" { print $2 }' rep.tsv)" "$(awk -v OFMT=%.15g 'BEGIN { print sqrt((2.25 + 0 + 0.25 + 4 + 9) / 5) }')" 1e-7 "pooled RMSE over 5 files"
 near "$(awk -v OFMT=%.15g '$1 == "hip_flexion_r" { print $7 }' rep.tsv)" 5 0 "n_cycles 5"
 # three cycles of one time table with cycle-to-cycle offsets 0, 1, 2 deg

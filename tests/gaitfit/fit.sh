@@ -60,7 +60,7 @@ expect_fail 2 "-K applies to the fit mode only" gaitfit -r normal -K 4 ang.tsv
 expect_fail 1 "no muscle group or muscle 'hip-flexion_x'" gaitfit -F -r normal -g hip-flexion_x -o x.tsv
 awk -F'\t' -v OFS='\t' 'NR == 12 { $3 = 1.5 } { print }' exc.tsv > bad.tsv
 expect_fail 1 "bad.tsv:12:3: column 'addlong_r.excitation': excitation 1.5 outside \[0, 1\]" gaitfit -F -r normal -i bad.tsv -n 0 -o x.tsv
-head -40 exc.tsv > short.tsv
+head -42 exc.tsv > short.tsv
 expect_fail 1 "short.tsv: the excitations cover 0..0.4.* not the cycle 0..1.234 s" gaitfit -F -r normal -i short.tsv -n 0 -o x.tsv
 [ ! -e x.tsv ] && ! ls | grep -q 'x.tsv.tmp' || die "half-written output left"; pass "no output or temporary file after errors"
 # write errors

@@ -55,7 +55,7 @@ want=$(awk -v OFMT=%.15g 'BEGIN { pi = atan2(0, -1); for (k = 0; k <= 100; k++) 
 near "$(awk -v OFMT=%.15g '$1 == "hip_flexion_r" { print $2 }' h.tsv)" "$want" 1e-3 "-H: detected strikes 0.1 T late: hip RMSE of a 36 deg phase shift"
 # -o writes atomically; -X negates a SIM joint
 gaitfit -r ref.tsv -o out.tsv sim.tsv || die "-o failed"
-cmp -s out.tsv rep.tsv || die "-o differs from stdout"; pass "-o = stdout"
+same_data out.tsv rep.tsv || die "-o differs from stdout"; pass "-o = stdout"
 awk -v OFMT=%.15g -F'\t' -v OFS='\t' '/^#/ { print; next } { $3 = sprintf("%.17g", -$3); print }' ref.tsv > neg.tsv
 near "$(gaitfit -r ref.tsv -X knee_angle_r neg.tsv | awk -v OFMT=%.15g '$1 == "knee_angle_r" { print $2 }')" 0 0 "-X negates the knee"
 # Table 10 mode prints the paper's numbers

@@ -16,7 +16,7 @@ pass "-P file://: 301 msk_imu_t events on MSK_IMU"
 imu2angles -w y -v -l "file://$PWD/q.lcmlog" > b.tsv 2> err.txt || die "imu2angles -l failed: $(cat err.txt)"
 grep -q 'LCM MSK_IMU: 301 messages, end of the log' err.txt || die "-v: $(cat err.txt)"
 pass "-l file://: 301 messages, stops at the end of the log"
-cmp -s a.tsv b.tsv || die "-l output differs from the table run: $(diff a.tsv b.tsv | head -5)"
+same_data a.tsv b.tsv || die "-l output differs from the table run: $(diff a.tsv b.tsv | head -5)"
 pass "quaternion input: -l output identical to the table run (header, 301 rows)"
 err=$(awk -F'\t' '!/^#/ { pi = 3.14159265358979; s = $1 < 1 ? 0 : sin(2 * pi * ($1 - 1) / 1.1)
 	d1 = $2 - 30 * s; d2 = $3 - 10 * s; d = (d1 < 0 ? -d1 : d1); if (d2 < 0) d2 = -d2; if (d2 > d) d = d2; if (d > m) m = d }
@@ -26,7 +26,7 @@ near "$err" 0 1e-6 "-l: max |error| of hip flexion/adduction against the closed 
 imu2angles -w y -t 2 -l "file://$PWD/q.lcmlog" > c.tsv || die "-l -t 2 failed"
 imu2angles -w y -t 2 q.tsv > d.tsv || die "-t 2 failed"
 [ "$(grep -vc '^#' c.tsv)" -eq 201 ] && [ "$(col c.tsv time | tail -1)" = 2 ] || die "-t 2: $(grep -vc '^#' c.tsv) rows, last $(col c.tsv time | tail -1)"
-cmp -s c.tsv d.tsv || die "-t 2: -l and table outputs differ"
+same_data c.tsv d.tsv || die "-t 2: -l and table outputs differ"
 pass "-t 2: 201 rows (0..2 s), the same from the log and the table"
 # raw 9-axis (as raw.sh, gyroscope in deg/s: -P publishes rad/s)
 awk 'BEGIN { OFS = "\t"; pi = 3.14159265358979; g = 9.80665; mx = cos(60 * pi / 180); mz = -sin(60 * pi / 180)
@@ -41,13 +41,13 @@ awk 'BEGIN { OFS = "\t"; pi = 3.14159265358979; g = 9.80665; mx = cos(60 * pi / 
 		printf "\t0\t0\t%.15g\t0\t0\t%.6f\t%.12f\t%.12f\t%.12f\n", w * 180 / pi, g, mx * cos(p), -mx * sin(p), mz } }' > raw.tsv
 imu2angles -b 0 -P "file://$PWD/r.lcmlog?mode=w" raw.tsv > ra.tsv || die "raw -P failed"
 imu2angles -b 0 -l "file://$PWD/r.lcmlog" > rb.tsv 2> err.txt || die "raw -l failed: $(cat err.txt)"
-cmp -s ra.tsv rb.tsv || die "raw: -l output differs from the table run"
+same_data ra.tsv rb.tsv || die "raw: -l output differs from the table run"
 pass "raw 9-axis input: -l output identical to the table run"
 near "$(grep -v '^#' rb.tsv | tail -1 | cut -f4)" 28.64788976 1e-6 "raw -l, -b 0: hip_rotation after 1 s at 0.5 rad/s [deg]"
 # -c: another channel for -P and -l; -L -C: msk_state_t on a chosen channel
 imu2angles -w y -c WALK -P "file://$PWD/w.lcmlog?mode=w" q.tsv > /dev/null || die "-c WALK -P failed"
 imu2angles -w y -c WALK -l "file://$PWD/w.lcmlog" -L "file://$PWD/s.lcmlog?mode=w" -C ANGLES > e.tsv || die "-c WALK -l failed"
-cmp -s a.tsv e.tsv || die "-c WALK: output differs"
+same_data a.tsv e.tsv || die "-c WALK: output differs"
 [ "$(grep -a -o ANGLES s.lcmlog | wc -l)" -eq 301 ] || die "s.lcmlog: $(grep -a -o ANGLES s.lcmlog | wc -l) ANGLES events"
 pass "-c WALK in and out; -L -C ANGLES: 301 msk_state_t events"
 expect_fail 1 'w.lcmlog: no event on channel MSK_IMU (301 events on other channels' imu2angles -w y -l "file://$PWD/w.lcmlog"
@@ -59,7 +59,7 @@ awk 'BEGIN { OFS = "\t"; pi = 3.14159265358979
 		printf "%.2f\t1\t0\t0\t0\t%.15f\t0\t0\t%.15f\t%.15f\t0\t0\t%.15f\n", t, cos(a), sin(a), cos(b), sin(b) } }' > cy.tsv
 imu2angles -w y -n -P "file://$PWD/cy.lcmlog?mode=w" cy.tsv > ca.tsv || die "-n -P failed"
 imu2angles -w y -n -l "file://$PWD/cy.lcmlog" > cb.tsv || die "-n -l failed"
-[ "$(grep -vc '^#' cb.tsv)" -eq 303 ] && cmp -s ca.tsv cb.tsv || die "-n -l: $(grep -vc '^#' cb.tsv) rows, or differs from the table run"
+[ "$(grep -vc '^#' cb.tsv)" -eq 303 ] && same_data ca.tsv cb.tsv || die "-n -l: $(grep -vc '^#' cb.tsv) rows, or differs from the table run"
 pass "-n -l: 3 cycles x 101 rows, identical to the table run"
 # -W: a log replayed at its recorded pace (speed=1) pausing 1.5 s ends cleanly after 0.3 s idle
 imu2angles -w y -P "file://$PWD/p1.lcmlog?mode=w" q.tsv > /dev/null || die "-P p1 failed"
@@ -67,7 +67,7 @@ sleep 1.5
 imu2angles -w y -P "file://$PWD/p2.lcmlog?mode=w" q.tsv > /dev/null || die "-P p2 failed"
 cat p1.lcmlog p2.lcmlog > p.lcmlog
 imu2angles -w y -W 0.3 -v -l "file://$PWD/p.lcmlog?speed=1" > f.tsv 2> err.txt || die "-W 0.3 on a pausing log: $(cat err.txt)"
-grep -q '301 messages, no message for -W s' err.txt && cmp -s a.tsv f.tsv || die "-W 0.3: $(cat err.txt); $(grep -vc '^#' f.tsv) rows"
+grep -q '301 messages, no message for -W s' err.txt && same_data a.tsv f.tsv || die "-W 0.3: $(cat err.txt); $(grep -vc '^#' f.tsv) rows"
 pass "-W 0.3: the first 301 messages, then a clean end on the 1.5 s pause"
 # read as fast as it can (speed=0 by default): the same log at once reaches the second part (time goes back)
 expect_fail 1 'LCM MSK_IMU:302: time 0 is not after the previous 3' imu2angles -w y -l "file://$PWD/p.lcmlog"

@@ -35,7 +35,7 @@ check knee-extension $(peak -1 ke.tsv)
 check ankle-dorsiflexion $(peak 1 df.tsv)
 check ankle-plantarflexion $(peak -1 pf.tsv)
 # the knee flexion group of Table 7: seven muscles, no placeholder
-head -4 kf.tsv | grep -q "bflh_r.*bfsh_r.*gaslat_r.*grac_r.*sart_r.*semimem_r.*semiten_r" || die "knee-flexion columns: $(sed -n 4p kf.tsv)"
+grep "^# " kf.tsv | grep -q "bflh_r.*bfsh_r.*gaslat_r.*grac_r.*sart_r.*semimem_r.*semiten_r" || die "knee-flexion columns: $(grep "^# " kf.tsv)"
 pass "knee-flexion group = Table 7 (bflh bfsh gaslat grac sart semimem semiten)"
 # total = active + passive = sum of the muscle columns, on every row
 awk -F'\t' '/^#/ { next } { s = 0; for (i = 5; i <= NF; i++) s += $i; d1 = $2 - $3 - $4; d2 = $2 - s; if (d1 < 0) d1 = -d1; if (d2 < 0) d2 = -d2; if (d1 > 1e-6 || d2 > 1e-6) { print "row " NR; exit 1 } }' kf.tsv || die "kf.tsv: moment != active + passive or != sum of muscles"
