@@ -96,7 +96,7 @@ check: deps
 build-san-only: $(LIB_A) $(BINS) $(UNIT)
 
 test-run:
-	@LC_ALL=C MSK_SHAREDIR=$(CURDIR)/share MSK_BIN=$(CURDIR)/$(BUILD)/bin \
+	@LC_ALL=C MSK_SHAREDIR=$(CURDIR)/share MSK_BIN=$(CURDIR)/$(BUILD)/bin XDG_CACHE_HOME=$(CURDIR)/$(BUILD)/cache \
 	  MSK_UNIT=$(CURDIR)/$(BUILD)/tests MSK_SAN=$(SAN) sh tests/run.sh
 
 report: deps

@@ -63,6 +63,21 @@ double msk_surr_eval(const msk_surr *s, int kind, int i, const double *q, double
  * rl[nlig * MSK_SURR_MAXD] in the order of msk_surr_cross. */
 void msk_surr_eval_all(const msk_surr *s, const double *q, double *lm, double *rm, double *ll, double *rl);
 
+/* The fit of m (as msk_surr_new) from a cache, built and stored there when
+ * the cache has none or a damaged one: one file per model content (a hash
+ * of the model as msk_model_write writes it) and options, in dir (NULL:
+ * $XDG_CACHE_HOME/msk, else $HOME/.cache/msk).  A file is used only when
+ * its header, sizes, indices (against m), checksum and exact paths at two
+ * nodes of every group agree; it is written to a temporary file renamed
+ * over the name, so processes that build at once are safe.  *status (may be
+ * NULL): MSK_SURR_LOADED, _STORED (built, stored), _REBUILT (a damaged or
+ * stale file replaced), _BUILT (built, no cache folder or not writable).
+ * 0 or the MSK_E* of msk_surr_new; a cache that cannot be used is never an
+ * error. */
+enum { MSK_SURR_LOADED, MSK_SURR_STORED, MSK_SURR_REBUILT, MSK_SURR_BUILT };
+int msk_surr_cached(const msk_model *m, const msk_surr_opts *o, const char *dir, msk_surr **out,
+                    int *status, msk_err *err);
+
 /* Grid nodes (exact path evaluations) of the fit and its build time, s. */
 long msk_surr_nodes(const msk_surr *s);
 double msk_surr_build_time(const msk_surr *s);

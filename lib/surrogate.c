@@ -463,3 +463,314 @@ void msk_surr_eval_all(const msk_surr *s, const double *q, double *lm, double *r
 
 long msk_surr_nodes(const msk_surr *s) { return s->nodes; }
 double msk_surr_build_time(const msk_surr *s) { return s->build_s; }
+
+/* ---- the fit cache (msk_surr_cached) ----
+ * One file per (model, options, format): DIR/surr-KEY.bin, KEY a 64-bit hash
+ * of the model as msk_model_write writes it (everything the paths depend
+ * on), the options and this format.  Native byte order and sizes, checked
+ * by the header.  Read: header, sizes, every count and index against the
+ * model, a checksum of the payload, then each group's coefficients against
+ * exact paths at two of its nodes (the fit interpolates them: a cache that
+ * code changes have made stale, or damage the checksum missed, does not
+ * pass).  Write: a temporary file in DIR renamed over the name, so two
+ * processes that build at once both leave a whole file. */
+#include <errno.h>
+#include <fcntl.h>
+#include <stdint.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define CACHE_MAGIC "MSKSURR\001"
+#define CACHE_FORMAT 1u
+
+typedef struct chdr {
+	char magic[8];
+	uint32_t format, dsize;     /* CACHE_FORMAT, sizeof(double) */
+	double one;                 /* 1.0: byte order and representation */
+	uint64_t key, len, sum;     /* payload length and checksum */
+} chdr;
+
+static uint64_t hash_bytes(uint64_t h, const void *p, size_t n)
+{
+	const unsigned char *b = p;
+	size_t i = 0;
+	for (; i + 8 <= n; i += 8) {          /* 8 bytes a step, then FNV-1a on the tail */
+		uint64_t w;
+		memcpy(&w, b + i, 8);
+		h ^= w;
+		h *= 0x100000001b3ULL;
+		h ^= h >> 29;
+	}
+	for (; i < n; i++) { h ^= b[i]; h *= 0x100000001b3ULL; }
+	return h;
+}
+
+static int model_key(const msk_model *m, const msk_surr_opts *o, uint64_t *key)
+{
+	char *buf = NULL;
+	size_t n = 0;
+	FILE *fp = open_memstream(&buf, &n);
+	uint64_t h = 0xcbf29ce484222325ULL;
+	uint32_t f = CACHE_FORMAT;
+	int rc;
+	if (!fp) return MSK_ENOMEM;
+	rc = msk_model_write(m, fp);
+	if (fclose(fp) || rc) { free(buf); return MSK_ENOMEM; }
+	h = hash_bytes(h, buf, n);
+	h = hash_bytes(h, o, sizeof *o);
+	h = hash_bytes(h, &f, sizeof f);
+	h = hash_bytes(h, MSK_VERSION, strlen(MSK_VERSION));
+	free(buf);
+	*key = h;
+	return 0;
+}
+
+static long group_ncoef(const sgroup *g)
+{
+	long n = 1;
+	int k;
+	for (k = 0; k < g->d; k++) n *= g->n[k] + 2;
+	return n;
+}
+
+/* payload writer/reader on a memory buffer */
+typedef struct cbuf { unsigned char *p; size_t n, cap, at; int bad; } cbuf;
+
+static void put(cbuf *b, const void *v, size_t n)
+{
+	if (b->bad) return;
+	if (b->n + n > b->cap) {
+		size_t c = b->cap ? b->cap : 4096;
+		unsigned char *q;
+		while (c < b->n + n) c *= 2;
+		if (!(q = realloc(b->p, c))) { b->bad = 1; return; }
+		b->p = q; b->cap = c;
+	}
+	memcpy(b->p + b->n, v, n);
+	b->n += n;
+}
+
+static int get(cbuf *b, void *v, size_t n)
+{
+	if (b->bad || n > b->n - b->at) { b->bad = 1; return -1; }
+	memcpy(v, b->p + b->at, n);
+	b->at += n;
+	return 0;
+}
+
+static int serialise(const msk_surr *s, cbuf *b)
+{
+	int32_t ng = s->ng, ne = s->m->nmus + s->m->nlig, i;
+	int64_t nodes = s->nodes;
+	put(b, &ng, sizeof ng); put(b, &ne, sizeof ne); put(b, &nodes, sizeof nodes);
+	for (i = 0; i < s->ng; i++) {
+		const sgroup *g = &s->g[i];
+		int32_t v[2 + 2 * MSK_SURR_MAXD];
+		int k;
+		memset(v, 0, sizeof v);
+		v[0] = g->d; v[1] = g->ne;
+		for (k = 0; k < g->d; k++) { v[2 + k] = g->c[k]; v[2 + MSK_SURR_MAXD + k] = g->n[k]; }
+		put(b, v, sizeof v);
+		put(b, g->x0, sizeof g->x0); put(b, g->dx, sizeof g->dx); put(b, g->ext, sizeof g->ext);
+		put(b, g->kind, sizeof(int) * (size_t)g->ne);
+		put(b, g->el, sizeof(int) * (size_t)g->ne);
+		put(b, g->coef, sizeof(double) * (size_t)(group_ncoef(g) * g->ne));
+	}
+	put(b, s->gi, sizeof(int) * (size_t)ne);
+	put(b, s->slot, sizeof(int) * (size_t)ne);
+	return b->bad ? MSK_ENOMEM : 0;
+}
+
+/* the fit from a payload, every count and index checked against m; NULL
+ * when anything is off */
+static msk_surr *deserialise(const msk_model *m, cbuf *b)
+{
+	int32_t ng, ne;
+	int64_t nodes;
+	msk_surr *s;
+	int i, k, e;
+	if (get(b, &ng, sizeof ng) || get(b, &ne, sizeof ne) || get(b, &nodes, sizeof nodes)) return NULL;
+	if (ne != m->nmus + m->nlig || ng < 0 || ng > ne + 1 || nodes < 0) return NULL;
+	if (!(s = calloc(1, sizeof *s))) return NULL;
+	s->m = m;
+	s->ng = ng;
+	s->nodes = nodes;
+	s->g = calloc((size_t)ng + 1, sizeof *s->g);
+	s->gi = malloc(sizeof(int) * (size_t)(ne + 1));
+	s->slot = malloc(sizeof(int) * (size_t)(ne + 1));
+	s->scratch = malloc(sizeof(double) * (size_t)(ne + 1) * (MSK_SURR_MAXD + 2));
+	if (!s->g || !s->gi || !s->slot || !s->scratch) goto bad;
+	for (i = 0; i < ng; i++) {
+		sgroup *g = &s->g[i];
+		int32_t v[2 + 2 * MSK_SURR_MAXD];
+		long nc;
+		if (get(b, v, sizeof v)) goto bad;
+		g->d = v[0]; g->ne = v[1];
+		if (g->d < 0 || g->d > MSK_SURR_MAXD || g->ne < 1 || g->ne > ne) goto bad;
+		for (k = 0; k < g->d; k++) {
+			g->c[k] = v[2 + k]; g->n[k] = v[2 + MSK_SURR_MAXD + k];
+			if (g->c[k] < 0 || g->c[k] >= m->ncoord || (k && g->c[k] <= g->c[k - 1]) || g->n[k] < 4 || g->n[k] > 100000) goto bad;
+		}
+		if (get(b, g->x0, sizeof g->x0) || get(b, g->dx, sizeof g->dx) || get(b, g->ext, sizeof g->ext)) goto bad;
+		for (k = 0; k < g->d; k++) {
+			if (!isfinite(g->x0[k]) || !(g->dx[k] > 0) || !isfinite(g->dx[k]) || !(g->ext[k] >= 0) || !isfinite(g->ext[k])) goto bad;
+			g->idx[k] = 1 / g->dx[k];
+		}
+		if (g->d) {
+			g->stride[g->d - 1] = 1;
+			for (k = g->d - 2; k >= 0; k--) g->stride[k] = g->stride[k + 1] * (g->n[k + 1] + 2);
+		}
+		nc = group_ncoef(g);
+		if ((size_t)nc * (size_t)g->ne > (b->n - b->at) / sizeof(double)) goto bad;
+		g->kind = malloc(sizeof(int) * (size_t)g->ne);
+		g->el = malloc(sizeof(int) * (size_t)g->ne);
+		g->coef = malloc(sizeof(double) * (size_t)(nc * g->ne + 1));
+		if (!g->kind || !g->el || !g->coef) goto bad;
+		if (get(b, g->kind, sizeof(int) * (size_t)g->ne) || get(b, g->el, sizeof(int) * (size_t)g->ne) ||
+		    get(b, g->coef, sizeof(double) * (size_t)(nc * g->ne))) goto bad;
+		for (e = 0; e < g->ne; e++)
+			if ((g->kind[e] != 0 && g->kind[e] != 1) || g->el[e] < 0 || g->el[e] >= (g->kind[e] ? m->nlig : m->nmus)) goto bad;
+		for (e = 0; e < nc * g->ne; e++) if (!isfinite(g->coef[e])) goto bad;
+	}
+	if (get(b, s->gi, sizeof(int) * (size_t)ne) || get(b, s->slot, sizeof(int) * (size_t)ne) || b->at != b->n) goto bad;
+	for (e = 0; e < ne; e++) {
+		sgroup *g;
+		int c[MSK_SURR_MAXD + 1], d, kind = e >= m->nmus, el = kind ? e - m->nmus : e;
+		if (s->gi[e] < 0 || s->gi[e] >= ng) goto bad;
+		g = &s->g[s->gi[e]];
+		if (s->slot[e] < 0 || s->slot[e] >= g->ne || g->kind[s->slot[e]] != kind || g->el[s->slot[e]] != el) goto bad;
+		d = cross_set(m, kind, el, c);               /* the model's own coordinate sets */
+		if (d != g->d) goto bad;
+		for (k = 0; k < d; k++) if (c[k] != g->c[k]) goto bad;
+	}
+	return s;
+bad:
+	msk_surr_free(s);
+	return NULL;
+}
+
+/* exact paths at two nodes of every group (first and middle) equal the fit */
+static int spot_check(const msk_surr *s)
+{
+	const msk_model *m = s->m;
+	double *q = malloc(sizeof(double) * (size_t)m->ncoord);
+	msk_pose *P = malloc(sizeof(msk_pose) * (size_t)m->nbody);
+	msk_path *pp = malloc(sizeof *pp);
+	int gi, k, e, pass, ok = 1;
+	if (!q || !P || !pp) { free(q); free(P); free(pp); return 0; }
+	for (gi = 0; gi < s->ng && ok; gi++) {
+		const sgroup *g = &s->g[gi];
+		for (pass = 0; pass < 2 && ok; pass++) {
+			msk_model_default_q(m, q);
+			for (k = 0; k < m->ncoord; k++) if (m->coord[k].locked) q[k] = m->coord[k].def;
+			for (k = 0; k < g->d; k++) q[g->c[k]] = g->x0[k] + (pass ? g->n[k] / 2 : 0) * g->dx[k];
+			msk_model_couple(m, q);
+			msk_kin_poses(m, q, P);
+			for (e = 0; e < g->ne && ok; e++) {
+				double L;
+				if (msk_path_eval(m, g->kind[e], g->el[e], q, P, pp)) { ok = 0; break; }
+				L = msk_surr_eval(s, g->kind[e], g->el[e], q, NULL);
+				if (!(fabs(L - pp->length) <= 1e-9 * (1 + fabs(pp->length)))) ok = 0;
+			}
+		}
+	}
+	free(q); free(P); free(pp);
+	return ok;
+}
+
+static int cache_dir(const char *dir, char *out, size_t n)
+{
+	const char *x = getenv("XDG_CACHE_HOME"), *h = getenv("HOME");
+	int k;
+	if (dir) k = snprintf(out, n, "%s", dir);
+	else if (x && x[0] == '/') k = snprintf(out, n, "%s/msk", x);
+	else if (h && h[0] == '/') k = snprintf(out, n, "%s/.cache/msk", h);
+	else return -1;
+	return k < 0 || (size_t)k >= n ? -1 : 0;
+}
+
+/* mkdir -p with mode 0700 for what it creates */
+static int mkdirs(char *path)
+{
+	char *p;
+	struct stat st;
+	for (p = path + 1; ; p++) {
+		if (*p == '/' || !*p) {
+			char c = *p;
+			*p = 0;
+			if (stat(path, &st) != 0 && mkdir(path, 0700) != 0 && errno != EEXIST) { *p = c; return -1; }
+			*p = c;
+			if (!c) break;
+		}
+	}
+	return stat(path, &st) == 0 && S_ISDIR(st.st_mode) ? 0 : -1;
+}
+
+static msk_surr *cache_read(const msk_model *m, const char *file, uint64_t key, int *found)
+{
+	FILE *fp = fopen(file, "rb");
+	chdr h;
+	cbuf b;
+	msk_surr *s = NULL;
+	*found = fp != NULL;
+	if (!fp) return NULL;
+	memset(&b, 0, sizeof b);
+	if (fread(&h, sizeof h, 1, fp) == 1 && !memcmp(h.magic, CACHE_MAGIC, 8) && h.format == CACHE_FORMAT &&
+	    h.dsize == sizeof(double) && h.one == 1.0 && h.key == key && h.len > 0 && h.len < ((uint64_t)1 << 34) &&
+	    (b.p = malloc((size_t)h.len))) {
+		b.n = b.cap = (size_t)h.len;
+		if (fread(b.p, 1, b.n, fp) == b.n && fgetc(fp) == EOF &&
+		    hash_bytes(0xcbf29ce484222325ULL, b.p, b.n) == h.sum && (s = deserialise(m, &b)) && !spot_check(s)) {
+			msk_surr_free(s);
+			s = NULL;
+		}
+	}
+	free(b.p);
+	fclose(fp);
+	return s;
+}
+
+static int cache_write(const msk_surr *s, const char *dir, const char *file, uint64_t key)
+{
+	char tmp[1200];
+	cbuf b;
+	chdr h;
+	int fd, ok;
+	FILE *fp;
+	memset(&b, 0, sizeof b);
+	if (serialise(s, &b)) { free(b.p); return -1; }
+	memset(&h, 0, sizeof h);
+	memcpy(h.magic, CACHE_MAGIC, 8);
+	h.format = CACHE_FORMAT; h.dsize = sizeof(double); h.one = 1.0;
+	h.key = key; h.len = b.n; h.sum = hash_bytes(0xcbf29ce484222325ULL, b.p, b.n);
+	snprintf(tmp, sizeof tmp, "%s/.surr-tmp.XXXXXX", dir);
+	if ((fd = mkstemp(tmp)) < 0) { free(b.p); return -1; }
+	if (!(fp = fdopen(fd, "wb"))) { close(fd); unlink(tmp); free(b.p); return -1; }
+	ok = fwrite(&h, sizeof h, 1, fp) == 1 && fwrite(b.p, 1, b.n, fp) == b.n;
+	ok = fclose(fp) == 0 && ok;
+	free(b.p);
+	if (!ok || chmod(tmp, 0644) != 0 || rename(tmp, file) != 0) { unlink(tmp); return -1; }
+	return 0;
+}
+
+int msk_surr_cached(const msk_model *m, const msk_surr_opts *o, const char *dir, msk_surr **out, int *status, msk_err *err)
+{
+	msk_surr_opts od;
+	char d[1024], file[1100];
+	uint64_t key;
+	int found = 0, rc, st;
+	*out = NULL;
+	if (status) *status = MSK_SURR_BUILT;
+	if (!o) { msk_surr_opts_default(&od); o = &od; }
+	if (cache_dir(dir, d, sizeof d) || model_key(m, o, &key)) return msk_surr_new(m, o, out, err);
+	snprintf(file, sizeof file, "%s/surr-%016llx.bin", d, (unsigned long long)key);
+	if ((*out = cache_read(m, file, key, &found))) {
+		if (status) *status = MSK_SURR_LOADED;
+		return 0;
+	}
+	if ((rc = msk_surr_new(m, o, out, err))) return rc;
+	st = found ? MSK_SURR_REBUILT : MSK_SURR_STORED;
+	if (mkdirs(d) || cache_write(*out, d, file, key)) st = MSK_SURR_BUILT;
+	if (status) *status = st;
+	return 0;
+}

@@ -11,6 +11,7 @@
  */
 #include "msk.h"
 #include "msk_sim.h"
+#include "msk_surrogate.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -484,6 +485,7 @@ int main(int argc, char **argv)
 	struct opts o;
 	msk_model *m = NULL;
 	msk_sim *s = NULL;
+	msk_surr *surr = NULL;
 	msk_sim_opts so;
 	msk_err err;
 	msk_afile af;
@@ -572,6 +574,17 @@ int main(int argc, char **argv)
 	so.damping = o.damp;
 	if (o.exact) so.path_tol = 0;
 	so.fast = o.fast;
+	if (o.fast) {
+		/* the fitted paths: built once per model, then from the cache */
+		static const char *const what[] = { "loaded from the cache", "built and cached", "built (the cached one was damaged or stale) and cached", "built (no cache folder)" };
+		int cst;
+		double t1 = wall();
+		if ((rc = msk_surr_cached(m, NULL, NULL, &surr, &cst, &err))) {
+			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+		}
+		so.surr = surr;
+		if (o.verbose) fprintf(stderr, PROG ": fitted paths %s in %.3f s\n", what[cst], wall() - t1);
+	}
 	if ((rc = msk_sim_new(m, &so, &s, &err)) || (rc = msk_sim_start(s, u, &err))) {
 		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
 	}
@@ -686,6 +699,7 @@ out:
 	free(in.map); free(in.row); free(in.u0); free(in.u1); free(in.lu);
 	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
 	msk_sim_free(s);
+	msk_surr_free(surr);
 	msk_model_free(m);
 	msk_cli_state_free(&st);
 	return ret;
