@@ -36,6 +36,10 @@ LCM_H   := $(LCM_DEFS:share/lcm/%.lcm=$(BUILD)/gen/%.h)
 LCM_OBJ := $(LCM_DEFS:share/lcm/%.lcm=$(BUILD)/gen/%.o)
 LIB_OBJ := $(LIB_C:%.c=$(BUILD)/%.o) $(LIB_CC:%.cc=$(BUILD)/%.o) $(LCM_OBJ)
 LIB_A   := $(BUILD)/libmsk.a
+# the shared library: soname libmsk.so.$(SO_MAJOR), file libmsk.so.$(SO_VERSION)
+SO_MAJOR   := 0
+SO_VERSION := 0.1.0
+LIB_SO  := $(BUILD)/libmsk.so.$(SO_VERSION)
 TOOLS   := $(patsubst tools/%.c,%,$(sort $(wildcard tools/*.c)))
 BINS    := $(TOOLS:%=$(BUILD)/bin/%)
 UNIT    := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(sort $(wildcard tests/unit/test_*.c)))
@@ -53,24 +57,28 @@ deps:
 	@sh mk/deps.sh
 
 .PHONY: build
-build: $(LIB_A) $(BINS) $(UNIT) $(MODELS)
+build: $(LIB_A) $(LIB_SO) $(BINS) $(UNIT) $(MODELS)
 
 # LCM message types (share/lcm/*.lcm) -> C bindings by lcm-gen
 $(BUILD)/gen/%.c $(BUILD)/gen/%.h: share/lcm/%.lcm
 	@mkdir -p $(BUILD)/gen
 	lcm-gen -c --c-cpath $(BUILD)/gen --c-hpath $(BUILD)/gen $<
 $(BUILD)/gen/%.o: $(BUILD)/gen/%.c $(BUILD)/gen/%.h
-	$(CC) $(CPPFLAGS) $(CFLAGS) -w -c $< -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) -fPIC -w -c $< -o $@
 
 $(BUILD)/lib/%.o: lib/%.c $(HDRS) $(LCM_H)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) -fPIC -c $< -o $@
 $(BUILD)/lib/%.o: lib/%.cc $(HDRS)
 	@mkdir -p $(@D)
-	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -c $< -o $@
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) -fPIC -c $< -o $@
 $(LIB_A): $(LIB_OBJ)
 	@mkdir -p $(@D)
 	rm -f $@ && ar rcs $@ $^
+$(LIB_SO): $(LIB_OBJ)
+	$(CC) -shared -Wl,-soname,libmsk.so.$(SO_MAJOR) $(LDFLAGS) $^ $(LDLIBS) -o $@
+	ln -sf libmsk.so.$(SO_VERSION) $(BUILD)/libmsk.so.$(SO_MAJOR)
+	ln -sf libmsk.so.$(SO_VERSION) $(BUILD)/libmsk.so
 $(BUILD)/bin/%: tools/%.c $(LIB_A) $(HDRS) $(LCM_H) $(wildcard tools/*.h)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
@@ -108,19 +116,34 @@ bench: deps
 	@LC_ALL=C MSK_SHAREDIR=$(CURDIR)/share MSK_BIN=$(CURDIR)/$(BUILD)/bin \
 	  MSK_BENCH=$(CURDIR)/$(BUILD)/bench sh bench/run.sh
 
-install: all
-	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/msk/models \
-	  $(DESTDIR)$(PREFIX)/share/msk/data $(DESTDIR)$(PREFIX)/share/man/man1 \
-	  $(DESTDIR)$(PREFIX)/share/man/man5 $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include
+# make install: never runs the dependency step (mk/deps.sh); builds what is
+# missing, then installs the tools, the static and the shared library
+# (soname), libmsk.pc (pkg-config msk), the headers under include/msk/ (with
+# the LCM types generated from share/lcm), the man pages and the data under
+# share/msk, where the library finds it relative to its own location.
+LIBDIR  ?= $(PREFIX)/lib
+INCDIR  ?= $(PREFIX)/include/msk
+SHAREDIR_I = $(PREFIX)/share/msk
+install: build
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(SHAREDIR_I)/models \
+	  $(DESTDIR)$(SHAREDIR_I)/data $(DESTDIR)$(SHAREDIR_I)/lcm $(DESTDIR)$(PREFIX)/share/man/man1 \
+	  $(DESTDIR)$(PREFIX)/share/man/man5 $(DESTDIR)$(LIBDIR)/pkgconfig $(DESTDIR)$(INCDIR)
 	install -m 755 $(BINS) $(DESTDIR)$(PREFIX)/bin
-	install -m 644 $(MODELS) $(DESTDIR)$(PREFIX)/share/msk/models
-	cp -R share/models/default $(DESTDIR)$(PREFIX)/share/msk/models/
-	-cp -R share/data/. $(DESTDIR)$(PREFIX)/share/msk/data/
-	-cp -R share/lcm $(DESTDIR)$(PREFIX)/share/msk/ 2>/dev/null
+	install -m 644 $(MODELS) $(DESTDIR)$(SHAREDIR_I)/models
+	cp -R share/models/default $(DESTDIR)$(SHAREDIR_I)/models/
+	install -m 644 share/models/README $(DESTDIR)$(SHAREDIR_I)/models/
+	cp -R share/data/. $(DESTDIR)$(SHAREDIR_I)/data/
+	install -m 644 $(LCM_DEFS) $(DESTDIR)$(SHAREDIR_I)/lcm
 	install -m 644 man/*.1 $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 644 man/*.5 $(DESTDIR)$(PREFIX)/share/man/man5
-	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib
-	install -m 644 lib/msk*.h $(DESTDIR)$(PREFIX)/include
+	install -m 644 $(LIB_A) $(DESTDIR)$(LIBDIR)
+	install -m 755 $(LIB_SO) $(DESTDIR)$(LIBDIR)
+	ln -sf libmsk.so.$(SO_VERSION) $(DESTDIR)$(LIBDIR)/libmsk.so.$(SO_MAJOR)
+	ln -sf libmsk.so.$(SO_VERSION) $(DESTDIR)$(LIBDIR)/libmsk.so
+	install -m 644 lib/msk*.h $(LCM_H) $(DESTDIR)$(INCDIR)
+	sed -e 's|@PREFIX@|$(PREFIX)|; s|@LIBDIR@|$(LIBDIR)|; s|@INCDIR@|$(INCDIR)|; s|@VERSION@|$(SO_VERSION)|' \
+	  mk/libmsk.pc.in > $(DESTDIR)$(LIBDIR)/pkgconfig/libmsk.pc
+	ln -sf libmsk.pc $(DESTDIR)$(LIBDIR)/pkgconfig/msk.pc
 
 clean:
 	rm -rf build build-san report share/models/*.msk
