@@ -13,7 +13,7 @@ near "$(col exc.tsv time | tail -1)" 1.234 1e-9 "last row at the cycle time"
 awk -F'\t' '!/^#/ { for (i = 2; i <= NF; i++) if ($i < 0 || $i > 1) bad = 1 } END { exit bad }' exc.tsv || die "excitations in [0, 1]"
 pass "excitations in [0, 1]"
 [ "$(col exc.tsv soleus_l.excitation | sort -u)" = 0 ] || die "left leg not excited"; pass "left-leg muscles 0"
-grep -q 'converged' rep.tsv || die "report header"; pass "report says converged"
+grep -q 'pelvis fixed, converged)' rep.tsv && ! grep -q 'NOT converged' rep.tsv || die "report header: $(head -2 rep.tsv)"; pass "report says converged (not 'NOT converged')"
 # the report of the fit = report mode on the fitted angles against the same reference
 gaitfit -r normal ang.tsv > rep2.tsv || die "report mode on ang.tsv"
 for j in hip_flexion_r knee_angle_r ankle_angle_r; do

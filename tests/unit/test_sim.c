@@ -14,6 +14,10 @@
 #define PI 3.14159265358979323846
 #define DEG (PI / 180)
 #define G 9.80665
+/* peak hip flexion of the Fig. 15 run (hip-flexion_r at full excitation, 1 s,
+ * pelvis fixed), deg, sampled every step: earlier verified output */
+#define GOLD_PEAK 85.4245474344
+#define GOLD_PEAK_FAST 85.5116739662
 
 static void taxis(msk_taxis *a, double x, double y, double z, int coord, int identity)
 {
@@ -801,7 +805,10 @@ static void test_convergence(msk_model *m, double *qa)
 	   maxd / DEG, worst >= 0 ? m->coord[worst].name : "-");
 	c = msk_model_coord(m, "hip_flexion_r");
 	ok(c >= 0 && c < 64 && dc[c] < 0.5 * DEG, "convergence: hip_flexion_r at h = 1 ms vs 0.25 ms within 0.5 deg over 1 s (%.3f deg)", dc[c] / DEG);
-	ok(peak > 60 * DEG && peak < 100 * DEG, "peak hip flexion %.2f deg within 60..100 deg (Fig. 15: 73 deg)", peak / DEG);
+	/* earlier verified output (share/data/validation_golden.tsv holds the
+	 * same run through fesgen | simulate for make report): a change of the
+	 * model or the integrator that moves it by more than 1e-3 deg fails */
+	near(peak / DEG, GOLD_PEAK, 1e-3, "Fig. 15 run: peak hip flexion = the golden %.6f deg (paper Fig. 15: 73 deg)", GOLD_PEAK);
 	printf("# peak hip flexion with hip-flexion_r at full excitation over 1 s: %.2f deg (paper Fig. 15: 73 deg)\n", peak / DEG);
 	free(u); free(kink); free(lm0); free(Lp); free(Lpp);
 }
@@ -950,7 +957,7 @@ static void test_fast(msk_model *m, const msk_surr *S, const double *qd)
 	   MSK_SIM_FAST_STEP * 1e3, MSK_SIM_FAST_STEP * 250, maxd / DEG, worst >= 0 ? m->coord[worst].name : "-");
 	ok(maxdd < 1.2 * DEG, "fast mode (%g ms) vs default mode (1 ms): every free coordinate within 1.2 deg over 1 s (largest %.3f deg, %s)",
 	   MSK_SIM_FAST_STEP * 1e3, maxdd / DEG, wd >= 0 ? m->coord[wd].name : "-");
-	ok(peak > 60 * DEG && peak < 100 * DEG, "fast mode: peak hip flexion %.2f deg within 60..100 deg (Fig. 15: 73 deg)", peak / DEG);
+	near(peak / DEG, GOLD_PEAK_FAST, 1e-3, "fast mode, Fig. 15 run: peak hip flexion = the golden %.6f deg (default mode %.6f)", GOLD_PEAK_FAST, GOLD_PEAK);
 	free(u); free(qa); free(lmm);
 }
 
