@@ -35,7 +35,7 @@ struct opts {
 static void usage(FILE *fp)
 {
 	fputs("usage: fesgen [-m MODEL] -g LIST [-M LIST] [-a LIST] [-D DELAY] [-p PERIOD] [-w DUTY] [-A AMP]\n"
-	      "              [-r RISE[:FALL]] [-i mA [-f Hz] [-q us]] [-t DUR] [-d STEP] [-S] [-o FILE | -l URL]\n"
+	      "              [-r RISE[:FALL]] [-i mA [-f Hz] [-q us]] [-t DUR] [-d STEP] [-S] [-o FILE | -L URL]\n"
 	      "       fesgen [-m MODEL] -G PROFILE [-M LIST] [-c N] [-C CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]\n"
 	      "       fesgen [-m MODEL] -K -M LIST [-k TYPE] [-e APPORTION] [-i mA]\n", fp);
 }
@@ -75,7 +75,7 @@ static void help(void)
 	      "  -K         print recruitment curves of the -M muscles (u = 0..1, or 0..-i mA)\n"
 	      "common\n"
 	      "  -m MODEL   model [default];  -o FILE  write to FILE (.sto/.mot by extension) [stdout]\n"
-	      "  -l URL     publish msk_excitation_t on LCM channel MSK_EXCITATION instead\n"
+	      "  -L URL     publish msk_excitation_t on LCM channel MSK_EXCITATION instead\n"
 	      "  -R         pace rows to the wall clock;  -u  flush every row\n"
 	      "  -v         verbose;  -h  help;  -V  version\n\n"
 	      "example:\n  fesgen -g hip-flexion | simulate -m default\n", stdout);
@@ -105,7 +105,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->period = 2; o->duty = 0.5; o->dur = NAN; o->step = 0.001;
 	o->cycles = 1; o->ctime = 1.235; o->freq = 30; o->pw_us = 300; o->cur_ma = NAN;
 	o->recruit = RC_NONE; o->apportion = MSK_APPORTION_PCSA;
-	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:w:A:r:t:d:Si:f:q:Q:F:G:c:C:T:W:k:e:Kl:Ro:uvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:w:A:r:t:d:Si:f:q:Q:F:G:c:C:T:W:k:e:KL:l:Ro:uvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'g': o->ago = optarg; break;
@@ -148,7 +148,8 @@ static int parse(int argc, char **argv, struct opts *o)
 			else { fprintf(stderr, PROG ": -e: expected pcsa or equal, found '%s'\n", optarg); return 2; }
 			break;
 		case 'K': o->curves = 1; break;
-		case 'l': o->url = optarg; break;
+		case 'L': o->url = optarg; break;
+		case 'l': fprintf(stderr, PROG ": -l reads from LCM in msk's tools; fesgen publishes with -L URL\n"); usage(stderr); return 2;
 		case 'R': o->realtime = 1; break;
 		case 'o': o->out = optarg; break;
 		case 'u': o->flush = 1; break;
@@ -173,7 +174,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (!o->profile && (o->tdelay || o->widen)) {
 		fprintf(stderr, PROG ": -T and -W modify a profile: they need -G\n"); usage(stderr); return 2;
 	}
-	if (o->url && o->out) { fprintf(stderr, PROG ": -l and -o exclude each other\n"); usage(stderr); return 2; }
+	if (o->url && o->out) { fprintf(stderr, PROG ": -L and -o exclude each other\n"); usage(stderr); return 2; }
 	if (!(o->step > 0)) { fprintf(stderr, PROG ": -d: sample step must be positive, found %g\n", o->step); return 2; }
 	if (!isnan(o->dur) && !(o->dur >= 0)) { fprintf(stderr, PROG ": -t: duration must be >= 0, found %g\n", o->dur); return 2; }
 	if (!(o->ctime > 0)) { fprintf(stderr, PROG ": -C: cycle time must be positive, found %g\n", o->ctime); return 2; }

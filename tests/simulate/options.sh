@@ -36,7 +36,7 @@ t0=$(date +%s.%N); simulate -z -R -d 0.01 -s time < z3.tsv > /dev/null || die "-
 awk -v a="$t0" -v b="$t1" 'BEGIN { d = b - a; exit !(d >= 0.3 && d < 3) }' || die "-R: 0.3 s run took $(awk -v a="$t0" -v b="$t1" 'BEGIN { print b - a }') s"
 pass "-R paces a 0.3 s run to the wall clock"
 # -l: excitations from an LCM log written by fesgen give the same run as the table
-fesgen -g hip-flexion -t 0.05 -l "file://$PWD/x.lcm?mode=w" > /dev/null || die "fesgen -l"
+fesgen -g hip-flexion -t 0.05 -L "file://$PWD/x.lcm?mode=w" > /dev/null || die "fesgen -L"
 simulate -l "file://$PWD/x.lcm?speed=0" -d 0.01 -s time,hip_flexion_r[ > lcm.tsv 2> err.txt || die "-l: $(cat err.txt)"
 fesgen -g hip-flexion -t 0.05 | simulate -d 0.01 -s time,hip_flexion_r[ > tab.tsv || die "table run"
 [ "$(grep -vc '^#' lcm.tsv)" -eq 6 ] || die "-l rows: $(grep -vc '^#' lcm.tsv)"
