@@ -73,6 +73,19 @@ int msk_print_num(FILE *fp, double v);
 void msk_prov_set(int argc, char *const *argv);
 const char *msk_prov_command(void);     /* "" when not set */
 
+/* Progress of a long run, with an estimate of the time left (the library
+ * never prints: the tool prints the line it gets).  msk_progress_start with
+ * the amount of work (total <= 0 or NaN: unknown, no estimate);
+ * msk_progress_line gives a line at most every `every` seconds of wall time
+ * and at the end (done >= total), else NULL:
+ *   "simulate: 0.42 of 1 s (42 %), 3.1 s, about 4.3 s left" */
+typedef struct msk_progress {
+	char what[64], unit[16], line[192];
+	double total, t0, last, every;
+} msk_progress;
+void msk_progress_start(msk_progress *p, const char *what, const char *unit, double total, double every);
+const char *msk_progress_line(msk_progress *p, double done);
+
 #include "msk_table.h"
 #include "msk_model.h"
 #include "msk_muscle.h"

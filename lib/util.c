@@ -6,6 +6,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 const char *msk_strerror(int code)
 {
@@ -215,4 +216,39 @@ void msk_prov_set(int argc, char *const *argv)
 		s[k++] = '\'';
 	}
 	snprintf(s + k, n - k, "  # msk %s", MSK_VERSION);
+}
+
+/* ---- progress ---- */
+static double wall_s(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+void msk_progress_start(msk_progress *p, const char *what, const char *unit, double total, double every)
+{
+	memset(p, 0, sizeof *p);
+	snprintf(p->what, sizeof p->what, "%s", what ? what : "");
+	snprintf(p->unit, sizeof p->unit, "%s", unit ? unit : "");
+	p->total = isfinite(total) && total > 0 ? total : 0;
+	p->every = every > 0 ? every : 0.5;
+	p->t0 = p->last = wall_s();
+}
+
+const char *msk_progress_line(msk_progress *p, double done)
+{
+	double now = wall_s(), el = now - p->t0;
+	int end = p->total > 0 && done >= p->total;
+	if (!end && now - p->last < p->every) return NULL;
+	p->last = now;
+	if (p->total > 0) {
+		double f = done / p->total, left = f > 0 ? el * (1 - f) / f : NAN;
+		if (f > 1) f = 1;
+		if (end) snprintf(p->line, sizeof p->line, "%s: %.4g of %.4g %s (100 %%), %.1f s", p->what, done, p->total, p->unit, el);
+		else if (isfinite(left)) snprintf(p->line, sizeof p->line, "%s: %.4g of %.4g %s (%.0f %%), %.1f s, about %.1f s left",
+		                                  p->what, done, p->total, p->unit, 100 * f, el, left);
+		else snprintf(p->line, sizeof p->line, "%s: %.4g of %.4g %s (0 %%), %.1f s", p->what, done, p->total, p->unit, el);
+	} else snprintf(p->line, sizeof p->line, "%s: %.4g %s, %.1f s", p->what, done, p->unit, el);
+	return p->line;
 }

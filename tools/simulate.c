@@ -1,7 +1,7 @@
 /*
  * simulate -- muscle-driven forward dynamics of the model on ODE.
  *
- *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuv] [-j DAMP]
+ *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuvq] [-j DAMP]
  *                         [-p C=V,...] [-w C=V,...] [-K C,...] [-s LIST] [-l URL] [-L URL]
  *                         [-o FILE] [FILE]
  *
@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <lcm/lcm.h>
 #include "msk_excitation_t.h"
@@ -35,7 +36,7 @@
 struct opts {
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
 	double tend, step, dt, damp;
-	int free_pelvis, zero, rigid, realtime, flush, verbose, no_passive, exact, fast, step_set, dt_set;
+	int free_pelvis, zero, rigid, realtime, flush, verbose, quiet, no_passive, exact, fast, step_set, dt_set;
 };
 
 static void usage(FILE *fp)
@@ -87,7 +88,8 @@ static void help(void)
 	      "  -L URL     also publish each output row on LCM (msk_state_t)\n"
 	      "  -C CHAN    LCM output channel [MSK_STATE]\n"
 	      "  -o FILE    write to FILE atomically; .sto/.mot: OpenSim storage (inDegrees=yes) [stdout]\n"
-	      "  -u         flush every row;  -v  progress on stderr;  -h  help;  -V  version\n\n"
+	      "  -u         flush every row;  -v  details on stderr (speed, the path cache)\n"
+	      "  -q         no progress line (shown on stderr when it is a terminal);  -h  help;  -V  version\n\n"
 	      "example:\n  fesgen -g hip-flexion_r -t 1 | simulate -s time,hip_flexion_r > run.tsv\n", stdout);
 }
 
@@ -123,7 +125,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->damp = -1;
 	o->chan_in = "MSK_EXCITATION";
 	o->chan_out = "MSK_STATE";
-	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:FzrRPxfuvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:FzrRPxfuvqhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
@@ -148,6 +150,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'R': o->realtime = 1; break;
 		case 'u': o->flush = 1; break;
 		case 'v': o->verbose = 1; break;
+		case 'q': o->quiet = 1; break;
 		case 'h': help();
 			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
 			exit(0);
@@ -501,6 +504,9 @@ int main(int argc, char **argv)
 	char buf[1400], prov[2048];
 	const char **labels = NULL;
 	msk_cli_state st;
+	msk_progress prog;
+	const char *pl;
+	int show = 0, shown = 0;
 
 	memset(&in, 0, sizeof in);
 	memset(&st, 0, sizeof st);
@@ -623,6 +629,8 @@ int main(int argc, char **argv)
 	if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto out; }
 	if (lout && publish(lout, o.chan_out, m, s, t0)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
 	start = wall();
+	show = !o.quiet && isatty(2);
+	msk_progress_start(&prog, PROG, "s", nstep >= 0 ? nstep * o.step : 0, 0.5);
 	for (n = 1; nstep < 0 || n <= nstep; n++) {
 		double t = t0 + n * o.step, tm = t - 0.5 * o.step;
 		/* excitations over the step [t - h, t]: the input at its midpoint
@@ -671,11 +679,13 @@ int main(int argc, char **argv)
 			if (lout && publish(lout, o.chan_out, m, s, t)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
 			if (o.realtime) pace(start, t - t0);
 		}
+		if (show && (pl = msk_progress_line(&prog, n * o.step))) { fprintf(stderr, "\r%s  ", pl); shown = 1; }
 		if (o.verbose && n % (long)floor(1.0 / o.step + 0.5) == 0)
 			fprintf(stderr, PROG ": t = %g s, %.1fx real time\n", t, (t - t0) / (wall() - start + 1e-12));
 	}
 	ret = 0;
 out:
+	if (shown) fputc('\n', stderr);
 	if (wr) {
 		if (msk_wr_close(wr) && ret == 0) { fprintf(stderr, PROG ": write error\n"); ret = 1; }
 		wr = NULL;
