@@ -876,6 +876,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 	}
 	c = msk_fit_eval(F, x, NULL, rm, &failed, NULL);
 	F->nev++;
+	if (F->o.tick) F->o.tick(F->o.ctx, F->nev, F->o.maxeval);
 	if (!strcmp(F->stage, "global") && F->npts < F->cappts) {
 		memcpy(F->pts + (size_t)F->npts * n, x, sizeof(double) * n);
 		F->pcost[F->npts++] = c;

@@ -109,6 +109,9 @@ typedef struct msk_fit_opts {
 	                       samples (for noise-free data) */
 	msk_fit_progress progress;  /* NULL: silent */
 	void *ctx;
+	/* called after every simulation of msk_fit_run with the count so far
+	 * and the budget (maxeval), for a progress line (NULL: none) */
+	void (*tick)(void *ctx, int nevals, int maxeval);
 } msk_fit_opts;
 
 void msk_fit_opts_default(msk_fit_opts *o);

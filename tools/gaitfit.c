@@ -29,6 +29,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define PROG "gaitfit"
 #define PI 3.14159265358979323846
@@ -40,7 +41,7 @@
 struct opts {
 	const char *ref, *joints, *hs_sim, *hs_ref, *hs_col, *band, *out, *table10, *flip, *model;
 	double thr, k;
-	int nmse, fit, verbose;
+	int nmse, fit, verbose, quiet;
 	char **sim;
 	int nsim;
 	/* fit mode */
@@ -56,7 +57,7 @@ static void usage(FILE *fp)
 	      "               [-b FILE] [-k K] [-X LIST] [-o FILE] [SIM ...]\n"
 	      "       gaitfit -F [-m MODEL] -r REF|-T CASE -o FILE [-c FILE] [-i FILE] [-z] [-C CYCLE] [-S STEP]\n"
 	      "               [-g LIST] [-K N] [-B BOUND] [-w W,W,W] [-a EFFORT] [-n MAXEVAL] [-G N] [-s N]\n"
-	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v]\n", fp);
+	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v] [-q]\n", fp);
 }
 
 static void help(void)
@@ -97,7 +98,8 @@ static void help(void)
 	      "  -n MAXEVAL simulations in all (0: evaluate the start only) [800]\n"
 	      "  -G N       simulations of the global stage [100];  -s N  local starts [2]\n"
 	      "  -t SECONDS wall-time limit [none];  -R SEED  random seed [1]\n"
-	      "  -A DEG     accept as converged at a weighted RMS error <= DEG when the evaluations run out [2]\n\n"
+	      "  -A DEG     accept as converged at a weighted RMS error <= DEG when the evaluations run out [2]\n"
+	      "  -q         no progress line (on stderr when it is a terminal: simulations done of -n, time left)\n\n"
 	      "examples:\n  gaitfit -r normal -e 0.62,1.85,3.08 sim.tsv\n"
 	      "  gaitfit -F -v -r normal -o fit_excitation.tsv -c fit_angles.tsv > fit_report.tsv\n", stdout);
 }
@@ -141,7 +143,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->thr = 20;
 	o->k = 1;
 	o->nmse = MSK_NMSE_VAR;
-	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vhV")) != -1) {
+	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vqhV")) != -1) {
 		if (strchr("cizCSgKBwanGstAR", ch)) nfit = ch;
 		switch (ch) {
 		case 'c': o->curves_out = optarg; break;
@@ -203,6 +205,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'F': o->fit = 1; break;
 		case 'm': o->model = optarg; break;
 		case 'v': o->verbose = 1; break;
+		case 'q': o->quiet = 1; break;
 		case 'h': help();
 			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
 			exit(0);
@@ -588,7 +591,21 @@ static int write_report(FILE *out, const struct opts *o, char **joint, int nj, c
 }
 
 /* ---------------- fit mode ---------------- */
-static void progress(void *ctx, const char *line) { (void)ctx; fprintf(stderr, PROG ": %s\n", line); }
+static msk_progress prog;
+static int prog_shown;
+static void progress(void *ctx, const char *line)
+{
+	(void)ctx;
+	if (prog_shown) { fputc('\n', stderr); prog_shown = 0; }
+	fprintf(stderr, PROG ": %s\n", line);
+}
+/* the progress line (a terminal only): simulations of the budget, time left */
+static void tick(void *ctx, int nev, int maxeval)
+{
+	const char *l = msk_progress_line(&prog, nev);
+	(void)ctx; (void)maxeval;
+	if (l) { fprintf(stderr, "\r%s  ", l); prog_shown = 1; }
+}
 
 static void ref_path(const char *arg, char *path, size_t n)
 {
@@ -760,6 +777,10 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	o->fo.so = !o->init && !o->zero;
 	if (o->verbose) { o->fo.progress = progress; o->fo.ctx = NULL; }
+	if (!o->quiet && isatty(2)) {
+		msk_progress_start(&prog, PROG " -F", "simulations", o->fo.maxeval, 0.5);
+		o->fo.tick = tick;
+	}
 	if ((rc = msk_fit_new(m, nj, (const char *const *)joint, NP, refr, qfix, &o->fo, &F, &err))) {
 		fprintf(stderr, PROG ": fit setup: %s\n", err.msg);
 		goto out;
@@ -783,6 +804,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	memset(&err, 0, sizeof err);
 	rc = msk_fit_run(F, x, &res, &err);
+	if (prog_shown) { fputc('\n', stderr); prog_shown = 0; }
 	if (rc && rc != MSK_ECONVERGE) { fprintf(stderr, PROG ": fit: %s\n", err.msg); goto out; }
 	/* the fitted simulation */
 	{
