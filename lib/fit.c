@@ -662,6 +662,7 @@ void msk_fit_initial(const msk_fit *F, const double **q0, const double **qd0, in
 	if (nuse) *nuse = F->nu;
 	if (use) *use = F->use;
 }
+const msk_model *msk_fit_model(const msk_fit *F) { return F->m; }
 int msk_fit_nparams(const msk_fit *F) { return F->nch * F->K; }
 double msk_fit_time(const msk_fit *F, int f) { return F->T * f / (F->nf - 1); }
 
@@ -825,6 +826,7 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 	}
 	c = msk_fit_eval(F, x, NULL, rm, &failed, NULL);
 	F->nev++;
+	if (F->o.tick) F->o.tick(F->o.ctx, F->nev, F->o.maxeval);
 	if (!strcmp(F->stage, "global") && F->npts < F->cappts) {
 		memcpy(F->pts + (size_t)F->npts * n, x, sizeof(double) * n);
 		F->pcost[F->npts++] = c;

@@ -109,6 +109,9 @@ typedef struct msk_fit_opts {
 	                       samples (for noise-free data) */
 	msk_fit_progress progress;  /* NULL: silent */
 	void *ctx;
+	/* called after every simulation of msk_fit_run with the count so far
+	 * and the budget (maxeval), for a progress line (NULL: none) */
+	void (*tick)(void *ctx, int nevals, int maxeval);
 } msk_fit_opts;
 
 void msk_fit_opts_default(msk_fit_opts *o);
@@ -132,6 +135,10 @@ int msk_fit_nparams(const msk_fit *F);
  * the model: the smoothed reference at 0 %; locked coordinates at their
  * values) and the fit's muscles: *nuse muscle indices in *use. */
 void msk_fit_initial(const msk_fit *F, const double **q0, const double **qd0, int *nuse, const int **use);
+/* The fit's own copy of the model: the coordinates it does not fit locked
+ * at their values (coord.locked, coord.def), the muscles it does not use
+ * left out (placeholder). */
+const msk_model *msk_fit_model(const msk_fit *F);
 /* Frame times t_f = T f / (nf - 1), s. */
 double msk_fit_time(const msk_fit *F, int f);
 

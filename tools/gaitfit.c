@@ -29,6 +29,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #define PROG "gaitfit"
 #define PI 3.14159265358979323846
@@ -47,7 +48,7 @@ struct opts {
 	int nt10;
 	const char *ref, *joints, *hs_sim, *hs_ref, *hs_col, *band, *out, *table10, *flip, *model;
 	double thr, k;
-	int nmse, fit, verbose;
+	int nmse, fit, verbose, quiet;
 	char **sim;
 	int nsim;
 	/* fit mode */
@@ -63,7 +64,7 @@ static void usage(FILE *fp)
 	      "               [-b FILE] [-k K] [-X LIST] [-o FILE] [SIM ...]\n"
 	      "       gaitfit -F [-m MODEL] -r REF|-T CASE -o FILE [-c FILE] [-i FILE] [-z] [-C CYCLE] [-S STEP]\n"
 	      "               [-g LIST] [-K N] [-B BOUND] [-w W,W,W] [-a EFFORT] [-n MAXEVAL] [-G N] [-s N]\n"
-	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v]\n", fp);
+	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v] [-q]\n", fp);
 }
 
 static void help(void)
@@ -104,7 +105,8 @@ static void help(void)
 	      "  -n MAXEVAL simulations in all (0: evaluate the start only) [800]\n"
 	      "  -G N       simulations of the global stage [100];  -s N  local starts [2]\n"
 	      "  -t SECONDS wall-time limit [none];  -R SEED  random seed [1]\n"
-	      "  -A DEG     accept as converged at a weighted RMS error <= DEG when the evaluations run out [2]\n\n"
+	      "  -A DEG     accept as converged at a weighted RMS error <= DEG when the evaluations run out [2]\n"
+	      "  -q         no progress line (on stderr when it is a terminal: simulations done of -n, time left)\n\n"
 	      "examples:\n  gaitfit -r normal -e 0.62,1.85,3.08 sim.tsv\n"
 	      "  gaitfit -F -v -r normal -o fit_excitation.tsv -c fit_angles.tsv > fit_report.tsv\n", stdout);
 }
@@ -148,7 +150,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->thr = 20;
 	o->k = 1;
 	o->nmse = MSK_NMSE_VAR;
-	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vhV")) != -1) {
+	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vqhV")) != -1) {
 		if (strchr("cizCSgKBwanGstAR", ch)) nfit = ch;
 		switch (ch) {
 		case 'c': o->curves_out = optarg; break;
@@ -210,6 +212,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'F': o->fit = 1; break;
 		case 'm': o->model = optarg; break;
 		case 'v': o->verbose = 1; break;
+		case 'q': o->quiet = 1; break;
 		case 'h': help();
 			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
 			exit(0);
@@ -589,6 +592,7 @@ static int write_report(FILE *out, const struct opts *o, char **joint, int nj, c
 			return 1;
 		}
 	}
+	fprintf(out, "## %s\n", msk_prov_command());
 	fprintf(out, "%s\n", what);
 	if (ref.ncyc > 1) fprintf(out, "## reference: mean of its %d cycles\n", ref.ncyc);
 	if (o->table10) {
@@ -649,7 +653,63 @@ static int write_report(FILE *out, const struct opts *o, char **joint, int nj, c
 }
 
 /* ---------------- fit mode ---------------- */
-static void progress(void *ctx, const char *line) { (void)ctx; fprintf(stderr, PROG ": %s\n", line); }
+static msk_progress prog;
+static int prog_shown;
+static void progress(void *ctx, const char *line)
+{
+	(void)ctx;
+	if (prog_shown) { fputc('\n', stderr); prog_shown = 0; }
+	fprintf(stderr, PROG ": %s\n", line);
+}
+/* the progress line (a terminal only): simulations of the budget, time left */
+static void tick(void *ctx, int nev, int maxeval)
+{
+	const char *l = msk_progress_line(&prog, nev);
+	(void)ctx; (void)maxeval;
+	if (l) { fprintf(stderr, "\r%s  ", l); prog_shown = 1; }
+}
+
+/* The "msk-state:" line (msk_cli_state_read, msk-tables(5)) that makes
+ * simulate start where the fit's simulations start: the step, every free
+ * coordinate of the model at its initial value (the fitted ones and those
+ * the fit locks), the fitted ones' speeds, the locked ones as -K.  0 or -1
+ * (out of memory). */
+static int state_line(const msk_model *m, const msk_fit *F, double step, char **out)
+{
+	static const char *const opt[3] = { " -p ", " -w ", " -K " };
+	const double *q0, *qd0;
+	const msk_model *fm = msk_fit_model(F);
+	size_t cap = 256, len;
+	char *s = malloc(cap), piece[MSK_NAME + 64];
+	int pass, c, first;
+	if (!s) return -1;
+	msk_fit_initial(F, &q0, &qd0, NULL, NULL);
+	len = (size_t)snprintf(s, cap, MSK_CLI_STATE " -k %.17g -d %.17g", step, step);
+	for (pass = 0; pass < 3; pass++) {
+		first = 1;
+		for (c = 0; c < m->ncoord; c++) {
+			const msk_coord *mc = &m->coord[c];
+			double u = mc->type == MSK_COORD_ROT ? DEG_PER_RAD : 1;
+			size_t k;
+			if (mc->indep >= 0 || mc->locked) continue;             /* not a free coordinate of the model */
+			if (pass == 1 && fm->coord[c].locked) continue;          /* -w: the fitted ones */
+			if (pass == 2 && !fm->coord[c].locked) continue;         /* -K: those the fit locks */
+			if (pass == 2) k = (size_t)snprintf(piece, sizeof piece, "%s%s", first ? opt[pass] : ",", mc->name);
+			else k = (size_t)snprintf(piece, sizeof piece, "%s%s=%.17g", first ? opt[pass] : ",", mc->name,
+			                          (pass ? qd0[c] : q0[c]) * u);
+			if (len + k + 1 > cap) {
+				char *p = realloc(s, cap = 2 * (len + k + 1));
+				if (!p) { free(s); return -1; }
+				s = p;
+			}
+			memcpy(s + len, piece, k + 1);
+			len += k;
+			first = 0;
+		}
+	}
+	*out = s;
+	return 0;
+}
 
 static void ref_path(const char *arg, char *path, size_t n)
 {
@@ -805,6 +865,12 @@ static int write_excitation(const struct opts *o, const msk_model *m, const msk_
 	}
 	if (len < sizeof line) snprintf(line + len, sizeof line - len, " all other coordinates locked (reference's values at 0 %% where it has them, else defaults)");
 	msk_wr_comment(wr, line);
+	{
+		char *st = NULL;
+		if (state_line(m, F, o->fo.step, &st)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+		msk_wr_comment(wr, st);
+		free(st);
+	}
 	len = (size_t)snprintf(line, sizeof line, "base excitation: %s; %d muscles fitted (the others 0)",
 	                       o->init ? o->init : o->zero ? "zero" : "static optimisation (minimum sum of squared activations, activation dynamics inverted)", nuse);
 	msk_wr_comment(wr, line);
@@ -910,6 +976,10 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	if (fit_reference(o, m, path, joint, nj, hs_ref, nhs_ref, &ref, refr, qfix)) goto out;
 	o->fo.so = !o->init && !o->zero;
 	if (o->verbose) { o->fo.progress = progress; o->fo.ctx = NULL; }
+	if (!o->quiet && isatty(2)) {
+		msk_progress_start(&prog, PROG " -F", "simulations", o->fo.maxeval, 0.5);
+		o->fo.tick = tick;
+	}
 	if ((rc = msk_fit_new(m, nj, (const char *const *)joint, NP, refr, qfix, &o->fo, &F, &err))) {
 		fprintf(stderr, PROG ": fit setup: %s\n", err.msg);
 		goto out;
@@ -933,6 +1003,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	memset(&err, 0, sizeof err);
 	rc = msk_fit_run(F, x, &res, &err);
+	if (prog_shown) { fputc('\n', stderr); prog_shown = 0; }
 	if (rc && rc != MSK_ECONVERGE) { fprintf(stderr, PROG ": fit: %s\n", err.msg); goto out; }
 	/* the fitted simulation */
 	{
@@ -980,6 +1051,7 @@ int main(int argc, char **argv)
 	long n = 0;
 
 	memset(&ref, 0, sizeof ref);
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }

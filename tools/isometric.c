@@ -237,6 +237,7 @@ int main(int argc, char **argv)
 	const msk_coord *cc;
 	char buf[1400];
 
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if ((rc = msk_model_open(o.model, &m, &err))) {

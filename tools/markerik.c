@@ -171,6 +171,7 @@ int main(int argc, char **argv)
 	int k_worst = -1;
 
 	memset(&err, 0, sizeof err);
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.gen) return generate(&o);
 	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }

@@ -341,6 +341,7 @@ static int all_main(struct run *x)
 	elem *all = NULL;
 	double *r = NULL, *L = NULL;
 	int na = 0, c, i, k, rc, ret = 1;
+	fprintf(x->out, "## %s\n", msk_prov_command());
 	fprintf(x->out, "## momentarm -m %s -A: every muscle over every free coordinate it crosses, 1 deg grid\n", o->model);
 	fprintf(x->out, "# coordinate\tangle[deg]\tmuscle\tmoment_arm[cm]\tlength[cm]\n");
 	for (c = 0; c < m->ncoord; c++) {
@@ -398,6 +399,7 @@ int main(int argc, char **argv)
 	double *q = NULL;
 	char buf[1400];
 
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (!o.flush) setvbuf(stdout, NULL, _IOFBF, 1 << 16);
 	memset(&err, 0, sizeof err);

@@ -155,6 +155,7 @@ int main(int argc, char **argv)
 	int status = 1, i, rc, preserve = 1, need_trc = 0;
 
 	memset(&err, 0, sizeof err);
+	msk_prov_set(argc, argv);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.range && (rc = range("-r", o.range, &t0, &t1))) return rc;
 	if (o.prange && (rc = range("-R", o.prange, &pt0, &pt1))) return rc;

@@ -1,7 +1,7 @@
 /*
  * simulate -- muscle-driven forward dynamics of the model on ODE.
  *
- *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuv] [-j DAMP]
+ *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuvq] [-j DAMP]
  *                         [-p C=V,...] [-w C=V,...] [-K C,...] [-s LIST] [-l URL] [-L URL]
  *                         [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]
  *
@@ -11,6 +11,7 @@
  */
 #include "msk.h"
 #include "msk_sim.h"
+#include "msk_surrogate.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -18,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <lcm/lcm.h>
 #include "msk_lcmio.h"
@@ -27,11 +29,14 @@
 #include "tool.h"
 #define PI 3.14159265358979323846
 #define DEG (PI / 180)
+#define STR(x) #x
+#define XSTR(x) STR(x)
+#define DT_OUT 0.01     /* output interval the default -d is nearest to, s */
 
 struct opts {
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
 	double tend, step, dt, damp;
-	int free_pelvis, zero, rigid, realtime, flush, verbose, no_passive, exact, fast, step_set;
+	int free_pelvis, zero, rigid, realtime, flush, verbose, quiet, no_passive, exact, fast, step_set, dt_set;
 	const char *scene, *lcm_tau, *act;      /* -G, -E, -U */
 	double act_t, act_w, act_p;
 };
@@ -43,6 +48,14 @@ static void usage(FILE *fp)
 	      "                [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]\n", fp);
 }
 
+/* the default output interval: the multiple of the step nearest DT_OUT,
+ * rounding up (0.01 s at 1 or 2 ms, 0.012 s at the fast mode's 4 ms) */
+static double default_dt(double step)
+{
+	double k = ceil(DT_OUT / step - 1e-9);
+	return (k < 1 ? 1 : k) * step;
+}
+
 static void help(void)
 {
 	usage(stdout);
@@ -50,8 +63,11 @@ static void help(void)
 	      "by muscle excitations read from FILE or stdin (time[s], <muscle>.excitation columns).\n\n"
 	      "  -m MODEL   model name, .msk file, table folder or .osim file [default]\n"
 	      "  -t END     stop at END s [when the input ends]\n"
-	      "  -k STEP    integration step, s [0.001; with -f 0.005]\n"
-	      "  -d DT      output interval, s (a multiple of STEP) [0.01]\n"
+	      "  -k STEP    integration step, s [" XSTR(MSK_SIM_STEP) "; with -f " XSTR(MSK_SIM_FAST_STEP) "]\n", stdout);
+	printf("  -d DT      output interval, s: a multiple of STEP [the multiple of STEP nearest\n"
+	       "             %g s, rounding up: %g s; with -f %g s]\n", DT_OUT, default_dt(MSK_SIM_STEP),
+	       default_dt(MSK_SIM_FAST_STEP));
+	fputs(
 	      "  -F         free pelvis (6 DoF body) [pelvis welded to ground]\n"
 	      "  -z         muscles missing from the input get zero excitation [error]\n"
 	      "  -r         rigid tendons [elastic tendons, fibre length as a state]\n"
@@ -64,6 +80,8 @@ static void help(void)
 	      "  -p C=V,..  initial coordinates C at V degrees (metres) [model defaults]\n"
 	      "  -w C=V,..  initial speeds of coordinates C, V deg/s (m/s) [0]\n"
 	      "  -K C,...   lock coordinates C at their initial values (-p or default) [none]\n"
+	      "             (the input's '## msk-state:' lines give -k, -d, -p, -w, -K defaults;\n"
+	      "             gaitfit -F writes them; options given here win)\n"
 	      "  -s LIST    output only the columns whose names start with one of the\n"
 	      "             comma-separated prefixes (time always) [all]\n"
 	      "  -R         pace the run to the wall clock (real time)\n"
@@ -78,7 +96,8 @@ static void help(void)
 	      "             [none]; torques come from <coord>.torque[N*m] input columns\n"
 	      "  -E URL     also read joint torques from LCM (msk_torque_t, channel MSK_TORQUE)\n"
 	      "  -o FILE    write to FILE atomically; .sto/.mot: OpenSim storage (inDegrees=yes) [stdout]\n"
-	      "  -u         flush every row;  -v  progress on stderr;  -h  help;  -V  version\n\n"
+	      "  -u         flush every row;  -v  details on stderr (speed, the path cache)\n"
+	      "  -q         no progress line (shown on stderr when it is a terminal);  -h  help;  -V  version\n\n"
 	      "example:\n  fesgen -g hip-flexion_r -t 1 | simulate -s time,hip_flexion_r > run.tsv\n", stdout);
 }
 
@@ -90,6 +109,19 @@ static int num_arg(const char *s, double *v)
 	return e == s || *e || errno || !isfinite(*v) ? -1 : 0;
 }
 
+/* the output interval: given (a multiple of the step) or the default */
+static int check_dt(struct opts *o)
+{
+	double r;
+	if (!o->dt_set) o->dt = default_dt(o->step);
+	r = o->dt / o->step;
+	if (fabs(r - floor(r + 0.5)) > 1e-6 || r < 0.5) {
+		fprintf(stderr, PROG ": -d %g is not a multiple of the step %g\n", o->dt, o->step);
+		return 2;
+	}
+	return 0;
+}
+
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
@@ -97,16 +129,16 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->model = "default";
 	o->tend = -1;
 	o->step = MSK_SIM_STEP;
-	o->dt = 0.01;
+	o->dt = -1;
 	o->damp = -1;
 	o->chan_in = "MSK_EXCITATION";
 	o->chan_out = "MSK_STATE";
-	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:G:U:E:FzrRPxfuvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:G:U:E:FzrRPxfuvqhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
 		case 'k': if (num_arg(optarg, &o->step) || !(o->step > 0) || o->step > 0.1) { fprintf(stderr, PROG ": -k: step must be in (0, 0.1] s, found '%s'\n", optarg); return 2; } o->step_set = 1; break;
-		case 'd': if (num_arg(optarg, &o->dt) || !(o->dt > 0)) { fprintf(stderr, PROG ": -d: bad interval '%s'\n", optarg); return 2; } break;
+		case 'd': if (num_arg(optarg, &o->dt) || !(o->dt > 0)) { fprintf(stderr, PROG ": -d: bad interval '%s'\n", optarg); return 2; } o->dt_set = 1; break;
 		case 'j': if (num_arg(optarg, &o->damp) || o->damp < 0) { fprintf(stderr, PROG ": -j: damping must be >= 0 N m s/rad, found '%s'\n", optarg); return 2; } break;
 		case 'P': o->no_passive = 1; break;
 		case 'x': o->exact = 1; break;
@@ -139,6 +171,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'R': o->realtime = 1; break;
 		case 'u': o->flush = 1; break;
 		case 'v': o->verbose = 1; break;
+		case 'q': o->quiet = 1; break;
 		case 'h': help();
 			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
 			exit(0);
@@ -155,14 +188,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	}
 	if (o->fast && o->exact) { fprintf(stderr, PROG ": -f and -x exclude each other\n"); usage(stderr); return 2; }
 	if (o->fast && !o->step_set) o->step = MSK_SIM_FAST_STEP;
-	{
-		double r = o->dt / o->step;
-		if (fabs(r - floor(r + 0.5)) > 1e-6 || r < 0.5) {
-			fprintf(stderr, PROG ": -d %g is not a multiple of the step %g\n", o->dt, o->step);
-			return 2;
-		}
-	}
-	return 0;
+	return check_dt(o);
 }
 
 static double unit_of(const msk_coord *c) { return c->type == MSK_COORD_ROT ? DEG : 1; }
@@ -425,11 +451,21 @@ static int next_row(input *in, const msk_model *m, msk_err *err)
 	return 1;
 }
 
-static int open_table(input *in, FILE *fp, const msk_model *m, int zero, msk_err *err)
+/* The table's header and its msk-state lines (into st), then the columns. */
+static int open_table(input *in, FILE *fp, const msk_model *m, const struct opts *o, msk_cli_state *st, msk_err *err)
 {
-	int c, i, *seen = calloc((size_t)m->nmus, sizeof(int)), rc;
-	if (!seen) return MSK_ENOMEM;
-	if ((rc = msk_rd_open(fp, in->name, &in->rd, err))) { free(seen); return rc; }
+	int c, i, *seen, rc, zero = o->zero;
+	if ((rc = msk_rd_open(fp, in->name, &in->rd, err))) return rc;
+	{
+		int k, nc = msk_rd_ncomment(in->rd);
+		const char **cv = malloc(sizeof(char *) * (size_t)(nc + 1));
+		if (!cv) return MSK_ENOMEM;
+		for (k = 0; k < nc; k++) cv[k] = msk_rd_comment(in->rd, k);
+		rc = msk_cli_state_read(in->name, cv, nc, st, err);
+		free(cv);
+		if (rc) return rc;
+	}
+	if (!(seen = calloc((size_t)m->nmus + 1, sizeof(int)))) return MSK_ENOMEM;
 	in->ncol = msk_rd_ncol(in->rd);
 	in->map = malloc(sizeof(int) * (size_t)(in->ncol + 1));
 	in->row = malloc(sizeof(double) * (size_t)(in->ncol + 1));
@@ -579,6 +615,7 @@ int main(int argc, char **argv)
 	struct opts o;
 	msk_model *m = NULL;
 	msk_sim *s = NULL;
+	msk_surr *surr = NULL;
 	msk_sim_opts so;
 	msk_err err;
 	msk_afile af;
@@ -595,8 +632,14 @@ int main(int argc, char **argv)
 	const char **labels = NULL;
 	msk_scene *scene = NULL;
 	double *tau = NULL;
+	msk_cli_state st;
+	msk_progress prog;
+	const char *pl;
+	int show = 0, shown = 0;
 
 	memset(&in, 0, sizeof in);
+	memset(&st, 0, sizeof st);
+	msk_prov_set(argc, argv);
 	memset(&err, 0, sizeof err);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if ((rc = msk_model_open(o.model, &m, &err))) {
@@ -621,8 +664,26 @@ int main(int argc, char **argv)
 	}
 	if (o.scene && !m->nsphere) { fprintf(stderr, PROG ": -G: model %s has no contact spheres (contact.tsv)\n", m->name); goto out; }
 	msk_model_default_q(m, q0);
+	if (!o.lcm_in) {
+		/* the table's header first: its msk-state lines set defaults */
+		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
+		if (o.in && strcmp(o.in, "-")) {
+			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
+		}
+		if ((rc = open_table(&in, fin ? fin : stdin, m, &o, &st, &err))) {
+			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+		}
+		if ((st.step > 0 && !o.step_set) || (st.dt > 0 && !o.dt_set)) {
+			if (st.step > 0 && !o.step_set) o.step = st.step;
+			if (st.dt > 0 && !o.dt_set) { o.dt = st.dt; o.dt_set = 1; }
+			if (check_dt(&o)) { fprintf(stderr, PROG ": %s: (-k, -d of its msk-state line)\n", in.name); ret = 1; goto out; }
+		}
+	}
+	if (st.pose && (rc = tool_pose(m, st.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = 1; goto out; }
 	if (o.pose && (rc = tool_pose(m, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
+	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
+	if (st.speeds && (rc = tool_pose(m, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
 	if (o.speeds && (rc = tool_pose(m, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
 
 	/* input */
@@ -635,13 +696,6 @@ int main(int argc, char **argv)
 		t0 = in.lt;
 		memcpy(u, in.lu, sizeof(double) * (size_t)m->nmus);
 	} else {
-		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
-		if (o.in && strcmp(o.in, "-")) {
-			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
-		}
-		if ((rc = open_table(&in, fin ? fin : stdin, m, o.zero, &err))) {
-			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-		}
 		rc = next_row(&in, m, &err);
 		if (rc < 0) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
 		if (rc == 0) { fprintf(stderr, PROG ": %s: no data rows\n", in.name); goto out; }
@@ -661,6 +715,17 @@ int main(int argc, char **argv)
 	so.fast = o.fast;
 	so.scene = scene;
 	so.act_torque = o.act_t; so.act_speed = o.act_w; so.act_power = o.act_p;
+	if (o.fast) {
+		/* the fitted paths: built once per model, then from the cache */
+		static const char *const what[] = { "loaded from the cache", "built and cached", "built (the cached one was damaged or stale) and cached", "built (no cache folder)" };
+		int cst;
+		double t1 = wall();
+		if ((rc = msk_surr_cached(m, NULL, NULL, &surr, &cst, &err))) {
+			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+		}
+		so.surr = surr;
+		if (o.verbose) fprintf(stderr, PROG ": fitted paths %s in %.3f s\n", what[cst], wall() - t1);
+	}
 	if ((rc = msk_sim_new(m, &so, &s, &err)) || (rc = msk_sim_start(s, u, &err))) {
 		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
 	}
@@ -717,6 +782,8 @@ int main(int argc, char **argv)
 	if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto out; }
 	if (lout && publish(lout, o.chan_out, m, s, t0)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
 	start = wall();
+	show = !o.quiet && isatty(2);
+	msk_progress_start(&prog, PROG, "s", nstep >= 0 ? nstep * o.step : 0, 0.5);
 	for (n = 1; nstep < 0 || n <= nstep; n++) {
 		double t = t0 + n * o.step, tm = t - 0.5 * o.step;
 		/* excitations over the step [t - h, t]: the input at its midpoint
@@ -781,11 +848,13 @@ int main(int argc, char **argv)
 			if (lout && publish(lout, o.chan_out, m, s, t)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
 			if (o.realtime) pace(start, t - t0);
 		}
+		if (show && (pl = msk_progress_line(&prog, n * o.step))) { fprintf(stderr, "\r%s  ", pl); shown = 1; }
 		if (o.verbose && n % (long)floor(1.0 / o.step + 0.5) == 0)
 			fprintf(stderr, PROG ": t = %g s, %.1fx real time\n", t, (t - t0) / (wall() - start + 1e-12));
 	}
 	ret = 0;
 out:
+	if (shown) fputc('\n', stderr);
 	if (wr) {
 		if (msk_wr_close(wr) && ret == 0) { fprintf(stderr, PROG ": write error\n"); ret = 1; }
 		wr = NULL;
@@ -812,6 +881,8 @@ out:
 	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
 	msk_sim_free(s);
 	msk_scene_free(scene);
+	msk_surr_free(surr);
 	msk_model_free(m);
+	msk_cli_state_free(&st);
 	return ret;
 }

@@ -13,7 +13,7 @@ near "$(col exc.tsv time | tail -1)" 1.234 1e-9 "last row at the cycle time"
 awk -F'\t' '!/^#/ { for (i = 2; i <= NF; i++) if ($i < 0 || $i > 1) bad = 1 } END { exit bad }' exc.tsv || die "excitations in [0, 1]"
 pass "excitations in [0, 1]"
 [ "$(col exc.tsv soleus_l.excitation | sort -u)" = 0 ] || die "left leg not excited"; pass "left-leg muscles 0"
-grep -q 'converged' rep.tsv || die "report header"; pass "report says converged"
+grep -q 'pelvis fixed, converged)' rep.tsv && ! grep -q 'NOT converged' rep.tsv || die "report header: $(head -2 rep.tsv)"; pass "report says converged (not 'NOT converged')"
 # the report of the fit = report mode on the fitted angles against the same reference
 gaitfit -r normal ang.tsv > rep2.tsv || die "report mode on ang.tsv"
 for j in hip_flexion_r knee_angle_r ankle_angle_r; do
@@ -60,7 +60,7 @@ expect_fail 2 "-K applies to the fit mode only" gaitfit -r normal -K 4 ang.tsv
 expect_fail 1 "no muscle group or muscle 'hip-flexion_x'" gaitfit -F -r normal -g hip-flexion_x -o x.tsv
 awk -F'\t' -v OFS='\t' 'NR == 12 { $3 = 1.5 } { print }' exc.tsv > bad.tsv
 expect_fail 1 "bad.tsv:12:3: column 'addlong_r.excitation': excitation 1.5 outside \[0, 1\]" gaitfit -F -r normal -i bad.tsv -n 0 -o x.tsv
-head -40 exc.tsv > short.tsv
+head -42 exc.tsv > short.tsv
 expect_fail 1 "short.tsv: the excitations cover 0..0.4.* not the cycle 0..1.234 s" gaitfit -F -r normal -i short.tsv -n 0 -o x.tsv
 [ ! -e x.tsv ] && ! ls | grep -q 'x.tsv.tmp' || die "half-written output left"; pass "no output or temporary file after errors"
 # write errors
