@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
+#define PI MSK_PI
 
 int msk_msgs_add(msk_msgs *w, const char *fmt, ...)
 {

@@ -6,7 +6,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180)
 
 int msk_cli_pose_ex(const msk_model *m, const char *spec, double *q, int flags, int opt,
                     msk_msgs *warn, msk_err *err)
@@ -40,7 +39,7 @@ int msk_cli_pose_ex(const msk_model *m, const char *spec, double *q, int flags, 
 			rc = msk_err_set(err, MSK_EINVAL, "", 0, 0, "-%c: %s is not a free coordinate", opt, t);
 			break;
 		}
-		u = cc->type == MSK_COORD_ROT ? DEG : 1;
+		u = cc->type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1;
 		v *= u;
 		if (!(flags & MSK_CLI_SPEED) && (v < cc->lo - 1e-9 || v > cc->hi + 1e-9)) {
 			if (flags & MSK_CLI_STRICT) {
@@ -80,7 +79,7 @@ int msk_cli_range(const char *s, double *lo, double *hi, double *st)
 int msk_cli_grid(const msk_coord *c, const char *spec, double *lo, double *step, int *nk,
                  msk_msgs *warn, msk_err *err)
 {
-	double u = c->type == MSK_COORD_ROT ? DEG : 1, hi;
+	double u = c->type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1, hi;
 	if (spec) {
 		if (msk_cli_range(spec, lo, &hi, step))
 			return msk_err_set(err, MSK_EPARSE, "", 0, 0, "-r: expected LO:HI[:STEP], found '%s'", spec);

@@ -22,8 +22,7 @@
 #include <cholmod.h>
 #include <nlopt.h>
 
-#define PI 3.14159265358979323846
-#define DEG (180 / PI)
+#define PI MSK_PI
 #define PENALTY 1e6
 
 /* ================= static optimisation ================= */
@@ -535,7 +534,7 @@ static void so_excitation(msk_fit *F)
 			if (f == 0) da = (F->act[nm + i] - a) / dt;
 			else if (f == nf - 1) da = (a - F->act[(f - 1) * nm + i]) / dt;
 			else da = (F->act[(f + 1) * nm + i] - F->act[(f - 1) * nm + i]) / (2 * dt);
-			tau = da > 0 ? mu->tau_act * (0.5 + 1.5 * a) : mu->tau_deact / (0.5 + 1.5 * a);
+			tau = msk_act_tau(mu, da > 0, a);
 			u = a + tau * da;
 			F->base[f * nm + i] = u < 0 ? 0 : u > 1 ? 1 : u;
 		}
@@ -811,15 +810,10 @@ double msk_fit_eval(msk_fit *F, const double *x, double *sim, double *rmse, int 
 	while (fr < nf) {
 		/* the excitation at the step's midpoint, as simulate holds it
 		 * (msk_sim_set_excitation) */
-		double t = msk_sim_time(s) + 0.5 * F->o.step, w;
+		double t = msk_sim_input_time(s);
 		int f0 = (int)floor(t / dtf);
 		if (f0 >= nf - 1) f0 = nf - 2;
-		w = (t - f0 * dtf) / dtf;
-		if (w > 1) w = 1;
-		for (k = 0; k < F->nu; k++) {
-			int i = F->use[k];
-			F->us[i] = (1 - w) * F->u[f0 * nm + i] + w * F->u[(f0 + 1) * nm + i];
-		}
+		msk_sim_input_at(t, f0 * dtf, F->u + f0 * nm, dtf, F->u + (f0 + 1) * nm, F->nu, F->use, F->us);
 		msk_sim_set_excitation(s, F->us);
 		if ((rc = msk_sim_step(s, err))) { fail = 1; break; }
 		t = msk_sim_time(s);
@@ -850,7 +844,7 @@ done:
 		if (failed) *failed = 1;
 	}
 	for (j = 0; j < nd; j++) {
-		double wj = j < 3 ? F->o.w[j] : 1, ms = sse[j] / nf * DEG * DEG;
+		double wj = j < 3 ? F->o.w[j] : 1, ms = sse[j] / nf * MSK_DEG_PER_RAD * MSK_DEG_PER_RAD;
 		if (rmse) rmse[j] = sqrt(ms);
 		cost += wj * ms;
 		wsum += wj;

@@ -65,6 +65,7 @@ void msk_err_format(const msk_err *err, char *buf, size_t n);
 int msk_fmt_num(char *buf, size_t n, double v);
 int msk_print_num(FILE *fp, double v);
 
+#include "msk_util.h"
 #include "msk_table.h"
 #include "msk_model.h"
 #include "msk_muscle.h"

@@ -96,6 +96,15 @@ int msk_mtu_isometric(const msk_muscle *mu, double lmt, double a,
  * with excitation u and activation a first clipped to [amin, 1], so a stays
  * in [amin, 1].  NaN when tau_act or tau_deact <= 0. */
 double msk_act_deriv(const msk_muscle *mu, double u, double a);
+/* The time constant tau (s) of that law at activation a: rising (u > a)
+ * tau_act (0.5 + 1.5 a), else tau_deact / (0.5 + 1.5 a).  The one place
+ * the law is written. */
+double msk_act_tau(const msk_muscle *mu, int rising, double a);
+/* One step of length h (s) of that law with u held: the exponential step
+ * a1 = u + (a0 - u) exp(-h / tau(a_mid)), a_mid from an implicit Euler
+ * predictor (second order in h), a0 clipped to [amin, 1] and u raised to
+ * amin.  NaN when a time constant is not positive. */
+double msk_act_step(const msk_muscle *mu, double u, double a, double h);
 /* a clipped to [amin, 1]. */
 double msk_act_clip(const msk_muscle *mu, double a);
 

@@ -131,6 +131,16 @@ void msk_sim_free(msk_sim *s);
  * latter); the value at the step's end shifts the input by h/2 (an O(h)
  * error: under pulse trains 1.5 deg at 2.5 ms in fast mode). */
 void msk_sim_set_excitation(msk_sim *s, const double *u);
+/* The input rule of a step (the one place it is written): the step from
+ * time t to t + h holds the input at its midpoint.  msk_sim_input_time is
+ * that midpoint for the next step of s, msk_sim_time(s) + h / 2 (a tool
+ * whose input clock starts at t0 adds t0).  msk_sim_input_at interpolates
+ * the input there between two samples, ua at ta and ub at ta + span:
+ * u[k] = (1 - w) ua[k] + w ub[k], w = (t - ta) / span clipped to [0, 1]
+ * (1 when span <= 0), for k in idx[0..n-1], or 0..n-1 when idx is NULL. */
+double msk_sim_input_time(const msk_sim *s);
+void msk_sim_input_at(double t, double ta, const double *ua, double span, const double *ub,
+                      int n, const int *idx, double *u);
 /* Set excitations, activations = clip(u) and fibres in static equilibrium at
  * the current posture (the start of a run).  0 or MSK_E*. */
 int msk_sim_start(msk_sim *s, const double *u, msk_err *err);

@@ -557,14 +557,33 @@ double msk_act_clip(const msk_muscle *mu, double a)
 	return a < lo ? lo : a > 1.0 ? 1.0 : a;
 }
 
+double msk_act_tau(const msk_muscle *mu, int rising, double a)
+{
+	return rising ? mu->tau_act * (0.5 + 1.5 * a) : mu->tau_deact / (0.5 + 1.5 * a);
+}
+
 double msk_act_deriv(const msk_muscle *mu, double u, double a)
 {
 	if (!(mu->tau_act > 0.0) || !(mu->tau_deact > 0.0) || !(mu->amin < 1.0) || isnan(u) || isnan(a))
 		return NAN;
 	u = msk_act_clip(mu, u);
 	a = msk_act_clip(mu, a);
-	double tau = u > a ? mu->tau_act * (0.5 + 1.5 * a) : mu->tau_deact / (0.5 + 1.5 * a);
-	return (u - a) / tau;
+	return (u - a) / msk_act_tau(mu, u > a, a);
+}
+
+double msk_act_step(const msk_muscle *mu, double u, double a, double h)
+{
+	double tau, am;
+	a = msk_act_clip(mu, a);
+	if (u < mu->amin) u = mu->amin;
+	tau = msk_act_tau(mu, u > a, a);
+	if (!(tau > 0)) return NAN;
+	/* the time constant at the step's midpoint, from an implicit Euler
+	 * predictor: second order (implicit Euler alone is first order: with
+	 * tau_act = 10 ms it lags pulses by ~h/2) */
+	am = 0.5 * (a + (a + h * u / tau) / (1 + h / tau));
+	tau = msk_act_tau(mu, u > am, am);
+	return msk_act_clip(mu, u + (a - u) * exp(-h / tau));
 }
 
 /* ---------------------------------------------------------- ligaments */

@@ -102,19 +102,6 @@ static int insert_wrap(wpt *pts, int *n, int j, const msk_wrap *wo, int wi,
 	return 0;
 }
 
-static void unit3(double v[3])
-{
-	double l = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-	if (l > 0) { v[0] /= l; v[1] /= l; v[2] /= l; }
-}
-
-static void cross(const double a[3], const double b[3], double c[3])
-{
-	c[0] = a[1] * b[2] - a[2] * b[1];
-	c[1] = a[2] * b[0] - a[0] * b[2];
-	c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
 /* Would lib/wrap.c lift x (body frame of wo), i.e. is it inside the
  * ellipsoid wo?  (The degenerate segment x-x answers with why =
  * MSK_WRAPR_INSIDE.) */
@@ -140,13 +127,13 @@ static void arc_dir(const msk_wrap *wo, const msk_wrapres *res, int k, const dou
 		a[i] = res->pts[mid][i] - res->pts[0][i];
 		b[i] = res->pts[res->npts - 1][i] - res->pts[mid][i];
 	}
-	cross(a, b, np);
+	msk_v3_cross(a, b, np);
 	la = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
 	lb = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
 	ln = sqrt(np[0] * np[0] + np[1] * np[1] + np[2] * np[2]);
 	if (res->npts < 3 || !(ln > 1e-9 * la * lb)) {
 		for (i = 0; i < 3; i++) u[i] = k ? t[i] - e[i] : e[i] - t[i];
-		unit3(u);
+		msk_v3_unit(u);
 		return;
 	}
 	msk_wrap_frame(wo, R, o);
@@ -154,10 +141,10 @@ static void arc_dir(const msk_wrap *wo, const msk_wrapres *res, int k, const dou
 	for (i = 0; i < 3; i++) y[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
 	for (i = 0; i < 3; i++) nw[i] = y[i] / (wo->dim[i] * wo->dim[i]);
 	for (i = 0; i < 3; i++) ns[i] = R[3 * i] * nw[0] + R[3 * i + 1] * nw[1] + R[3 * i + 2] * nw[2];
-	cross(np, ns, u);
+	msk_v3_cross(np, ns, u);
 	if (u[0] * ch[0] + u[1] * ch[1] + u[2] * ch[2] < 0)
 		for (i = 0; i < 3; i++) u[i] = -u[i];
-	unit3(u);
+	msk_v3_unit(u);
 }
 
 /* Mark working point x as lifted onto wrap wo at xs (body frame of wo):
@@ -265,7 +252,7 @@ static int resolve(const msk_model *m, int kind, int i, const double *q,
 						if (lb) { arc_dir(wo, &res, 1, a, ub); set_lift(&pts[j + 1], 0, 1, wo, pw->wrap, res.t2, ub, pose); }
 					} else {
 						for (k = 0; k < 3; k++) ub[k] = res.t2[k] - res.t1[k];
-						unit3(ub);
+						msk_v3_unit(ub);
 						if (la) set_lift(&pts[j], 1, 0, wo, pw->wrap, res.t1, ub, pose);
 						if (lb) set_lift(&pts[j + 1], 0, 0, wo, pw->wrap, res.t2, ub, pose);
 						hit = 1;

@@ -191,7 +191,7 @@ static int check(msk_sim *s, msk_err *err)
 			return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "diverged at t = %.6g s: coordinate %s: non-finite value", s->t, m->coord[c].name);
 		if (s->cfree[c] && fabs(s->qd[c]) > s->o.speed_max)
 			return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "diverged at t = %.6g s: joint %s: coordinate %s speed %.4g deg/s exceeds %.4g deg/s",
-			                   s->t, m->joint[m->coord[c].joint].name, m->coord[c].name, s->qd[c] * 180 / PI, s->o.speed_max * 180 / PI);
+			                   s->t, m->joint[m->coord[c].joint].name, m->coord[c].name, s->qd[c] * 180 / MSK_PI, s->o.speed_max * 180 / MSK_PI);
 	}
 	msk_sim_energy(s, &ke, NULL);
 	if (!(ke <= s->o.energy_max)) {
@@ -279,25 +279,30 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	/* 5. muscle states */
 	for (i = 0; i < m->nmus; i++) {
 		const msk_muscle *mu = &m->mus[i];
-		double a = msk_act_clip(mu, s->a[i]), u = s->u[i], tau;
+		double a1;
 		if (mu->placeholder) continue;
-		if (u < mu->amin) u = mu->amin;
-		tau = u > a ? mu->tau_act * (0.5 + 1.5 * a) : mu->tau_deact / (0.5 + 1.5 * a);
-		if (!(tau > 0)) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "muscle %s: activation time constants must be positive", mu->name);
-		{
-			/* exponential step with the time constant at the midpoint
-			 * (second order; the implicit Euler predictor gives it;
-			 * implicit Euler alone is first order: with tau_act = 10 ms
-			 * it lags the pulses by ~h/2) */
-			double am = 0.5 * (a + (a + s->h * u / tau) / (1 + s->h / tau));
-			tau = u > am ? mu->tau_act * (0.5 + 1.5 * am) : mu->tau_deact / (0.5 + 1.5 * am);
-			s->a[i] = msk_act_clip(mu, u + (a - u) * exp(-s->h / tau));
-		}
+		a1 = msk_act_step(mu, s->u[i], s->a[i], s->h);
+		if (isnan(a1)) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "muscle %s: activation time constants must be positive", mu->name);
+		s->a[i] = a1;
 	}
 	return eval_forces(s, 0, err);
 }
 
 double msk_sim_time(const msk_sim *s) { return s->t; }
+double msk_sim_input_time(const msk_sim *s) { return s->t + 0.5 * s->h; }
+
+void msk_sim_input_at(double t, double ta, const double *ua, double span, const double *ub,
+                      int n, const int *idx, double *u)
+{
+	double w = span > 0 ? (t - ta) / span : 1;
+	int k;
+	if (w < 0) w = 0;
+	if (w > 1) w = 1;
+	for (k = 0; k < n; k++) {
+		int i = idx ? idx[k] : k;
+		u[i] = (1 - w) * ua[i] + w * ub[i];
+	}
+}
 double msk_sim_step_size(const msk_sim *s) { return s->h; }
 const double *msk_sim_q(const msk_sim *s) { return s->q; }
 const double *msk_sim_qd(const msk_sim *s) { return s->qd; }
@@ -360,7 +365,7 @@ double msk_sim_energy(const msk_sim *s, double *kin, double *pot)
 		Iw[0] = dm.I[0] * wl[0] + dm.I[1] * wl[1] + dm.I[2] * wl[2];
 		Iw[1] = dm.I[4] * wl[0] + dm.I[5] * wl[1] + dm.I[6] * wl[2];
 		Iw[2] = dm.I[8] * wl[0] + dm.I[9] * wl[1] + dm.I[10] * wl[2];
-		K += 0.5 * dm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * dot(wl, Iw);
+		K += 0.5 * dm.mass * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 0.5 * msk_v3_dot(wl, Iw);
 		U -= dm.mass * (m->gravity[0] * p[0] + m->gravity[1] * p[1] + m->gravity[2] * p[2]);
 	}
 	if (kin) *kin = K;

@@ -70,7 +70,7 @@ static int classify(msk_sim *s, msk_err *err)
 			int ok = 1;
 			for (k = 0; k < 3 && ok; k++) {
 				const msk_taxis *ax = &jt->ax[k];
-				double n = norm(ax->axis);
+				double n = msk_v3_norm(ax->axis);
 				int i;
 				if (ax->coord < 0 || m->coord[ax->coord].indep >= 0 || !fn_identity(&ax->fn) || n == 0) ok = 0;
 				else {
@@ -83,13 +83,13 @@ static int classify(msk_sim *s, msk_err *err)
 				if (!(ax->coord < 0 || fn_const(&ax->fn)) || msk_fn_eval(&ax->fn, 0, NULL, NULL) != 0) ok = 0;
 			}
 			if (ok) {
-				if (fabs(dot(a[0], a[1])) > 1e-9 || fabs(dot(a[1], a[2])) > 1e-9 || fabs(dot(a[0], a[2])) > 1e-9) ok = 0;
+				if (fabs(msk_v3_dot(a[0], a[1])) > 1e-9 || fabs(msk_v3_dot(a[1], a[2])) > 1e-9 || fabs(msk_v3_dot(a[0], a[2])) > 1e-9) ok = 0;
 			}
 			if (ok) {
 				for (k = 0; k < 3; k++) { J->B[k] = a[0][k]; J->B[3 + k] = a[1][k]; J->B[6 + k] = a[2][k]; }
 				/* stored as rows: B[row k] = axis k; columns form the basis when transposed */
 				msk_v3_cross(a[2], a[0], x);
-				J->sig2 = dot(a[1], x);
+				J->sig2 = msk_v3_dot(a[1], x);
 				J->kind = J_BALL;
 				continue;
 			}
@@ -109,7 +109,7 @@ static void add_inertia(double I[9], const double R[9], const double Ib[6], doub
 	msk_m3_mul(T, Rt, T);
 	for (i = 0; i < 9; i++) I[i] += T[i];
 	for (i = 0; i < 3; i++)
-		for (k = 0; k < 3; k++) I[3 * i + k] += m * ((i == k ? dot(d, d) : 0) - d[i] * d[k]);
+		for (k = 0; k < 3; k++) I[3 * i + k] += m * ((i == k ? msk_v3_dot(d, d) : 0) - d[i] * d[k]);
 }
 
 int sim_build(msk_sim *s, msk_err *err)
@@ -237,8 +237,8 @@ int sim_build(msk_sim *s, msk_err *err)
 				dJointSetHingeAnchor(J->id, J->xa[0], J->xa[1], J->xa[2]);
 				dJointSetHingeAxis(J->id, J->u[0], J->u[1], J->u[2]);
 				if (co->clamped) {
-					dJointSetHingeParam(J->id, dParamLoStop, fmax(-PI, co->lo - J->qref));
-					dJointSetHingeParam(J->id, dParamHiStop, fmin(PI, co->hi - J->qref));
+					dJointSetHingeParam(J->id, dParamLoStop, fmax(-MSK_PI, co->lo - J->qref));
+					dJointSetHingeParam(J->id, dParamHiStop, fmin(MSK_PI, co->hi - J->qref));
 				}
 			}
 		} else if (J->kind == J_BALL) {

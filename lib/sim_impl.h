@@ -111,11 +111,6 @@ struct cpath {
 	int nx, cross[12];      /* free coordinates it crosses (refresh test) */
 };
 
-#define PI 3.14159265358979323846
-
-/* ---- small vector helpers ---- */
-static inline double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-static inline double norm(const double a[3]) { return sqrt(dot(a, a)); }
 
 /* sim_build.c */
 int sim_build(msk_sim *s, msk_err *err);

@@ -74,8 +74,8 @@ static void angles_xyz(const double R[9], double a[3])
 
 static double unwrap(double v, double ref)
 {
-	while (v - ref > PI) v -= 2 * PI;
-	while (v - ref < -PI) v += 2 * PI;
+	while (v - ref > MSK_PI) v -= 2 * MSK_PI;
+	while (v - ref < -MSK_PI) v += 2 * MSK_PI;
 	return v;
 }
 
@@ -132,9 +132,9 @@ void sim_set_bodies(msk_sim *s, int init, const double *wroot, const double *vro
 			if (init) r0 = s->P[b];
 			else host_pose(s, b, &r0);
 			for (i = 0; i < 3; i++) wv[i] = wroot[i] * EPS_T;
-			msk_rot_axis(wv, norm(wv), Ra);
+			msk_rot_axis(wv, msk_v3_norm(wv), Ra);
 			for (i = 0; i < 3; i++) wv[i] = -wv[i];
-			msk_rot_axis(wv, norm(wv), Rb);
+			msk_rot_axis(wv, msk_v3_norm(wv), Rb);
 			/* velocity of the body-frame origin */
 			msk_m3_vec(r0.R, s->b[b].c, d);
 			for (i = 0; i < 3; i++) d[i] = -d[i];
@@ -197,7 +197,7 @@ void sim_hinge_axis(msk_sim *s, int jj)
 	msk_m3_vec(s->P[jt->parent].R, wP, w);
 	msk_m3_vec(s->P[jt->parent].R, vP, v);
 	msk_pose_apply(&s->P[jt->parent], X0.p, xo);
-	J->s = norm(w);
+	J->s = msk_v3_norm(w);
 	for (i = 0; i < 3; i++) J->u[i] = w[i] / J->s;
 	msk_v3_cross(w, v, t);
 	for (i = 0; i < 3; i++) J->xa[i] = xo[i] + t[i] / (J->s * J->s);
@@ -213,11 +213,11 @@ void sim_hinge_aim(msk_sim *s, int jj)
 	dJointSetHingeAxis(J->id, J->u[0], J->u[1], J->u[2]);
 	if (co->clamped && !s->pstop) {
 		double lo = (co->lo - s->q[J->c[0]]) * J->s, hi = (co->hi - s->q[J->c[0]]) * J->s;
-		if (lo > PI) lo = PI;
-		if (hi < -PI) hi = -PI;
+		if (lo > MSK_PI) lo = MSK_PI;
+		if (hi < -MSK_PI) hi = -MSK_PI;
 		/* ODE wants lo <= hi and both in [-pi, pi] */
-		dJointSetHingeParam(J->id, dParamLoStop, lo < -PI ? -dInfinity : lo);
-		dJointSetHingeParam(J->id, dParamHiStop, hi > PI ? dInfinity : hi);
+		dJointSetHingeParam(J->id, dParamLoStop, lo < -MSK_PI ? -dInfinity : lo);
+		dJointSetHingeParam(J->id, dParamHiStop, hi > MSK_PI ? dInfinity : hi);
 	}
 }
 
@@ -406,6 +406,6 @@ void sim_ball_dual(const msk_sim *s, int jj, double d[3][3])
 	msk_v3_cross(w[1], w[2], d[0]);
 	msk_v3_cross(w[2], w[0], d[1]);
 	msk_v3_cross(w[0], w[1], d[2]);
-	det = dot(w[0], d[0]);
+	det = msk_v3_dot(w[0], d[0]);
 	for (k = 0; k < 3; k++) for (i = 0; i < 3; i++) d[k][i] /= det;
 }

@@ -183,6 +183,6 @@ void sim_pas_apply(msk_sim *s)
 		sjoint *J = &s->j[jj];
 		if (!J->pm) continue;
 		if (J->kind == J_HINGE) pas_motor(s, J->pm, 0, J->c[0], J->u, 1 / J->s);
-		else for (k = 0; k < 3; k++) pas_motor(s, J->pm, k, J->c[k], J->dual[k], norm(J->dual[k]));
+		else for (k = 0; k < 3; k++) pas_motor(s, J->pm, k, J->c[k], J->dual[k], msk_v3_norm(J->dual[k]));
 	}
 }

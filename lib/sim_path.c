@@ -26,13 +26,13 @@ static double path_speed(const msk_sim *s, const msk_path *p)
 		if (k + 1 < p->n) {
 			double d[3], L;
 			for (i = 0; i < 3; i++) d[i] = p->x[k + 1][i] - p->x[k][i];
-			L = norm(d);
+			L = msk_v3_norm(d);
 			if (L > 1e-12) for (i = 0; i < 3; i++) u[i] = d[i] / L;
 		}
 		for (i = 0; i < 3; i++) g[i] = u[i] - up[i];
 		memcpy(up, u, sizeof u);
 		sim_point_vel(s, p->body[k], p->x[k], v, dq);
-		vmt -= dot(g, v);
+		vmt -= msk_v3_dot(g, v);
 	}
 	return vmt;
 }
@@ -50,7 +50,7 @@ static void path_force(msk_sim *s, const msk_path *p, double F)
 		if (k + 1 < p->n) {
 			double d[3], L;
 			for (i = 0; i < 3; i++) d[i] = p->x[k + 1][i] - p->x[k][i];
-			L = norm(d);
+			L = msk_v3_norm(d);
 			if (L > 1e-12) for (i = 0; i < 3; i++) u[i] = d[i] / L;
 		}
 		for (i = 0; i < 3; i++) f[i] = F * (u[i] - up[i]);
@@ -63,7 +63,7 @@ static void path_force(msk_sim *s, const msk_path *p, double F)
 			double v[3], dq[3];
 			int j = m->body[b].joint;
 			sim_point_vel(s, b, p->x[k], v, dq);
-			s->j[s->j[j].drvj].tau += dot(f, dq);
+			s->j[s->j[j].drvj].tau += msk_v3_dot(f, dq);
 		}
 	}
 }

@@ -23,7 +23,7 @@
 #include <string.h>
 #include <time.h>
 
-#define PI 3.14159265358979323846
+#define PI MSK_PI
 
 typedef struct sgroup {
 	int d, c[MSK_SURR_MAXD];

@@ -77,8 +77,7 @@
 
 #include "msk.h"
 
-#define PI 3.14159265358979323846
-#define TWO_PI (2.0 * PI)
+#define TWO_PI (2.0 * MSK_PI)
 
 /* OpenSim WrapEllipsoid constants */
 #define MU_BLEND_MIN 0.7073
@@ -88,33 +87,7 @@
 #define ELL_BAND 1e-4           /* |sum (x/a)^2 - 1| below this: on the surface */
 #define ROUND_BAND 1e-9         /* same for sphere/cylinder, relative to r */
 
-/* ---- small vector helpers ---- */
-static double dot3(const double *a, const double *b)
-{
-	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-static double norm3(const double *a) { return sqrt(dot3(a, a)); }
-static void sub3(double *r, const double *a, const double *b)
-{
-	r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
-}
-static void axpy3(double *r, const double *a, double t, const double *b)
-{
-	r[0] = a[0] + t * b[0]; r[1] = a[1] + t * b[1]; r[2] = a[2] + t * b[2];
-}
-static void cross3(double *r, const double *a, const double *b)
-{
-	double x = a[1] * b[2] - a[2] * b[1];
-	double y = a[2] * b[0] - a[0] * b[2];
-	double z = a[0] * b[1] - a[1] * b[0];
-	r[0] = x; r[1] = y; r[2] = z;
-}
-static double dist3(const double *a, const double *b)
-{
-	double d[3];
-	sub3(d, a, b);
-	return norm3(d);
-}
+/* ---- small vector helpers (msk_util.h) ---- */
 static int dsign(double a) { return a >= 0.0 ? 1 : -1; }  /* OpenSim's DSIGN */
 
 /* A unit vector normal to the unit vector e, in the direction of pref when
@@ -124,10 +97,10 @@ static void perp_unit(double *n, const double *e, const double *pref)
 {
 	double t, ax[3] = {0, 0, 0};
 	if (pref) {
-		t = dot3(pref, e);
-		axpy3(n, pref, -t, e);
-		t = norm3(n);
-		if (t > 1e-6 * norm3(pref)) {
+		t = msk_v3_dot(pref, e);
+		msk_v3_axpy(pref, -t, e, n);
+		t = msk_v3_norm(n);
+		if (t > 1e-6 * msk_v3_norm(pref)) {
 			n[0] /= t; n[1] /= t; n[2] /= t;
 			return;
 		}
@@ -136,8 +109,8 @@ static void perp_unit(double *n, const double *e, const double *pref)
 	for (int i = 1; i < 3; i++)
 		if (fabs(e[i]) < fabs(e[k])) k = i;
 	ax[k] = 1;
-	cross3(n, e, ax);
-	t = norm3(n);
+	msk_v3_cross(e, ax, n);
+	t = msk_v3_norm(n);
 	n[0] /= t; n[1] /= t; n[2] /= t;
 }
 
@@ -243,8 +216,8 @@ static double carlson_rd(double x, double y, double z)
  * complete integral, needed only when the two ends of an arc differ in n). */
 static double ell_e_part(double phi, double k2, double *n_out)
 {
-	double n = nearbyint(phi / PI);
-	double f = phi - n * PI;
+	double n = nearbyint(phi / MSK_PI);
+	double f = phi - n * MSK_PI;
 	double s = sin(f), c = cos(f), q = 1 - k2 * s * s;
 	double e = s * carlson_rf(c * c, q, 1);
 	if (k2 != 0) e -= k2 / 3 * s * s * s * carlson_rd(c * c, q, 1);
@@ -268,8 +241,8 @@ static double ellarc_len(double al, double be, double ta, double tb)
 	double big = fmax(al, be), small = fmin(al, be), r = small / big, k2 = 1 - r * r;
 	double na, nb, ea, eb, d;
 	if (al >= be) {
-		ea = ell_e_part(0.5 * PI - ta, k2, &na);
-		eb = ell_e_part(0.5 * PI - tb, k2, &nb);
+		ea = ell_e_part(0.5 * MSK_PI - ta, k2, &na);
+		eb = ell_e_part(0.5 * MSK_PI - tb, k2, &nb);
 	} else {
 		ea = ell_e_part(ta, k2, &na);
 		eb = ell_e_part(tb, k2, &nb);
@@ -475,7 +448,7 @@ static void nowrap(msk_wrapres *res, const double *p, const double *s, int why)
 	memcpy(res->t1, p, sizeof res->t1);
 	memcpy(res->t2, s, sizeof res->t2);
 	res->arc = 0;
-	res->len = dist3(p, s);
+	res->len = msk_v3_dist(p, s);
 	res->npts = 0;
 }
 
@@ -483,30 +456,30 @@ static void finish(msk_wrapres *res, const double *p, const double *s)
 {
 	res->wrapped = 1;
 	res->why = MSK_WRAPR_WRAP;
-	res->len = dist3(p, res->t1) + res->arc + dist3(res->t2, s);
+	res->len = msk_v3_dist(p, res->t1) + res->arc + msk_v3_dist(res->t2, s);
 }
 
 /* ---- sphere ---- */
 static void wrap_sphere(const msk_wrap *w, const double *p, const double *s, msk_wrapres *res)
 {
 	double r = w->dim[0], band = ROUND_BAND * r;
-	double pn = norm3(p), sn = norm3(s), d[3], e1[3], e2[3], f[3], L, tf;
+	double pn = msk_v3_norm(p), sn = msk_v3_norm(s), d[3], e1[3], e2[3], f[3], L, tf;
 	if (pn < r - band || sn < r - band) { nowrap(res, p, s, MSK_WRAPR_INSIDE); return; }
-	sub3(d, s, p);
-	L = norm3(d);
+	msk_v3_sub(s, p, d);
+	L = msk_v3_norm(d);
 	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
 	e1[0] = d[0] / L; e1[1] = d[1] / L; e1[2] = d[2] / L;
-	tf = -dot3(p, e1);
-	axpy3(f, p, tf, e1);            /* foot of the centre on the line */
+	tf = -msk_v3_dot(p, e1);
+	msk_v3_axpy(p, tf, e1, f);            /* foot of the centre on the line */
 	int onp = pn < r + band, ons = sn < r + band, hit;
 	if (onp || ons)
-		hit = (!onp || dot3(p, d) < 0) && (!ons || dot3(s, d) > 0);
+		hit = (!onp || msk_v3_dot(p, d) < 0) && (!ons || msk_v3_dot(s, d) > 0);
 	else
-		hit = norm3(f) < r && tf > 0 && tf < L;
+		hit = msk_v3_norm(f) < r && tf > 0 && tf < L;
 	if (!hit) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
 
 	/* e2: in the plane (centre, P, S), away from the centre = short side */
-	double fn = norm3(f);
+	double fn = msk_v3_norm(f);
 	if (fn > 1e-12 * r) {
 		e2[0] = f[0] / fn; e2[1] = f[1] / fn; e2[2] = f[2] / fn;
 	} else {                        /* line through the centre: any plane */
@@ -517,8 +490,8 @@ static void wrap_sphere(const msk_wrap *w, const double *p, const double *s, msk
 	double n2[2] = {0, 1};
 	if (w->quad_axis >= 0 && w->quad_sign && e2[w->quad_axis] * w->quad_sign < 0)
 		n2[1] = -1;             /* the short side is forbidden: go round */
-	double zp[2] = {dot3(p, e1) / r, dot3(p, e2) / r};
-	double zs[2] = {dot3(s, e1) / r, dot3(s, e2) / r};
+	double zp[2] = {msk_v3_dot(p, e1) / r, msk_v3_dot(p, e2) / r};
+	double zs[2] = {msk_v3_dot(s, e1) / r, msk_v3_dot(s, e2) / r};
 	double th1, th2;
 	int dir;
 	double phi = circ_wrap(zp, zs, n2, &th1, &th2, &dir);
@@ -563,8 +536,8 @@ static void wrap_cylinder(const msk_wrap *w, const double *p, const double *s, m
 		wrap = mand = hit;
 	} else {
 		double near12[3], d3[3];
-		sub3(d3, s, p);
-		axpy3(near12, p, t12, d3);
+		msk_v3_sub(s, p, d3);
+		msk_v3_axpy(p, t12, d3, near12);
 		int sp = dsign(p[ax]) == sg, ss = dsign(s[ax]) == sg;
 		if (sp || ss)
 			wrap = hit || (dsign(p[ax]) != dsign(s[ax]) && dsign(near12[ax]) != sg);
@@ -642,7 +615,7 @@ static void blade(const double *a, const double *r1, const double *rr, double t,
                   warm *w)
 {
 	double q[3], x[3], v[3], n, s = -1;
-	axpy3(q, r1, t, rr);
+	msk_v3_axpy(r1, t, rr, q);
 	if (w->n == 1) s = w->s[1];
 	else if (w->n >= 2 && w->t[1] != w->t[0])
 		s = w->s[1] + (w->s[1] - w->s[0]) * (t - w->t[1]) / (w->t[1] - w->t[0]);
@@ -651,8 +624,8 @@ static void blade(const double *a, const double *r1, const double *rr, double t,
 		w->t[1] = t; w->s[1] = s;
 		if (w->n < 2) w->n++;
 	}
-	sub3(v, x, q);
-	n = norm3(v);
+	msk_v3_sub(x, q, v);
+	n = msk_v3_norm(v);
 	if (n > 0) { f[0] = v[0] / n; f[1] = v[1] / n; f[2] = v[2] / n; }
 	else f[0] = f[1] = f[2] = 0;
 }
@@ -753,7 +726,7 @@ static int fan_sum(const double *a, const double *r1, const double *rr, double t
 		double ts = -r1[k] / rr[k];
 		if (ts > 0 && ts < 1) {
 			double qs[3], e = 0;
-			axpy3(qs, r1, ts, rr);
+			msk_v3_axpy(r1, ts, rr, qs);
 			for (int j = 0; j < 3; j++) {
 				if (j == k) continue;
 				double g = a[j] * a[j] - a[k] * a[k];
@@ -867,7 +840,7 @@ static void fan_cont(const double *a, const double *r1, const double *rr, double
 		if (ts > T0 && ts < T1) {
 			double qs[3], e = 0;
 			int disk = 1;
-			axpy3(qs, r1, ts, rr);
+			msk_v3_axpy(r1, ts, rr, qs);
 			for (int j = 0; j < 3; j++) {
 				if (j == k) continue;
 				double g = a[j] * a[j] - a[k] * a[k];
@@ -927,10 +900,10 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 	double l3 = (a[0] + a[1] + a[2]) / 3;           /* OpenSim's unit length, unscaled */
 	double rr[3], mid[3], mu[3], fanw = -INFINITY;
 	int best = 0;
-	sub3(rr, r2, r1);
-	axpy3(mid, r1, 0.5, rr);
+	msk_v3_sub(r2, r1, rr);
+	msk_v3_axpy(r1, 0.5, rr, mid);
 	if (hasalt) *hasalt = 0;
-	if (norm3(rr) <= 1e-12 * l3) {   /* degenerate chord (grazing) */
+	if (msk_v3_norm(rr) <= 1e-12 * l3) {   /* degenerate chord (grazing) */
 		cp3(a, mid, c1, -1, tol, NULL);
 		return 0;
 	}
@@ -940,7 +913,7 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 	double tb = -r1[best] / rr[best], sv[3], cf[3];
 	int im = (best + 1) % 3, iM = (best + 2) % 3;
 	if (a[im] > a[iM]) { int t_ = im; im = iM; iM = t_; }
-	axpy3(sv, r1, tb, rr);
+	msk_v3_axpy(r1, tb, rr, sv);
 	if (hasalt) {
 		/* msk's rule (MSK_WRAP_CONT): sv inside the evolute of the section,
 		 * (aM xM)^(2/3) + (am xm)^(2/3) < (aM^2 - am^2)^(2/3), has a
@@ -983,10 +956,10 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 					fan_sampled(a, r1, rr, tol, 1, NUM_FAN_SAMPLES - 2, vs);
 				if (fanc) { memcpy(fanc, vs, sizeof vs); fanc[3] = 1; }
 			}
-			double nv = norm3(vs);
+			double nv = msk_v3_norm(vs);
 			if (nv > 0)
 				for (int k = 0; k < 3; k++) vs[k] /= nv;
-			axpy3(q, mid, l3, vs);
+			msk_v3_axpy(mid, l3, vs, q);
 			cp3(a, q, cfan, -1, tol, NULL);
 			if (mub <= MU_BLEND_MIN) {
 				memcpy(c1, cfan, 3 * sizeof *c1);
@@ -1053,7 +1026,7 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		memcpy(sl, s, sizeof sl);
 		if (ep < 0) lift_point(a, p, pl);
 		if (es < 0) lift_point(a, s, sl);
-		if (dist3(pl, sl) <= 1e-9 * (a[0] + a[1] + a[2])) {
+		if (msk_v3_dist(pl, sl) <= 1e-9 * (a[0] + a[1] + a[2])) {
 			nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
 			return;
 		}
@@ -1063,14 +1036,14 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		return;
 	}
 	{       /* OpenSim: P and S in the same direction from the centre */
-		double pn = norm3(p), sn = norm3(s);
-		if (pn > 0 && sn > 0 && fabs(dot3(p, s) / (pn * sn) - 1) < 1e-4) {
+		double pn = msk_v3_norm(p), sn = msk_v3_norm(s);
+		if (pn > 0 && sn > 0 && fabs(msk_v3_dot(p, s) / (pn * sn) - 1) < 1e-4) {
 			nowrap(res, p, s, MSK_WRAPR_MISS);
 			return;
 		}
 	}
-	sub3(d, s, p);
-	L = norm3(d);
+	msk_v3_sub(s, p, d);
+	L = msk_v3_norm(d);
 	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
 	for (int i = 0; i < 3; i++) e1[i] = d[i] / L;
 	/* chord: (p + l d)' D (p + l d) = 1 */
@@ -1082,7 +1055,7 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	disc = B * B - 4 * A * C;
 	int onp = fabs(ep) <= ELL_BAND, ons = fabs(es) <= ELL_BAND, hit;
 	if (onp || ons) {
-		hit = (!onp || dot3(dp, d) < 0) && (!ons || dot3(ds, d) > 0);
+		hit = (!onp || msk_v3_dot(dp, d) < 0) && (!ons || msk_v3_dot(ds, d) > 0);
 		if (disc < 0) disc = 0;
 	} else {
 		hit = disc > 0;
@@ -1099,8 +1072,8 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	l1 = fmin(fmax(l1, 0), 1);
 	l2 = fmin(fmax(l2, 0), 1);
 	double r1[3], r2[3], c1[3];
-	axpy3(r1, p, l1, d);
-	axpy3(r2, p, l2, d);
+	msk_v3_axpy(p, l1, d, r1);
+	msk_v3_axpy(p, l2, d, r2);
 	int hasalt = 0;
 	double fan0[4] = {0, 0, 0, 0};
 	if (!fanc) fanc = fan0;
@@ -1109,15 +1082,15 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 
 	/* wrapping plane x = p + u e1 + v e2, with c1 at v > 0 */
 	double e2[3], wv[3], t;
-	sub3(wv, c1, p);
-	t = dot3(wv, e1);
-	axpy3(wv, wv, -t, e1);
-	t = norm3(wv);
+	msk_v3_sub(c1, p, wv);
+	t = msk_v3_dot(wv, e1);
+	msk_v3_axpy(wv, -t, e1, wv);
+	t = msk_v3_norm(wv);
 	if (t > 1e-12 * L) {
 		for (int i = 0; i < 3; i++) e2[i] = wv[i] / t;
 	} else {                        /* c1 on the line: away from the centre */
 		double f[3];
-		axpy3(f, p, -dot3(p, e1), e1);
+		msk_v3_axpy(p, -msk_v3_dot(p, e1), e1, f);
 		perp_unit(e2, e1, f);
 	}
 	/* section conic Q(u,v) = [u v] M [u v]' + 2 b.[u v] + c */
@@ -1126,8 +1099,8 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		de1[i] = e1[i] / (a[i] * a[i]);
 		de2[i] = e2[i] / (a[i] * a[i]);
 	}
-	double m00 = dot3(e1, de1), m01 = dot3(e1, de2), m11 = dot3(e2, de2);
-	double b0 = dot3(e1, dp), b1 = dot3(e2, dp), det = m00 * m11 - m01 * m01;
+	double m00 = msk_v3_dot(e1, de1), m01 = msk_v3_dot(e1, de2), m11 = msk_v3_dot(e2, de2);
+	double b0 = msk_v3_dot(e1, dp), b1 = msk_v3_dot(e2, dp), det = m00 * m11 - m01 * m01;
 	double c2[2] = {-(m11 * b0 - m01 * b1) / det, -(m00 * b1 - m01 * b0) / det};
 	double k = -(ep + b0 * c2[0] + b1 * c2[1]);
 	if (!(k > 1e-14)) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
@@ -1140,10 +1113,10 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 #define ZETA(z, u, v) do { double du_ = (u) - c2[0], dv_ = (v) - c2[1]; \
 	(z)[0] = (cg * du_ + sgn * dv_) / al; (z)[1] = (-sgn * du_ + cg * dv_) / be; } while (0)
 	double zp[2], zs[2], zc[2], uc[3];
-	sub3(uc, c1, p);
+	msk_v3_sub(c1, p, uc);
 	ZETA(zp, 0.0, 0.0);
 	ZETA(zs, L, 0.0);
-	ZETA(zc, dot3(uc, e1), dot3(uc, e2));
+	ZETA(zc, msk_v3_dot(uc, e1), msk_v3_dot(uc, e2));
 #undef ZETA
 #define ZETA2(z, u, v) do { double du_ = (u) - c2[0], dv_ = (v) - c2[1]; \
 	(z)[0] = (cg * du_ + sgn * dv_) / al; (z)[1] = (-sgn * du_ + cg * dv_) / be; } while (0)
@@ -1177,10 +1150,10 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		double g1 = gc, g2 = gc;
 		if (flipped == 2) {     /* axial, from the chord ends */
 			double z1[2], z2[2], u[3];
-			sub3(u, r1, p);
-			ZETA2(z1, dot3(u, e1), dot3(u, e2));
-			sub3(u, r2, p);
-			ZETA2(z2, dot3(u, e1), dot3(u, e2));
+			msk_v3_sub(r1, p, u);
+			ZETA2(z1, msk_v3_dot(u, e1), msk_v3_dot(u, e2));
+			msk_v3_sub(r2, p, u);
+			ZETA2(z2, msk_v3_dot(u, e1), msk_v3_dot(u, e2));
 			g1 = atan2(z1[1], z1[0]);
 			g2 = atan2(z2[1], z2[0]);
 		}
@@ -1200,18 +1173,18 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	}
 	double ccw = th2 - th1 - TWO_PI * floor((th2 - th1) / TWO_PI);   /* [0, 2pi) */
 	/* the shorter arc first */
-	if (ccw <= PI) { phi = ccw; dir = 1; } else { phi = TWO_PI - ccw; dir = -1; }
+	if (ccw <= MSK_PI) { phi = ccw; dir = 1; } else { phi = TWO_PI - ccw; dir = -1; }
 	{
 		double vs[3], a0[3], ua[3], za[2];
 		int im = 0;
-		cross3(vs, e1, e2);
+		msk_v3_cross(e1, e2, vs);
 		for (int i = 1; i < 3; i++)
 			if (fabs(vs[i]) > fabs(vs[im])) im = i;
 		memset(a0, 0, sizeof a0);
-		a0[im] = dot3(vs, p) / vs[im];
-		sub3(ua, a0, p);
+		a0[im] = msk_v3_dot(vs, p) / vs[im];
+		msk_v3_sub(a0, p, ua);
 		{
-			double du_ = dot3(ua, e1) - c2[0], dv_ = dot3(ua, e2) - c2[1];
+			double du_ = msk_v3_dot(ua, e1) - c2[0], dv_ = msk_v3_dot(ua, e2) - c2[1];
 			za[0] = (cg * du_ + sgn * dv_) / al;
 			za[1] = (-sgn * du_ + cg * dv_) / be;
 		}
@@ -1309,9 +1282,9 @@ int msk_wrap_path_body(const msk_wrap *w, int method, const double p[3],
 	int rc;
 	if (!w || !p || !s || !res) return MSK_EINVAL;
 	msk_wrap_frame(w, R, o);
-	sub3(d, p, o);
+	msk_v3_sub(p, o, d);
 	for (int i = 0; i < 3; i++) pw[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
-	sub3(d, s, o);
+	msk_v3_sub(s, o, d);
 	for (int i = 0; i < 3; i++) sw[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
 	rc = msk_wrap_path(w, method, pw, sw, res);
 	if (rc < 0) return rc;

@@ -17,8 +17,8 @@
 
 #define PROG "momentarm"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
+#define PI MSK_PI
+#define DEG MSK_RAD_PER_DEG
 #define H (0.5 * DEG)
 
 struct opts {

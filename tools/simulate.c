@@ -25,8 +25,8 @@
 
 #define PROG "simulate"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
+#define PI MSK_PI
+#define DEG MSK_RAD_PER_DEG
 
 struct opts {
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
@@ -565,7 +565,7 @@ int main(int argc, char **argv)
 	if (lout && publish(lout, o.chan_out, m, s, t0)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
 	start = wall();
 	for (n = 1; nstep < 0 || n <= nstep; n++) {
-		double t = t0 + n * o.step, tm = t - 0.5 * o.step;
+		double t = t0 + n * o.step, tm = t0 + msk_sim_input_time(s);
 		/* excitations over the step [t - h, t]: the input at its midpoint
 		 * (the step holds it; the midpoint keeps the step second order in
 		 * the input, msk_sim_set_excitation); LCM: the newest up to t */
@@ -592,11 +592,7 @@ int main(int argc, char **argv)
 				}
 				break;
 			}
-			if (in.t1 > in.t0) {
-				double w = (tm - in.t0) / (in.t1 - in.t0);
-				if (w < 0) w = 0;
-				for (i = 0; i < m->nmus; i++) u[i] = in.u0[i] + w * (in.u1[i] - in.u0[i]);
-			} else memcpy(u, in.u1, sizeof(double) * (size_t)m->nmus);
+			msk_sim_input_at(tm, in.t0, in.u0, in.t1 - in.t0, in.u1, m->nmus, NULL, u);
 		}
 		msk_sim_set_excitation(s, u);
 		if ((rc = msk_sim_step(s, &err))) {

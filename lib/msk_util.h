@@ -1,0 +1,39 @@
+/* msk_util.h -- base layer: the constants and 3-vector helpers every layer
+ * shares (one definition each).  Included by msk.h. */
+#ifndef MSK_UTIL_H
+#define MSK_UTIL_H
+
+#include <math.h>
+
+#define MSK_PI 3.14159265358979323846
+#define MSK_RAD_PER_DEG (MSK_PI / 180)   /* x degrees = x * MSK_RAD_PER_DEG rad */
+#define MSK_DEG_PER_RAD (180 / MSK_PI)   /* x rad = x * MSK_DEG_PER_RAD degrees */
+
+/* 3-vectors, output last (as msk_v3_cross, msk_kin.h); r may alias a or b. */
+static inline double msk_v3_dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+static inline double msk_v3_norm(const double a[3]) { return sqrt(msk_v3_dot(a, a)); }
+/* r = a - b */
+static inline void msk_v3_sub(const double a[3], const double b[3], double r[3])
+{
+	r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
+}
+/* r = a + t b */
+static inline void msk_v3_axpy(const double a[3], double t, const double b[3], double r[3])
+{
+	r[0] = a[0] + t * b[0]; r[1] = a[1] + t * b[1]; r[2] = a[2] + t * b[2];
+}
+/* |a - b| */
+static inline double msk_v3_dist(const double a[3], const double b[3])
+{
+	double d[3];
+	msk_v3_sub(a, b, d);
+	return msk_v3_norm(d);
+}
+/* v scaled to unit length (left as it is when zero) */
+static inline void msk_v3_unit(double v[3])
+{
+	double l = msk_v3_norm(v);
+	if (l > 0) { v[0] /= l; v[1] /= l; v[2] /= l; }
+}
+
+#endif
