@@ -86,6 +86,14 @@ typedef struct msk_sim_opts {
 } msk_sim_opts;
 
 #define MSK_SIM_STEP 0.001
+/* msk_sim_new refuses an initial coordinate beyond +-MSK_SIM_Q_MAX (rad or
+ * m) and an initial speed beyond speed_max (MSK_ERANGE, naming it); an
+ * error of the physics engine (ODE) is MSK_EDIVERGE with its message, never
+ * an abort. */
+#define MSK_SIM_Q_MAX 1000.0
+/* The most steps a run takes (1e12: 31 years of simulated time at 1 ms):
+ * the bound for step counts derived from user numbers (msk_step_count). */
+#define MSK_SIM_MAX_STEPS 1000000000000L
 #define MSK_SIM_FAST_STEP 0.004     /* default step of the fast mode, s */
 #define MSK_SIM_PATH_TOL (0.5 * 3.14159265358979323846 / 180)
 #define MSK_SIM_STOP_K 2000.0

@@ -21,12 +21,65 @@
  */
 #include "sim_impl.h"
 
+#include <setjmp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 static int ode_refs = 0;
 
-static void ode_msg(int num, const char *msg, va_list ap) { (void)num; (void)msg; (void)ap; }
+/* ODE's diagnostics.  ODE calls its error and debug handlers on a failed
+ * internal check (a mass that is not positive definite, a zero-length
+ * axis, a non-finite step) and calls abort() when the handler returns, so
+ * a handler that only records the message cannot keep msk.h's promise
+ * that the library never aborts.  Each public entry that runs ODE code
+ * (msk_sim_new, msk_sim_start, msk_sim_step) runs it under a setjmp guard
+ * and the handler longjmps back to it with the message, which becomes an
+ * MSK_EDIVERGE error; the simulation is not valid after it (ODE's world may
+ * be half-stepped) and may only be freed.  The states and options that
+ * would lead there are refused before ODE sees them (check_start below);
+ * the guard is for what slips through (a model the loader accepted, a
+ * state that diverges into one).  A message (a warning: ODE goes on) is
+ * kept as the text of the next error.  Thread-local, so simulations in
+ * different threads do not share a guard. */
+static _Thread_local jmp_buf *ode_guard;
+static _Thread_local char ode_text[256];
+
+static void ode_record(const char *kind, int num, const char *msg, va_list ap)
+{
+	int k = snprintf(ode_text, sizeof ode_text, "ODE %s %d: ", kind, num);
+	if (k < 0 || (size_t)k >= sizeof ode_text) k = 0;
+	vsnprintf(ode_text + k, sizeof ode_text - (size_t)k, msg, ap);
+}
+static void ode_fatal(int num, const char *msg, va_list ap)
+{
+	ode_record("error", num, msg, ap);
+	if (ode_guard) longjmp(*ode_guard, 1);
+	/* outside a guarded call there is nothing to return to: ODE aborts */
+}
+static void ode_debug(int num, const char *msg, va_list ap)
+{
+	ode_record("internal check", num, msg, ap);
+	if (ode_guard) longjmp(*ode_guard, 1);
+}
+static void ode_message(int num, const char *msg, va_list ap) { ode_record("message", num, msg, ap); }
+
+/* Runs call(s, arg, err) with the ODE guard set; an ODE error on the way
+ * becomes MSK_EDIVERGE with ODE's message. */
+static int ode_guarded(int (*call)(msk_sim *, const void *, msk_err *), msk_sim *s, const void *arg, msk_err *err)
+{
+	jmp_buf jb, *prev = ode_guard;
+	int rc;
+	if (setjmp(jb)) {
+		ode_guard = prev;
+		if (s) s->broken = 1;
+		return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "%s (the physics engine refused the model or state)", ode_text);
+	}
+	ode_guard = &jb;
+	rc = call(s, arg, err);
+	ode_guard = prev;
+	return rc;
+}
 
 /* forces, speeds and muscle states of the current state (ODE bodies projected) */
 static int eval_forces(msk_sim *s, int init, msk_err *err)
@@ -47,29 +100,13 @@ void msk_sim_opts_default(msk_sim_opts *o)
 	o->path_tol = MSK_SIM_PATH_TOL;
 }
 
-int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_err *err)
+/* msk_sim_new's part that builds the ODE world (under the ODE guard) */
+static int sim_new_world(msk_sim *s, const void *arg, msk_err *err)
 {
-	msk_sim *s;
+	const msk_sim_opts *o = arg;
+	const msk_model *m = s->m;
 	int rc, c, i, nc = m->ncoord;
 	double z[3] = { 0, 0, 0 };
-	*out = NULL;
-	if (!(s = calloc(1, sizeof *s))) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
-	s->m = m;
-	if (o) s->o = *o; else msk_sim_opts_default(&s->o);
-	if (!(s->o.step > 0) || s->o.step > 0.1) {
-		double st = s->o.step;
-		free(s);
-		return msk_err_set(err, MSK_EINVAL, "", 0, 0, "step %g s: must be in (0, 0.1]", st);
-	}
-	if (!(s->o.speed_max > 0)) s->o.speed_max = 200;
-	if (!(s->o.energy_max > 0)) s->o.energy_max = 1e5;
-	s->h = s->o.step;
-	if (ode_refs++ == 0) {
-		dInitODE2(0);
-		dSetErrorHandler(ode_msg);
-		dSetDebugHandler(ode_msg);
-		dSetMessageHandler(ode_msg);
-	}
 	s->w = dWorldCreate();
 	s->b = calloc((size_t)m->nbody, sizeof *s->b);
 	s->j = calloc((size_t)(m->njoint ? m->njoint : 1), sizeof *s->j);
@@ -90,10 +127,8 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 		s->fibre_geom[2 * i] = msk_mtu_lm_min(&m->mus[i]);
 		s->fibre_geom[2 * i + 1] = thick * thick;
 	}
-	if (!s->fibre_geom || !s->pas || !s->cp || !s->cq || !s->j || !s->cfree || !s->q || !s->qs || !s->P || !s->u || !s->ll || !s->mp || !s->lp) {
-		msk_sim_free(s);
+	if (!s->fibre_geom || !s->pas || !s->cp || !s->cq || !s->j || !s->cfree || !s->q || !s->qs || !s->P || !s->u || !s->ll || !s->mp || !s->lp)
 		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
-	}
 	s->qd = s->q + nc; s->qdd = s->q + 2 * nc;
 	s->Pa = s->P + m->nbody; s->Pb = s->P + 2 * m->nbody;
 	s->a = s->u + m->nmus; s->lm = s->u + 2 * m->nmus; s->lmt = s->u + 3 * m->nmus;
@@ -111,7 +146,7 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 	for (c = 0; c < nc; c++) if (m->coord[c].locked) { s->q[c] = m->coord[c].def; s->qd[c] = 0; }
 	msk_model_couple(m, s->q);
 	s->pstop = s->o.fast && s->o.stop_k > 0;
-	if ((rc = sim_build(s, err))) { msk_sim_free(s); return rc; }
+	if ((rc = sim_build(s, err))) return rc;
 	for (c = 0; c < nc; c++) s->cfree[c] = 0;
 	for (i = 0; i < m->njoint; i++) {
 		int k;
@@ -123,7 +158,7 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 	sim_pas_setup(s);
 	sim_pas_build(s);
 	sim_cpath_setup(s);
-	if (s->o.fast && (rc = sim_fast_setup(s, err))) { msk_sim_free(s); return rc; }
+	if (s->o.fast && (rc = sim_fast_setup(s, err))) return rc;
 	/* coupled speeds follow their drivers */
 	for (c = 0; c < nc; c++)
 		if (m->coord[c].indep >= 0) {
@@ -134,18 +169,84 @@ int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_er
 	/* the real initial state */
 	sim_set_bodies(s, 1, z, z);
 	for (i = 0; i < m->nmus; i++) { s->u[i] = s->a[i] = msk_act_clip(&m->mus[i], 0); }
-	if ((rc = eval_forces(s, 1, err))) { msk_sim_free(s); return rc; }
+	if ((rc = eval_forces(s, 1, err))) return rc;
+	return 0;
+}
+
+
+/* The options and the initial state, before ODE sees them: every number
+ * finite, initial coordinates within MSK_SIM_Q_MAX, initial speeds within
+ * the divergence limit speed_max (a state the first step would call
+ * diverged, and in which ODE's own checks abort). */
+static int check_start(const msk_model *m, const msk_sim_opts *o, double speed_max, msk_err *err)
+{
+	int c;
+	if (!o) return 0;
+	if (!isfinite(o->damping) || !isfinite(o->stop_k) || !isfinite(o->stop_d) || !(o->path_tol >= 0) || !isfinite(o->path_tol)
+	    || !isfinite(speed_max) || !isfinite(o->energy_max))
+		return msk_err_set(err, MSK_ERANGE, "", 0, 0, "simulation options: damping %g, stop stiffness %g, stop damping %g, path tolerance %g, speed limit %g, energy limit %g: each must be finite (the path tolerance >= 0)",
+		                   o->damping, o->stop_k, o->stop_d, o->path_tol, speed_max, o->energy_max);
+	for (c = 0; c < m->ncoord; c++) {
+		const msk_coord *cc = &m->coord[c];
+		int rot = cc->type == MSK_COORD_ROT;
+		double u = rot ? MSK_DEG_PER_RAD : 1;
+		const char *un = rot ? "deg" : "m";
+		if (o->q0 && !(fabs(o->q0[c]) <= MSK_SIM_Q_MAX))
+			return msk_err_set(err, MSK_ERANGE, "", 0, 0, "coordinate %s: initial value %.10g %s is beyond the bound of +-%g %s",
+			                   cc->name, o->q0[c] * u, un, MSK_SIM_Q_MAX * u, un);
+		if (o->qd0 && !cc->locked && !(fabs(o->qd0[c]) <= speed_max))
+			return msk_err_set(err, MSK_ERANGE, "", 0, 0, "coordinate %s: initial speed %.10g %s/s is beyond the simulation's speed limit of +-%g %s/s",
+			                   cc->name, o->qd0[c] * u, un, speed_max * u, un);
+	}
+	return 0;
+}
+
+int msk_sim_new(const msk_model *m, const msk_sim_opts *o, msk_sim **out, msk_err *err)
+{
+	msk_sim *s;
+	int rc;
+	*out = NULL;
+	if (!(s = calloc(1, sizeof *s))) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
+	s->m = m;
+	if (o) s->o = *o; else msk_sim_opts_default(&s->o);
+	if (!(s->o.step > 0) || s->o.step > 0.1) {
+		double st = s->o.step;
+		free(s);
+		return msk_err_set(err, MSK_EINVAL, "", 0, 0, "step %g s: must be in (0, 0.1]", st);
+	}
+	if (!(s->o.speed_max > 0)) s->o.speed_max = 200;
+	if (!(s->o.energy_max > 0)) s->o.energy_max = 1e5;
+	s->h = s->o.step;
+	if ((rc = check_start(m, o, s->o.speed_max, err))) { free(s); return rc; }
+	if (ode_refs++ == 0) {
+		dInitODE2(0);
+		dSetErrorHandler(ode_fatal);
+		dSetDebugHandler(ode_debug);
+		dSetMessageHandler(ode_message);
+	}
+	if ((rc = ode_guarded(sim_new_world, s, o, err))) {
+		msk_sim_free(s);
+		return rc;
+	}
 	*out = s;
+	return 0;
+}
+
+/* msk_sim_free's part in ODE (under the guard: a world an ODE error left
+ * half-stepped may fail ODE's checks again; it is then left, not freed) */
+static int sim_free_world(msk_sim *s, const void *unused, msk_err *err)
+{
+	(void)unused; (void)err;
+	int last = --ode_refs == 0;
+	dWorldDestroy(s->w);
+	if (last) dCloseODE();
 	return 0;
 }
 
 void msk_sim_free(msk_sim *s)
 {
 	if (!s) return;
-	if (s->w) {
-		dWorldDestroy(s->w);
-		if (--ode_refs == 0) dCloseODE();
-	}
+	if (s->w) ode_guarded(sim_free_world, s, NULL, NULL);
 	free(s->b); free(s->j); free(s->cfree); free(s->q); free(s->qs); free(s->P);
 	free(s->u); free(s->ll); free(s->mp); free(s->lp); free(s->pas); free(s->cp); free(s->cq);
 	msk_surr_free(s->own_surr); free(s->xc); free(s->xr); free(s->Q); free(s->lmp); free(s->fibre_geom);
@@ -163,13 +264,19 @@ void msk_sim_set_excitation(msk_sim *s, const double *u)
 	}
 }
 
-int msk_sim_start(msk_sim *s, const double *u, msk_err *err)
+static int sim_start(msk_sim *s, const void *u, msk_err *err)
 {
 	int i;
 	s->nstep = 0;
 	msk_sim_set_excitation(s, u);
 	for (i = 0; i < s->m->nmus; i++) s->a[i] = msk_act_clip(&s->m->mus[i], s->u[i]);
 	return eval_forces(s, 1, err);
+}
+
+int msk_sim_start(msk_sim *s, const double *u, msk_err *err)
+{
+	if (s->broken) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "the simulation failed earlier and is not valid");
+	return ode_guarded(sim_start, s, u, err);
 }
 
 static int check(msk_sim *s, msk_err *err)
@@ -213,12 +320,57 @@ static int check(msk_sim *s, msk_err *err)
 	return 0;
 }
 
+static int sim_step(msk_sim *s, const void *unused, msk_err *err);
+
+/* What dWorldStep is about to integrate, checked so that ODE's own checks
+ * (which abort, or leave ODE's step scheduler unusable when the guard
+ * takes the error out of the middle of a step) never see it: every body's
+ * velocities and applied forces finite, and the velocity change a step of
+ * its applied forces and gravity gives below MSK_SIM_DV_MAX (a body
+ * reaching 1e6 m/s in one step has left physics; ODE's constraint solve
+ * would square such numbers into overflow). */
+#define MSK_SIM_DV_MAX 1e6
+static int check_before_step(const msk_sim *s, msk_err *err)
+{
+	const msk_model *m = s->m;
+	int b, i;
+	for (b = 1; b < m->nbody; b++) {
+		const sbody *B = &s->b[b];
+		const dReal *v, *w, *f, *t;
+		dMass dm;
+		double dv = 0;
+		if (B->kind != B_DYN) continue;
+		v = dBodyGetLinearVel(B->id); w = dBodyGetAngularVel(B->id);
+		f = dBodyGetForce(B->id); t = dBodyGetTorque(B->id);
+		dBodyGetMass(B->id, &dm);
+		for (i = 0; i < 3; i++) {
+			double a = f[i] / dm.mass + m->gravity[i];
+			/* ODE applies gravity as the force m g */
+			if (!isfinite(v[i]) || !isfinite(w[i]) || !isfinite(t[i]) || !isfinite(a) || !isfinite(f[i] + dm.mass * m->gravity[i]))
+				return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "diverged at t = %.6g s: body %s (mass %g kg): non-finite speed or force before the step (gravity %g %g %g m/s^2)",
+				                   s->t, m->body[b].name, dm.mass, m->gravity[0], m->gravity[1], m->gravity[2]);
+			dv += (a * s->h) * (a * s->h);
+		}
+		if (!(sqrt(dv) <= MSK_SIM_DV_MAX))
+			return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "diverged at t = %.6g s: body %s: the forces and gravity on it would change its speed by %.3g m/s in one step (limit %g)",
+			                   s->t, m->body[b].name, sqrt(dv), MSK_SIM_DV_MAX);
+	}
+	return 0;
+}
+
 int msk_sim_step(msk_sim *s, msk_err *err)
+{
+	if (s->broken) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "the simulation failed earlier and is not valid");
+	return ode_guarded(sim_step, s, NULL, err);
+}
+
+static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 {
 	const msk_model *m = s->m;
 	int i, jj, c, rc;
 	double *qd0 = s->qs + 2 * m->ncoord;
 	double z[3] = { 0, 0, 0 };
+	(void)unused;
 	/* 1. forces of the current state (muscles and ligaments; other external
 	 * forces join here) */
 	for (jj = 0; jj < m->njoint; jj++) {
@@ -247,6 +399,7 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	}
 	sim_pas_apply(s);
 	memcpy(qd0, s->qd, sizeof(double) * (size_t)m->ncoord);
+	if ((rc = check_before_step(s, err))) return rc;
 	dWorldStep(s->w, s->h);
 	s->t += s->h;
 	/* 3-4. read back, project */

@@ -60,6 +60,7 @@ struct pas { int on, stop; double k[4], th[2], klin, damp; };
 
 struct msk_sim {
 	const msk_model *m;
+	int broken;             /* an ODE error stopped a step: only msk_sim_free is valid */
 	msk_sim_opts o;
 	dWorldID w;
 	sbody *b;
