@@ -107,10 +107,10 @@ int msk_cli_grid(const msk_coord *c, const char *spec, double *lo, double *step,
 			                   c->name);
 	}
 	{
-		double n = floor((hi - *lo) / *step + 1e-9) + 1;
-		if (!isfinite(n) || n > MSK_CLI_MAXGRID)
+		long n;
+		if (msk_step_count(hi - *lo, *step, 1e-9, MSK_CLI_MAXGRID - 1, &n))
 			return msk_err_set(err, MSK_ERANGE, "", 0, 0, "-r %s: more than %d grid points", spec ? spec : "", MSK_CLI_MAXGRID);
-		*nk = (int)n;
+		*nk = (int)n + 1;
 	}
 	return 0;
 }

@@ -9,6 +9,14 @@
 #define MSK_RAD_PER_DEG (MSK_PI / 180)   /* x degrees = x * MSK_RAD_PER_DEG rad */
 #define MSK_DEG_PER_RAD (180 / MSK_PI)   /* x rad = x * MSK_DEG_PER_RAD degrees */
 
+/* The one rule for a count derived from a user's number (a duration over a
+ * step, a range over a grid spacing): *n = floor(span / step + slack), slack
+ * the rounding allowance (1e-9 to count whole steps, 0.5 for the nearest).
+ * Returns 0, or MSK_ERANGE (*n untouched) when span or step is not finite,
+ * step is not positive, or the count is negative or above max, so that no
+ * such number overflows an integer or makes a loop without end. */
+int msk_step_count(double span, double step, double slack, long max, long *n);
+
 /* 3-vectors, output last (as msk_v3_cross, msk_kin.h); r may alias a or b. */
 static inline double msk_v3_dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 static inline double msk_v3_norm(const double a[3]) { return sqrt(msk_v3_dot(a, a)); }

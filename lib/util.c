@@ -182,3 +182,13 @@ int msk_print_num(FILE *fp, double v)
 	msk_fmt_num(b, sizeof b, v);
 	return fputs(b, fp) < 0 ? MSK_EIO : 0;
 }
+
+int msk_step_count(double span, double step, double slack, long max, long *n)
+{
+	double c;
+	if (!isfinite(span) || !isfinite(step) || !(step > 0) || !isfinite(slack)) return MSK_ERANGE;
+	c = floor(span / step + slack);
+	if (!(c >= 0) || !(c <= (double)max) || !(c < 9e18)) return MSK_ERANGE;
+	*n = (long)c;
+	return MSK_OK;
+}

@@ -229,6 +229,19 @@ static size_t cat(char *row, size_t n, const char *s, char c)
 	return n + l + 1;
 }
 
+/* -A: the 1-degree grid over coordinate cc's range, under -r's cap of
+ * MSK_CLI_MAXGRID points; 0 with *nk, or 1 after a message */
+static int a_grid(const msk_coord *cc, int *nk)
+{
+	long n;
+	if (!isfinite(cc->lo) || !isfinite(cc->hi) || msk_step_count(cc->hi - cc->lo, DEG, 1e-9, MSK_CLI_MAXGRID - 1, &n)) {
+		fprintf(stderr, PROG ": -A: coordinate %s: range %g:%g deg: not a finite range of at most %d points of 1 deg\n",
+		        cc->name, cc->lo / DEG, cc->hi / DEG, MSK_CLI_MAXGRID);
+		return 1;
+	}
+	*nk = (int)n + 1;
+	return 0;
+}
 
 int main(int argc, char **argv)
 {
@@ -319,6 +332,14 @@ int main(int argc, char **argv)
 	} else {
 		elem *all = NULL;
 		int na = 0;
+		/* every grid first, so that a range no sweep can cover ends the run
+		 * before any output */
+		for (c = 0; c < m->ncoord; c++) {
+			const msk_coord *cc = &m->coord[c];
+			int nk;
+			if (cc->indep >= 0 || cc->locked || cc->type != MSK_COORD_ROT) continue;
+			if (a_grid(cc, &nk)) goto out;
+		}
 		fprintf(out, "## momentarm -m %s -A: every muscle over every free coordinate it crosses, 1 deg grid\n", o.model);
 		fprintf(out, "# coordinate\tangle[deg]\tmuscle\tmoment_arm[cm]\tlength[cm]\n");
 		for (c = 0; c < m->ncoord; c++) {
@@ -332,7 +353,7 @@ int main(int argc, char **argv)
 				if (msk_path_crosses(m, x.kind, x.idx, c)) add_elem(&all, &na, x.kind, x.idx);
 			}
 			if (!na) continue;
-			nk = (int)floor((cc->hi - cc->lo) / DEG + 1e-9) + 1;
+			if (a_grid(cc, &nk)) goto out;
 			free(r); free(L);
 			r = malloc(sizeof(double) * (size_t)nk * (size_t)na);
 			L = malloc(sizeof(double) * (size_t)nk * (size_t)na);

@@ -132,8 +132,17 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (o->fast && !o->step_set) o->step = MSK_SIM_FAST_STEP;
 	{
 		double r = o->dt / o->step;
+		long n;
 		if (fabs(r - floor(r + 0.5)) > 1e-6 || r < 0.5) {
 			fprintf(stderr, PROG ": -d %g is not a multiple of the step %g\n", o->dt, o->step);
+			return 2;
+		}
+		if (msk_step_count(o->dt, o->step, 0.5, MSK_SIM_MAX_STEPS, &n)) {
+			fprintf(stderr, PROG ": -d %g: more than %ld steps of %g s between output rows\n", o->dt, MSK_SIM_MAX_STEPS, o->step);
+			return 2;
+		}
+		if (o->tend >= 0 && msk_step_count(o->tend, o->step, 1e-9, MSK_SIM_MAX_STEPS, &n)) {
+			fprintf(stderr, PROG ": -t %g: more than %ld steps of %g s\n", o->tend, MSK_SIM_MAX_STEPS, o->step);
 			return 2;
 		}
 	}
@@ -295,11 +304,13 @@ typedef struct input {
 	lcm_t *lcm;
 	msk_excitation_t_subscription_t *sub;
 	int got;
-	double lt;
+	double lt, lt0;         /* newest and first message time */
 	double *lu;
 	int lerr;
 	char lmsg[256];
 	const msk_model *m;
+	double tfirst;          /* time of the first row */
+	double step;            /* integration step: input times more than MSK_SIM_MAX_STEPS steps after the first are refused */
 } input;
 
 static int check_row(input *in, const msk_model *m, double *u, double *t, msk_err *err)
@@ -310,7 +321,15 @@ static int check_row(input *in, const msk_model *m, double *u, double *t, msk_er
 		double v = in->row[c];
 		if (isnan(v))
 			return msk_err_set(err, MSK_EPARSE, in->name, line, c + 1, "column '%s': NaN", msk_rd_name(in->rd, c));
-		if (c == in->tcol) { *t = v; continue; }
+		if (c == in->tcol) {
+			long n;
+			if (in->have1 && v > in->tfirst && msk_step_count(v - in->tfirst, in->step, 0, MSK_SIM_MAX_STEPS, &n))
+				return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column 'time': time %.10g s is more than %ld steps of %g s after the first row (%.10g s)",
+				                   v, MSK_SIM_MAX_STEPS, in->step, in->tfirst);
+			if (!isfinite(v))
+				return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column 'time': time %g is not finite", v);
+			*t = v; continue;
+		}
 		if (in->map[c] < 0) continue;
 		if (v < 0 || v > 1)
 			return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column '%s': excitation %g outside [0, 1]", msk_rd_name(in->rd, c), v);
@@ -336,7 +355,7 @@ static int next_row(input *in, const msk_model *m, msk_err *err)
 		return msk_err_set(err, MSK_EPARSE, in->name, msk_rd_line(in->rd), in->tcol + 1,
 		                   "column 'time': time %g does not increase (previous row %g)", t, in->t1);
 	in->t1 = t;
-	if (!in->have1) { in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)m->nmus); }
+	if (!in->have1) { in->tfirst = in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)m->nmus); }
 	in->have1 = 1;
 	return 1;
 }
@@ -399,6 +418,15 @@ static void on_exc(const lcm_recv_buf_t *rb, const char *ch, const msk_excitatio
 		in->lu[mi] = msg->u[i];
 	}
 	if (!isfinite(msg->t) || (in->got && !(msg->t > in->lt))) { in->lerr = 1; snprintf(in->lmsg, sizeof in->lmsg, "LCM message: time %g does not increase", msg->t); return; }
+	{
+		long n;
+		if (in->got && msk_step_count(msg->t - in->lt0, in->step, 0, MSK_SIM_MAX_STEPS, &n)) {
+			in->lerr = 1;
+			snprintf(in->lmsg, sizeof in->lmsg, "LCM message: time %.10g s is more than %ld steps of %g s after the first message (%.10g s)", msg->t, MSK_SIM_MAX_STEPS, in->step, in->lt0);
+			return;
+		}
+		if (!in->got) in->lt0 = msg->t;
+	}
 	in->lt = msg->t;
 	in->got++;
 }
@@ -459,10 +487,10 @@ int main(int argc, char **argv)
 	FILE *out = stdout, *fin = NULL;
 	input in;
 	ocol *cols = NULL;
-	int ncols = 0, rc, ret = 1, opened = 0, i, per, fmt = MSK_FMT_TSV;
+	int ncols = 0, rc, ret = 1, opened = 0, i, fmt = MSK_FMT_TSV;
 	char *klock = NULL;
 	double *q0 = NULL, *qd0 = NULL, *u = NULL, *row = NULL, t0 = 0, start;
-	long n = 0, nstep = -1;
+	long n = 0, nstep = -1, per = 1;
 	lcm_t *lout = NULL;
 	char buf[1400], prov[2048];
 	const char **labels = NULL;
@@ -476,6 +504,7 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	in.m = m;
+	in.step = o.step;
 	q0 = malloc(sizeof(double) * (size_t)m->ncoord);
 	qd0 = calloc((size_t)m->ncoord + 1, sizeof(double));
 	klock = calloc((size_t)m->ncoord + 1, 1);
@@ -558,8 +587,12 @@ int main(int argc, char **argv)
 	}
 	if (o.lcm_out && !(lout = lcm_create(o.lcm_out))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_out); goto out; }
 
-	per = (int)floor(o.dt / o.step + 0.5);
-	if (o.tend >= 0) nstep = (long)floor((o.tend - t0) / o.step + 1e-9);
+	msk_step_count(o.dt, o.step, 0.5, MSK_SIM_MAX_STEPS, &per);   /* bounded in parse() */
+	if (o.tend >= 0 && msk_step_count(o.tend - t0, o.step, 1e-9, MSK_SIM_MAX_STEPS, &nstep)) {
+		if (o.tend < t0) fprintf(stderr, PROG ": -t %g is before the input's first time %.10g s\n", o.tend, t0);
+		else fprintf(stderr, PROG ": -t %g: more than %ld steps of %g s after the input's first time %.10g s\n", o.tend, MSK_SIM_MAX_STEPS, o.step, t0);
+		goto out;
+	}
 	fill_row(m, s, t0, cols, ncols, row);
 	if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto out; }
 	if (lout && publish(lout, o.chan_out, m, s, t0)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
