@@ -191,6 +191,7 @@ static int check_start(const msk_model *m, const msk_sim_opts *o, double speed_m
 		int rot = cc->type == MSK_COORD_ROT;
 		double u = rot ? MSK_DEG_PER_RAD : 1;
 		const char *un = rot ? "deg" : "m";
+		if ((o->q0 && !isfinite(o->q0[c] * u)) || (o->qd0 && !isfinite(o->qd0[c] * u))) { u = 1; un = rot ? "rad" : "m"; }  /* too large for degrees */
 		if (o->q0 && !(fabs(o->q0[c]) <= MSK_SIM_Q_MAX))
 			return msk_err_set(err, MSK_ERANGE, "", 0, 0, "coordinate %s: initial value %.10g %s is beyond the bound of +-%g %s",
 			                   cc->name, o->q0[c] * u, un, MSK_SIM_Q_MAX * u, un);

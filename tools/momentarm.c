@@ -235,8 +235,8 @@ static int a_grid(const msk_coord *cc, int *nk)
 {
 	long n;
 	if (!isfinite(cc->lo) || !isfinite(cc->hi) || msk_step_count(cc->hi - cc->lo, DEG, 1e-9, MSK_CLI_MAXGRID - 1, &n)) {
-		fprintf(stderr, PROG ": -A: coordinate %s: range %g:%g deg: not a finite range of at most %d points of 1 deg\n",
-		        cc->name, cc->lo / DEG, cc->hi / DEG, MSK_CLI_MAXGRID);
+		fprintf(stderr, PROG ": -A: coordinate %s: range %g:%g rad: not a finite range of at most %d points of 1 deg\n",
+		        cc->name, cc->lo, cc->hi, MSK_CLI_MAXGRID);
 		return 1;
 	}
 	*nk = (int)n + 1;

@@ -57,12 +57,32 @@ static void report(const char *what)
 	nchk = nbad = 0;
 }
 
+/* msk_step_count: the one bound on counts from user numbers */
+static void test_step_count(void)
+{
+	long n = -1;
+	ok(msk_step_count(1, 0.001, 1e-9, 1000000, &n) == 0 && n == 1000, "1 s of 1 ms steps: %ld", n);
+	ok(msk_step_count(0.0299999999, 0.01, 1e-6, 100, &n) == 0 && n == 3, "slack 1e-6 counts 0.0299999999 / 0.01 as 3: %ld", n);
+	ok(msk_step_count(0.025, 0.01, 0.5, 100, &n) == 0 && n == 3, "slack 0.5 rounds 2.5 to 3: %ld", n);
+	n = 7;
+	ok(msk_step_count(1e17, 0.001, 1e-9, MSK_SIM_MAX_STEPS, &n) == MSK_ERANGE && n == 7, "1e17 s of 1 ms steps: MSK_ERANGE, count untouched");
+	ok(msk_step_count(1e10, 0.001, 0.5, 2147483647L, &n) == MSK_ERANGE, "1e13 steps over an int's range: MSK_ERANGE");
+	ok(msk_step_count(INFINITY, 0.001, 0, 100, &n) == MSK_ERANGE, "inf: MSK_ERANGE");
+	ok(msk_step_count(NAN, 0.001, 0, 100, &n) == MSK_ERANGE, "NaN: MSK_ERANGE");
+	ok(msk_step_count(-1, 0.001, 0, 100, &n) == MSK_ERANGE, "negative span: MSK_ERANGE");
+	ok(msk_step_count(1, 0, 0, 100, &n) == MSK_ERANGE && msk_step_count(1, -1, 0, 100, &n) == MSK_ERANGE, "step <= 0: MSK_ERANGE");
+	ok(msk_step_count(1e308, 1e-308, 0, 9223372036854775807L, &n) == MSK_ERANGE, "a count beyond a long: MSK_ERANGE");
+	ok(msk_step_count(100, 1, 0, 100, &n) == 0 && n == 100, "the count equal to max is allowed");
+}
+
 int main(int argc, char **argv)
 {
 	const char *san = getenv("MSK_SAN");
 	long n = argc > 1 ? atol(argv[1]) : (san && !strcmp(san, "1") ? 40000 : 250000), i;
 	int k, j;
 	char b[64], tiny[4];
+
+	test_step_count();
 
 	/* any bit pattern (all exponents, NaNs, infinities, subnormals) */
 	for (i = 0; i < n; i++) {

@@ -456,8 +456,31 @@ static void test_activation(void)
 	near(a, bt, 1e-9, "deactivation step: a(%.6f s) = 0.1 (closed form)", td);
 	near(msk_act_clip(&mu, -0.5), 0.01, 0, "clip below amin");
 	near(msk_act_clip(&mu, 1.5), 1.0, 0, "clip above 1");
+	near(msk_act_tau(&mu, 1, 1.0 / 3.0), 0.01, 1e-15, "msk_act_tau rising at a = 1/3: tau_act");
+	near(msk_act_tau(&mu, 0, 1.0 / 3.0), 0.04, 1e-15, "msk_act_tau falling at a = 1/3: tau_deact");
+	near(msk_act_tau(&mu, 1, 1.0), 0.02, 1e-15, "msk_act_tau rising at a = 1: 2 tau_act");
+	/* msk_act_step: the rise to the closed form's a(tu) = 0.5 is second
+	 * order in h (error ratio ~4 when h halves) */
+	{
+		double e[3];
+		int k;
+		for (k = 0; k < 3; k++) {
+			int ns = 25 << k;
+			a = a0;
+			for (int i = 0; i < ns; i++) a = msk_act_step(&mu, 1, a, tu / ns);
+			e[k] = fabs(a - at);
+		}
+		ok(e[0] < 1e-4 && e[1] / e[2] > 3.5 && e[1] / e[2] < 4.5, "msk_act_step second order: errors %.3g, %.3g, %.3g at h = tu/25, /50, /100 (ratio %.2f)",
+		   e[0], e[1], e[2], e[1] / e[2]);
+		a = b0;
+		for (int i = 0; i < 400; i++) a = msk_act_step(&mu, 0, a, td / 400);
+		near(a, bt, 1e-5, "msk_act_step: deactivation to a(%.6f s) = 0.1 (closed form) in 400 steps", td);
+		near(msk_act_step(&mu, 0.5, 0.5, 0.01), 0.5, 1e-15, "msk_act_step: a = u stays");
+		near(msk_act_step(&mu, 0, 0.01, 0.01), 0.01, 1e-15, "msk_act_step: u below amin is raised to amin");
+	}
 	mu.tau_act = 0;
 	ok(isnan(msk_act_deriv(&mu, 1, 0.5)), "tau_act = 0 -> NaN");
+	ok(isnan(msk_act_step(&mu, 1, 0.5, 0.001)), "msk_act_step: tau_act = 0 -> NaN");
 }
 
 static void test_ligament(void)

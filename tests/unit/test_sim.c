@@ -473,6 +473,66 @@ static void test_divergence(void)
 	msk_model_free(m);
 }
 
+/* states and models that reached ODE's abort(): refused or reported, never
+ * an abort, and ODE usable afterwards (issue 13, item 3) */
+static void test_hostile(void)
+{
+	msk_model *m = pendulum(2.0, 0.5, 0.01);
+	msk_sim_opts o;
+	msk_sim *s = NULL;
+	msk_err err;
+	double q0 = 1e4, qd0 = 1e308, g = m->gravity[1], mass = m->body[1].mass, u[2] = { 0, 0 };
+	int i, rc = 0;
+	msk_sim_opts_default(&o);
+	o.qd0 = &qd0;
+	memset(&err, 0, sizeof err);
+	rc = msk_sim_new(m, &o, &s, &err);
+	ok(rc == MSK_ERANGE && !s && strstr(err.msg, "theta") && strstr(err.msg, "initial speed"), "initial speed 1e308 rad/s: MSK_ERANGE naming the coordinate (%d): %s", rc, err.msg);
+	o.qd0 = NULL;
+	o.q0 = &q0;
+	rc = msk_sim_new(m, &o, &s, &err);
+	ok(rc == MSK_ERANGE && !s && strstr(err.msg, "theta") && strstr(err.msg, "initial value"), "initial coordinate 1e4 rad: MSK_ERANGE (%d): %s", rc, err.msg);
+	o.q0 = NULL;
+	o.damping = NAN;
+	rc = msk_sim_new(m, &o, &s, &err);
+	ok(rc == MSK_ERANGE && !s, "damping NaN: MSK_ERANGE (%d): %s", rc, err.msg);
+	o.damping = -1;
+	m->gravity[1] = -1e308;
+	rc = msk_sim_new(m, &o, &s, &err);
+	if (!rc) rc = msk_sim_start(s, u, &err);
+	for (i = 0; i < 10 && !rc; i++) rc = msk_sim_step(s, &err);
+	ok(rc == MSK_EDIVERGE && strstr(err.msg, "gravity"), "gravity 1e308: MSK_EDIVERGE, no abort (%d): %s", rc, err.msg);
+	msk_sim_free(s); s = NULL;
+	m->gravity[1] = g;
+	m->body[1].mass = 1e308;
+	rc = msk_sim_new(m, &o, &s, &err);
+	if (!rc) rc = msk_sim_start(s, u, &err);
+	for (i = 0; i < 10 && !rc; i++) rc = msk_sim_step(s, &err);
+	ok(rc < 0, "mass 1e308: an error, no abort (%d): %s", rc, err.msg);
+	msk_sim_free(s); s = NULL;
+	m->body[1].mass = mass;
+	/* ODE is still usable: the pendulum runs 100 steps */
+	rc = msk_sim_new(m, &o, &s, &err);
+	for (i = 0; i < 100 && !rc; i++) rc = msk_sim_step(s, &err);
+	ok(rc == 0 && fabs(msk_sim_time(s) - 0.1) < 1e-12, "after those errors a simulation runs (%d)", rc);
+	near(msk_sim_input_time(s), 0.1005, 1e-12, "msk_sim_input_time: the next step's midpoint");
+	msk_sim_free(s);
+	msk_model_free(m);
+	{
+		double ua[3] = { 0, 1, 2 }, ub[3] = { 1, 3, 6 }, v[3] = { -1, -1, -1 };
+		int idx[1] = { 1 };
+		msk_sim_input_at(2, 1, ua, 2, ub, 3, NULL, v);
+		ok(v[0] == 0.5 && v[1] == 2 && v[2] == 4, "msk_sim_input_at halfway: %g %g %g", v[0], v[1], v[2]);
+		msk_sim_input_at(0, 1, ua, 2, ub, 3, NULL, v);
+		ok(v[0] == 0 && v[1] == 1 && v[2] == 2, "msk_sim_input_at before the first sample: held at it");
+		msk_sim_input_at(9, 1, ua, 2, ub, 3, NULL, v);
+		ok(v[0] == 1 && v[1] == 3 && v[2] == 6, "msk_sim_input_at after the second sample: held at it");
+		v[0] = v[1] = v[2] = -1;
+		msk_sim_input_at(1.5, 1, ua, 2, ub, 1, idx, v);
+		ok(v[0] == -1 && v[1] == 1.5 && v[2] == -1, "msk_sim_input_at sets only the indices given");
+	}
+}
+
 static msk_model *default_model(void)
 {
 	msk_model *m = NULL;
@@ -1021,6 +1081,7 @@ int main(void)
 	test_passive();
 	test_energy();
 	test_divergence();
+	test_hostile();
 	if ((m = default_model())) {
 		double *qd = calloc((size_t)m->ncoord * 101, sizeof(double));
 		msk_surr *S = NULL;
