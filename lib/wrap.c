@@ -276,7 +276,7 @@ static void arc_trig(double th0, double dphi, int n, double *co, double *si)
  * Halley's method (cubic: from a warm start one step and a check) inside a
  * bisection bracket, to full precision.  *warm: a guess in (used when it
  * is inside the bracket), the root out. */
-static inline void cp_reg_n(int n, const double *a, const double *u, double *x, double *warm)
+static inline void closest_reg_n(int n, const double *a, const double *u, double *x, double *warm)
 {
 	int im = 0;
 	double amax = a[0], un = 0, c[3], au[3], iq[3];
@@ -326,11 +326,11 @@ static inline void cp_reg_n(int n, const double *a, const double *u, double *x, 
 }
 
 /* the two sizes, each with its loops unrolled */
-static void cp_reg3(const double *a, const double *u, double *x, double *warm) { cp_reg_n(3, a, u, x, warm); }
-static void cp_reg2(const double *a, const double *u, double *x) { cp_reg_n(2, a, u, x, NULL); }
+static void closest_reg_ellipsoid(const double *a, const double *u, double *x, double *warm) { closest_reg_n(3, a, u, x, warm); }
+static void closest_reg_ellipse(const double *a, const double *u, double *x) { closest_reg_n(2, a, u, x, NULL); }
 
 /* Closest point (x, y) on (x/a)^2 + (y/b)^2 = 1 to (u, v); tol: "near 0". */
-static void cp2(double a, double b, double u, double v, double *x, double *y, double tol)
+static void closest_on_ellipse(double a, double b, double u, double v, double *x, double *y, double tol)
 {
 	int nx = fabs(u) <= tol, ny = fabs(v) <= tol;
 	if (nx && ny) {
@@ -361,14 +361,14 @@ static void cp2(double a, double b, double u, double v, double *x, double *y, do
 		return;
 	}
 	double aa[2] = {a, b}, uu[2] = {u, v}, xx[2];
-	cp_reg2(aa, uu, xx);
+	closest_reg_ellipse(aa, uu, xx);
 	*x = xx[0]; *y = xx[1];
 }
 
 /* Closest point on the ellipsoid with radii a to u.  A coordinate of u near
  * 0 (or axis 'special' >= 0) restricts the search to that principal
  * section, as OpenSim's findClosestPoint does. */
-static int cp3(const double *a, const double *u, double *x, int special, double tol,
+static int closest_on_ellipsoid(const double *a, const double *u, double *x, int special, double tol,
                double *warm)
 {
 	if (special < 0) {
@@ -382,10 +382,10 @@ static int cp3(const double *a, const double *u, double *x, int special, double 
 			}
 	}
 	switch (special) {
-	case 0: x[0] = u[0]; cp2(a[1], a[2], u[1], u[2], &x[1], &x[2], tol); return 0;
-	case 1: x[1] = u[1]; cp2(a[2], a[0], u[2], u[0], &x[2], &x[0], tol); return 0;
-	case 2: x[2] = u[2]; cp2(a[0], a[1], u[0], u[1], &x[0], &x[1], tol); return 0;
-	default: cp_reg3(a, u, x, warm); return 1;
+	case 0: x[0] = u[0]; closest_on_ellipse(a[1], a[2], u[1], u[2], &x[1], &x[2], tol); return 0;
+	case 1: x[1] = u[1]; closest_on_ellipse(a[2], a[0], u[2], u[0], &x[2], &x[0], tol); return 0;
+	case 2: x[2] = u[2]; closest_on_ellipse(a[0], a[1], u[0], u[1], &x[0], &x[1], tol); return 0;
+	default: closest_reg_ellipsoid(a, u, x, warm); return 1;
 	}
 }
 
@@ -397,7 +397,7 @@ static int cp3(const double *a, const double *u, double *x, int special, double 
  * safeguarded by bisection.  Without the pole (u on the plane of the
  * smallest axes, beyond its evolute) the closest points are off that plane:
  * t = -amin^2, the smallest-axis coordinate from the surface equation (on
- * the side of u, + for u = 0).  cp3 (OpenSim's closest point) is not used:
+ * the side of u, + for u = 0).  closest_on_ellipsoid (OpenSim's closest point) is not used:
  * on round ellipsoids its root sits at its bracket end. */
 static void lift_point(const double *a, const double *u, double *x)
 {
@@ -611,7 +611,7 @@ static void wrap_cylinder(const msk_wrap *w, const double *p, const double *s, m
 typedef struct warm { int n; double t[2], s[2]; } warm;
 static const warm WARM0 = { 0, { 0, 0 }, { 0, 0 } };
 
-static void blade(const double *a, const double *r1, const double *rr, double t, double tol, double *f,
+static void fan_blade(const double *a, const double *r1, const double *rr, double t, double tol, double *f,
                   warm *w)
 {
 	double q[3], x[3], v[3], n, s = -1;
@@ -619,7 +619,7 @@ static void blade(const double *a, const double *r1, const double *rr, double t,
 	if (w->n == 1) s = w->s[1];
 	else if (w->n >= 2 && w->t[1] != w->t[0])
 		s = w->s[1] + (w->s[1] - w->s[0]) * (t - w->t[1]) / (w->t[1] - w->t[0]);
-	if (cp3(a, q, x, -1, tol, &s)) {
+	if (closest_on_ellipsoid(a, q, x, -1, tol, &s)) {
 		w->t[0] = w->t[1]; w->s[0] = w->s[1];
 		w->t[1] = t; w->s[1] = s;
 		if (w->n < 2) w->n++;
@@ -638,7 +638,7 @@ static void fan_sampled(const double *a, const double *r1, const double *rr, dou
 	warm w = WARM0;
 	sum[0] = sum[1] = sum[2] = 0;
 	for (int i = i0; i <= i1; i++) {
-		blade(a, r1, rr, (double)i / NUM_FAN_SAMPLES, tol, f, &w);
+		fan_blade(a, r1, rr, (double)i / NUM_FAN_SAMPLES, tol, f, &w);
 		for (int k = 0; k < 3; k++) sum[k] += f[k];
 	}
 }
@@ -659,14 +659,18 @@ static const double GK_WG[4] = {        /* Gauss 7 at GK_X[1], [3], [5], [7] */
 	0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
 
 /* int_ta^tb f dt into I: 0, or -1 when f varies on the sample scale */
-static int fan_int(const double *a, const double *r1, const double *rr, double tol,
-                   double ta, double tb, double *I, int depth)
+/* One Gauss-Kronrod 7-15 panel of the blades over [ta, tb]: the Kronrod
+ * estimate into K, the largest component of |K15 - G7| returned (the
+ * error estimate of both adaptive integrals, fan_int and fan_cint) */
+static double fan_gk15(const double *a, const double *r1, const double *rr, double tol,
+                       double ta, double tb, double *K)
 {
-	double c = 0.5 * (ta + tb), h = 0.5 * (tb - ta), K[3] = {0, 0, 0}, G[3] = {0, 0, 0}, f[3], err = 0;
+	double c = 0.5 * (ta + tb), h = 0.5 * (tb - ta), G[3] = {0, 0, 0}, f[3], err = 0;
 	warm w = WARM0;
+	K[0] = K[1] = K[2] = 0;
 	for (int n = 0; n < 15; n++) {  /* nodes in increasing t: warm starts */
 		int j = n < 8 ? n : 14 - n;
-		blade(a, r1, rr, c + (n < 7 ? -1 : 1) * h * GK_X[j], tol, f, &w);
+		fan_blade(a, r1, rr, c + (n < 7 ? -1 : 1) * h * GK_X[j], tol, f, &w);
 		for (int k = 0; k < 3; k++) {
 			K[k] += GK_WK[j] * f[k];
 			if (j & 1) G[k] += GK_WG[j >> 1] * f[k];
@@ -677,6 +681,13 @@ static int fan_int(const double *a, const double *r1, const double *rr, double t
 		G[k] *= h;
 		err = fmax(err, fabs(K[k] - G[k]));
 	}
+	return err;
+}
+
+static int fan_int(const double *a, const double *r1, const double *rr, double tol,
+                   double ta, double tb, double *I, int depth)
+{
+	double c = 0.5 * (ta + tb), K[3], err = fan_gk15(a, r1, rr, tol, ta, tb, K);
 	if (err <= 1e-6 * (tb - ta)) {    /* then K15 itself is good to ~1e-12 */
 		memcpy(I, K, sizeof K);
 		return 0;
@@ -700,17 +711,45 @@ static int fan_piece(const double *a, const double *r1, const double *rr, double
 		return 0;
 	}
 	warm w = WARM0;
-	blade(a, r1, rr, ta, tol, fa, &w);
-	blade(a, r1, rr, ta + d, tol, f1, &w);
-	blade(a, r1, rr, ta + 2 * d, tol, f2, &w);
+	fan_blade(a, r1, rr, ta, tol, fa, &w);
+	fan_blade(a, r1, rr, ta + d, tol, f1, &w);
+	fan_blade(a, r1, rr, ta + 2 * d, tol, f2, &w);
 	for (int k = 0; k < 3; k++) da[k] = (-3 * fa[k] + 4 * f1[k] - f2[k]) / (2 * d);
 	w = WARM0;
-	blade(a, r1, rr, tb, tol, fb, &w);
-	blade(a, r1, rr, tb - d, tol, f1, &w);
-	blade(a, r1, rr, tb - 2 * d, tol, f2, &w);
+	fan_blade(a, r1, rr, tb, tol, fb, &w);
+	fan_blade(a, r1, rr, tb - d, tol, f1, &w);
+	fan_blade(a, r1, rr, tb - 2 * d, tol, f2, &w);
 	for (int k = 0; k < 3; k++) db[k] = (3 * fb[k] - 4 * f1[k] + f2[k]) / (2 * d);
 	for (int k = 0; k < 3; k++)
 		sum[k] = N * I[k] + 0.5 * (fa[k] + fb[k]) + (db[k] - da[k]) / (12 * N);
+	return 0;
+}
+
+/* Where the chord r1 -> r1 + rr crosses the medial disk of the ellipsoid
+ * with radii a (the plane normal to the shortest axis k, inside
+ * sum_j (a_j x_j / (a_j^2 - a_k^2))^2 < 1), the blades of the fan jump:
+ * 1 with *ts when the chord crosses it at a parameter in (lo, hi), 0 when
+ * it does not, -1 when it reaches that plane in (lo, hi) but two radii are
+ * (nearly) equal (no disk, only a segment of the long axis). */
+static int fan_disk_cross(const double *a, const double *r1, const double *rr, double lo, double hi, double *ts)
+{
+	int k = 0;
+	for (int j = 1; j < 3; j++)
+		if (a[j] < a[k]) k = j;
+	if (rr[k] != 0) {
+		double t = -r1[k] / rr[k];
+		if (t > lo && t < hi) {
+			double qs[3], e = 0;
+			msk_v3_axpy(r1, t, rr, qs);
+			for (int j = 0; j < 3; j++) {
+				if (j == k) continue;
+				double g = a[j] * a[j] - a[k] * a[k];
+				if (!(g > 1e-6 * a[k] * a[k])) return -1;
+				e += (a[j] * qs[j] / g) * (a[j] * qs[j] / g);
+			}
+			if (e < 1) { *ts = t; return 1; }
+		}
+	}
 	return 0;
 }
 
@@ -718,26 +757,14 @@ static int fan_piece(const double *a, const double *r1, const double *rr, double
 static int fan_sum(const double *a, const double *r1, const double *rr, double tol, double *sum)
 {
 	const int N = NUM_FAN_SAMPLES;
-	int k = 0, cut = N - 2;
+	int cut = N - 2;
 	double s1[3];
-	for (int j = 1; j < 3; j++)
-		if (a[j] < a[k]) k = j;
-	if (rr[k] != 0) {
-		double ts = -r1[k] / rr[k];
-		if (ts > 0 && ts < 1) {
-			double qs[3], e = 0;
-			msk_v3_axpy(r1, ts, rr, qs);
-			for (int j = 0; j < 3; j++) {
-				if (j == k) continue;
-				double g = a[j] * a[j] - a[k] * a[k];
-				if (!(g > 1e-6 * a[k] * a[k])) return -1;   /* (nearly) equal radii */
-				e += (a[j] * qs[j] / g) * (a[j] * qs[j] / g);
-			}
-			if (e < 1) {            /* crosses the medial disk: the blades jump */
-				if (floor(ts * N) == ts * N) return -1;
-				cut = (int)floor(ts * N);
-			}
-		}
+	double ts;
+	int cross = fan_disk_cross(a, r1, rr, 0, 1, &ts);
+	if (cross < 0) return -1;                       /* (nearly) equal radii */
+	if (cross) {                                    /* the blades jump at ts */
+		if (floor(ts * N) == ts * N) return -1;
+		cut = (int)floor(ts * N);
 	}
 	sum[0] = sum[1] = sum[2] = 0;
 	if (cut >= 1) {
@@ -752,7 +779,7 @@ static int fan_sum(const double *a, const double *r1, const double *rr, double t
 }
 
 /* ---- msk's continuous fan (MSK_WRAP_CONT) ----
- * OpenSim's sum over the samples t_i = i/N jumps by one blade (~2/298 of
+ * OpenSim's sum over the samples t_i = i/N jumps by one fan_blade (~2/298 of
  * it, turning the plane: 3-10 um of length on addmagMid/addmagProx of the
  * default model) whenever the medial-disk crossing ts of the chord passes
  * a sample.  msk's rule replaces it by its continuous counterpart, the
@@ -787,21 +814,7 @@ static int fan_sum(const double *a, const double *r1, const double *rr, double t
 static void fan_cint(const double *a, const double *r1, const double *rr, double tol,
                      double ta, double tb, double *I, int depth)
 {
-	double c = 0.5 * (ta + tb), h = 0.5 * (tb - ta), K[3] = {0, 0, 0}, G[3] = {0, 0, 0}, f[3], err = 0;
-	warm w = WARM0;
-	for (int n = 0; n < 15; n++) {  /* nodes in increasing t: warm starts */
-		int j = n < 8 ? n : 14 - n;
-		blade(a, r1, rr, c + (n < 7 ? -1 : 1) * h * GK_X[j], tol, f, &w);
-		for (int k = 0; k < 3; k++) {
-			K[k] += GK_WK[j] * f[k];
-			if (j & 1) G[k] += GK_WG[j >> 1] * f[k];
-		}
-	}
-	for (int k = 0; k < 3; k++) {
-		K[k] *= h;
-		G[k] *= h;
-		err = fmax(err, fabs(K[k] - G[k]));
-	}
+	double c = 0.5 * (ta + tb), K[3], err = fan_gk15(a, r1, rr, tol, ta, tb, K);
 	if (err <= 1e-6 * (tb - ta) || depth >= FAN_CDEPTH) {
 		memcpy(I, K, sizeof K);
 		return;
@@ -819,37 +832,20 @@ static void fan_cmid(const double *a, const double *r1, const double *rr, double
 	warm w = WARM0;
 	I[0] = I[1] = I[2] = 0;
 	for (int i = 0; i < FAN_CMID; i++) {
-		blade(a, r1, rr, ta + (i + 0.5) * h, tol, f, &w);
+		fan_blade(a, r1, rr, ta + (i + 0.5) * h, tol, f, &w);
 		for (int k = 0; k < 3; k++) I[k] += h * f[k];
 	}
 }
 
 /* N int_{T0}^{T1} f dt over the chord r1 -> r1 + rr, cut at the crossing of
- * the medial disk (OpenSim's fan_sum test: the plane normal to the shortest
- * axis k, inside sum_j (a_j x_j / (a_j^2 - a_k^2))^2 < 1) */
+ * the medial disk (fan_disk_cross, as OpenSim's fan_sum) */
 static void fan_cont(const double *a, const double *r1, const double *rr, double tol, int sampled,
                      double *sum)
 {
 	const double N = NUM_FAN_SAMPLES, T0 = 0.5 / N, T1 = (N - 1.5) / N;
-	double cut[3] = {T0, T1, T1}, I[3];
-	int k = 0, np = 1;
-	for (int j = 1; j < 3; j++)
-		if (a[j] < a[k]) k = j;
-	if (rr[k] != 0) {
-		double ts = -r1[k] / rr[k];
-		if (ts > T0 && ts < T1) {
-			double qs[3], e = 0;
-			int disk = 1;
-			msk_v3_axpy(r1, ts, rr, qs);
-			for (int j = 0; j < 3; j++) {
-				if (j == k) continue;
-				double g = a[j] * a[j] - a[k] * a[k];
-				if (!(g > 1e-6 * a[k] * a[k])) { disk = 0; break; }
-				e += (a[j] * qs[j] / g) * (a[j] * qs[j] / g);
-			}
-			if (disk && e < 1) { cut[1] = ts; np = 2; }
-		}
-	}
+	double cut[3] = {T0, T1, T1}, I[3], ts;
+	int np = 1;
+	if (fan_disk_cross(a, r1, rr, T0, T1, &ts) > 0) { cut[1] = ts; np = 2; }
 	sum[0] = sum[1] = sum[2] = 0;
 	for (int p = 0; p < np; p++) {
 		if (sampled) fan_cmid(a, r1, rr, tol, cut[p], cut[p + 1], I);
@@ -904,7 +900,7 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 	msk_v3_axpy(r1, 0.5, rr, mid);
 	if (hasalt) *hasalt = 0;
 	if (msk_v3_norm(rr) <= 1e-12 * l3) {   /* degenerate chord (grazing) */
-		cp3(a, mid, c1, -1, tol, NULL);
+		closest_on_ellipsoid(a, mid, c1, -1, tol, NULL);
 		return 0;
 	}
 	for (int i = 0; i < 3; i++) mu[i] = fabs(e1[i]);
@@ -928,11 +924,11 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 		cf[best] = sv[best];
 		alt_point(a[iM], a[im], sv[iM], sv[im], &cf[iM], &cf[im]);
 	} else {
-		cp3(a, sv, cf, best, tol, NULL);      /* Frans: closest point in that section */
+		closest_on_ellipsoid(a, sv, cf, best, tol, NULL);      /* Frans: closest point in that section */
 	}
 
 	if (method == MSK_WRAP_MIDPOINT) {
-		cp3(a, mid, c1, -1, tol, NULL);
+		closest_on_ellipsoid(a, mid, c1, -1, tol, NULL);
 		if (hasalt) *hasalt = 0;
 	} else {
 		double mub = mu[best];
@@ -960,14 +956,14 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 			if (nv > 0)
 				for (int k = 0; k < 3; k++) vs[k] /= nv;
 			msk_v3_axpy(mid, l3, vs, q);
-			cp3(a, q, cfan, -1, tol, NULL);
+			closest_on_ellipsoid(a, q, cfan, -1, tol, NULL);
 			if (mub <= MU_BLEND_MIN) {
 				memcpy(c1, cfan, 3 * sizeof *c1);
 				fanw = 1;
 			} else {
 				double tt = (mub - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN);
 				for (int k = 0; k < 3; k++) q[k] = tt * cf[k] + (1 - tt) * cfan[k];
-				cp3(a, q, c1, -1, tol, NULL);
+				closest_on_ellipsoid(a, q, c1, -1, tol, NULL);
 				fanw = 1 - tt;
 			}
 		}
@@ -982,7 +978,7 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 			if (fanw > 0) {
 				double q[3] = {c1[0], c1[1], c1[2]};
 				q[ax] *= 1 - fanw;      /* towards the bisection (0) */
-				cp3(a, q, c1, -1, tol, NULL);
+				closest_on_ellipsoid(a, q, c1, -1, tol, NULL);
 			}
 			return 1;
 		}
