@@ -990,58 +990,31 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 
 /* flags: lift (MSK_WRAP_LIFT), cont (MSK_WRAP_CONT); alt: the Frans point's
  * other branch (ell_c1), for msk's rule only */
-static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift, int cont, int alt,
-                           double *fanc, const double *p, const double *s, msk_wrapres *res)
+/* The section of an ellipsoid by the wrapping plane, in the plane's (u, v):
+ * the ellipse with centre c, half-axes al, be along (cos g, sin g) and
+ * (-sin g, cos g) (cg, sg = cos g, sin g).  sec_zeta maps (u, v) to the
+ * unit circle (the wrap's sidedness and nearness are affine invariants, so
+ * they are decided there). */
+typedef struct ell_section { double c[2], cg, sg, al, be; } ell_section;
+
+static void sec_zeta(const ell_section *S, double u, double v, double z[2])
 {
-	const double *a = w->dim;
-	double dp[3], ds[3], ep = -1, es = -1, d[3], e1[3], L;
-	for (int i = 0; i < 3; i++) {
-		dp[i] = p[i] / (a[i] * a[i]);
-		ds[i] = s[i] / (a[i] * a[i]);
-		ep += p[i] * dp[i];
-		es += s[i] * ds[i];
-	}
-	if (ep < -ELL_BAND || es < -ELL_BAND || (lift && (ep < 0 || es < 0))) {
-		/* OpenSim: an end point inside the object, no wrap.  The length
-		 * then jumps where the point crosses the surface: just outside,
-		 * a path that runs through the object wraps over it to the point,
-		 * just inside it is the straight chord (glmax1 over
-		 * Gmax_at_pelvis in msk's default model, +0.81 mm).  MSK_WRAP_LIFT
-		 * (msk's continuous rule): each end inside (also within the
-		 * surface band, so that nothing changes where a point crosses the
-		 * surface) is lifted onto its closest surface point, where the
-		 * path runs as if the point sat on the surface, and the segment
-		 * between the lifted ends is wrapped as usual.  Returned with
-		 * why = MSK_WRAPR_INSIDE, wrapped or not, with t1/t2 the lifted
-		 * ends when there is no wrap; lib/path.c adds the stretch from
-		 * the surface down to the point (its component along the path
-		 * there, 0 when wrapped). */
-		double pl[3], sl[3];
-		if (!lift) { nowrap(res, p, s, MSK_WRAPR_INSIDE); return; }
-		memcpy(pl, p, sizeof pl);
-		memcpy(sl, s, sizeof sl);
-		if (ep < 0) lift_point(a, p, pl);
-		if (es < 0) lift_point(a, s, sl);
-		if (msk_v3_dist(pl, sl) <= 1e-9 * (a[0] + a[1] + a[2])) {
-			nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
-			return;
-		}
-		wrap_ellipsoid(w, method, sampled, 0, cont, 0, NULL, pl, sl, res);
-		if (!res->wrapped) nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
-		res->why = MSK_WRAPR_INSIDE;
-		return;
-	}
-	{       /* OpenSim: P and S in the same direction from the centre */
-		double pn = msk_v3_norm(p), sn = msk_v3_norm(s);
-		if (pn > 0 && sn > 0 && fabs(msk_v3_dot(p, s) / (pn * sn) - 1) < 1e-4) {
-			nowrap(res, p, s, MSK_WRAPR_MISS);
-			return;
-		}
-	}
-	msk_v3_sub(s, p, d);
-	L = msk_v3_norm(d);
-	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
-	for (int i = 0; i < 3; i++) e1[i] = d[i] / L;
+	double du = u - S->c[0], dv = v - S->c[1];
+	z[0] = (S->cg * du + S->sg * dv) / S->al;
+	z[1] = (-S->sg * du + S->cg * dv) / S->be;
+}
+
+/* msk's rules on top of OpenSim's ellipsoid (msk_wrap_path's method bits) */
+typedef struct ell_rules { int method, sampled, lift, cont, alt; } ell_rules;
+
+/* Does the segment p -> p + d cross the ellipsoid with radii a?  dp, ds:
+ * D p and D s (D = diag(1/a^2)), ep, es: p'Dp - 1 and s'Ds - 1.  An end on
+ * the surface (within ELL_BAND) counts when the segment leaves it inwards.
+ * *l1 <= *l2: where the chord (p + l d)' D (p + l d) = 1 meets the surface,
+ * clipped to [0, 1]. */
+static int ell_chord_hits(const double *a, const double *dp, const double *ds, double ep, double es,
+                          const double *d, double *l1_out, double *l2_out)
+{
 	/* chord: (p + l d)' D (p + l d) = 1 */
 	double A = 0, B = 0, C = ep, disc, l1, l2;
 	for (int i = 0; i < 3; i++) {
@@ -1064,16 +1037,98 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	if (l1 > l2) { double t = l1; l1 = l2; l2 = t; }
 	if (!(onp || ons))
 		hit = hit && l1 > 0 && l1 < 1 && l2 > 0 && l2 < 1;
-	if (!hit) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
-	l1 = fmin(fmax(l1, 0), 1);
-	l2 = fmin(fmax(l2, 0), 1);
+	if (!hit) return 0;
+	*l1_out = fmin(fmax(l1, 0), 1);
+	*l2_out = fmin(fmax(l2, 0), 1);
+	return 1;
+}
+
+/* The arc of section S from angle th1 over dphi (on the unit circle) as
+ * the wrap's points in 3-D (the plane x = p + u e1 + v e2), its length,
+ * and its tangent points t1, t2. */
+static void ell_arc_points(const ell_section *S, const double *p, const double *e1, const double *e2,
+                           double th1, double dphi, msk_wrapres *res)
+{
+	const double al = S->al, be = S->be, cg = S->cg, sgn = S->sg, *c2 = S->c;
+	double phi = fabs(dphi);
+	res->arc = ellarc_len(al, be, th1, th1 + dphi);
+	res->npts = phi > 0 ? MSK_WRAP_NPTS : 2;
+	{
+		double co[MSK_WRAP_NPTS], si[MSK_WRAP_NPTS];
+		arc_trig(th1, dphi, res->npts, co, si);
+		for (int i = 0; i < res->npts; i++) {
+			double ca = al * co[i], sb = be * si[i];
+			double u = c2[0] + cg * ca - sgn * sb, v = c2[1] + sgn * ca + cg * sb;
+			for (int j = 0; j < 3; j++) res->pts[i][j] = p[j] + u * e1[j] + v * e2[j];
+		}
+	}
+	memcpy(res->t1, res->pts[0], sizeof res->t1);
+	memcpy(res->t2, res->pts[res->npts - 1], sizeof res->t2);
+}
+
+static void wrap_ellipsoid(const msk_wrap *w, ell_rules r, double *fanc, const double *p, const double *s,
+                           msk_wrapres *res)
+{
+	const double *a = w->dim;
+	double dp[3], ds[3], ep = -1, es = -1, d[3], e1[3], L;
+	for (int i = 0; i < 3; i++) {
+		dp[i] = p[i] / (a[i] * a[i]);
+		ds[i] = s[i] / (a[i] * a[i]);
+		ep += p[i] * dp[i];
+		es += s[i] * ds[i];
+	}
+	if (ep < -ELL_BAND || es < -ELL_BAND || (r.lift && (ep < 0 || es < 0))) {
+		/* OpenSim: an end point inside the object, no wrap.  The length
+		 * then jumps where the point crosses the surface: just outside,
+		 * a path that runs through the object wraps over it to the point,
+		 * just inside it is the straight chord (glmax1 over
+		 * Gmax_at_pelvis in msk's default model, +0.81 mm).  MSK_WRAP_LIFT
+		 * (msk's continuous rule): each end inside (also within the
+		 * surface band, so that nothing changes where a point crosses the
+		 * surface) is lifted onto its closest surface point, where the
+		 * path runs as if the point sat on the surface, and the segment
+		 * between the lifted ends is wrapped as usual.  Returned with
+		 * why = MSK_WRAPR_INSIDE, wrapped or not, with t1/t2 the lifted
+		 * ends when there is no wrap; lib/path.c adds the stretch from
+		 * the surface down to the point (its component along the path
+		 * there, 0 when wrapped). */
+		double pl[3], sl[3];
+		if (!r.lift) { nowrap(res, p, s, MSK_WRAPR_INSIDE); return; }
+		memcpy(pl, p, sizeof pl);
+		memcpy(sl, s, sizeof sl);
+		if (ep < 0) lift_point(a, p, pl);
+		if (es < 0) lift_point(a, s, sl);
+		if (msk_v3_dist(pl, sl) <= 1e-9 * (a[0] + a[1] + a[2])) {
+			nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
+			return;
+		}
+		ell_rules r0 = r;
+		r0.lift = 0; r0.alt = 0;
+		wrap_ellipsoid(w, r0, NULL, pl, sl, res);
+		if (!res->wrapped) nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
+		res->why = MSK_WRAPR_INSIDE;
+		return;
+	}
+	{       /* OpenSim: P and S in the same direction from the centre */
+		double pn = msk_v3_norm(p), sn = msk_v3_norm(s);
+		if (pn > 0 && sn > 0 && fabs(msk_v3_dot(p, s) / (pn * sn) - 1) < 1e-4) {
+			nowrap(res, p, s, MSK_WRAPR_MISS);
+			return;
+		}
+	}
+	msk_v3_sub(s, p, d);
+	L = msk_v3_norm(d);
+	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
+	for (int i = 0; i < 3; i++) e1[i] = d[i] / L;
+	double l1, l2;
+	if (!ell_chord_hits(a, dp, ds, ep, es, d, &l1, &l2)) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
 	double r1[3], r2[3], c1[3];
 	msk_v3_axpy(p, l1, d, r1);
 	msk_v3_axpy(p, l2, d, r2);
 	int hasalt = 0;
 	double fan0[4] = {0, 0, 0, 0};
 	if (!fanc) fanc = fan0;
-	int flipped = ell_c1(w, method, sampled, cont, alt, a, e1, r1, r2, c1, cont && !alt ? &hasalt : NULL, fanc);
+	int flipped = ell_c1(w, r.method, r.sampled, r.cont, r.alt, a, e1, r1, r2, c1, r.cont && !r.alt ? &hasalt : NULL, fanc);
 	int grazing = flipped != 1 && (l2 - l1) * L < 1e-4 * (a[0] + a[1] + a[2]) / 3;
 
 	/* wrapping plane x = p + u e1 + v e2, with c1 at v > 0 */
@@ -1105,17 +1160,12 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	double lam0 = m00 * cg * cg + 2 * m01 * cg * sgn + m11 * sgn * sgn;
 	double lam1 = m00 + m11 - lam0;
 	double al = sqrt(k / lam0), be = sqrt(k / lam1);
-	/* zeta: section -> unit circle */
-#define ZETA(z, u, v) do { double du_ = (u) - c2[0], dv_ = (v) - c2[1]; \
-	(z)[0] = (cg * du_ + sgn * dv_) / al; (z)[1] = (-sgn * du_ + cg * dv_) / be; } while (0)
+	ell_section S = { { c2[0], c2[1] }, cg, sgn, al, be };
 	double zp[2], zs[2], zc[2], uc[3];
 	msk_v3_sub(c1, p, uc);
-	ZETA(zp, 0.0, 0.0);
-	ZETA(zs, L, 0.0);
-	ZETA(zc, msk_v3_dot(uc, e1), msk_v3_dot(uc, e2));
-#undef ZETA
-#define ZETA2(z, u, v) do { double du_ = (u) - c2[0], dv_ = (v) - c2[1]; \
-	(z)[0] = (cg * du_ + sgn * dv_) / al; (z)[1] = (-sgn * du_ + cg * dv_) / be; } while (0)
+	sec_zeta(&S, 0.0, 0.0, zp);
+	sec_zeta(&S, L, 0.0, zs);
+	sec_zeta(&S, msk_v3_dot(uc, e1), msk_v3_dot(uc, e2), zc);
 	double dzx = zs[0] - zp[0], dzy = zs[1] - zp[1], nz[2] = {-dzy, dzx};
 	if (nz[0] * (zc[0] - zp[0]) + nz[1] * (zc[1] - zp[1]) < 0) { nz[0] = -nz[0]; nz[1] = -nz[1]; }
 	t = hypot(nz[0], nz[1]);
@@ -1147,9 +1197,9 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		if (flipped == 2) {     /* axial, from the chord ends */
 			double z1[2], z2[2], u[3];
 			msk_v3_sub(r1, p, u);
-			ZETA2(z1, msk_v3_dot(u, e1), msk_v3_dot(u, e2));
+			sec_zeta(&S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z1);
 			msk_v3_sub(r2, p, u);
-			ZETA2(z2, msk_v3_dot(u, e1), msk_v3_dot(u, e2));
+			sec_zeta(&S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z2);
 			g1 = atan2(z1[1], z1[0]);
 			g2 = atan2(z2[1], z2[0]);
 		}
@@ -1179,11 +1229,7 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		memset(a0, 0, sizeof a0);
 		a0[im] = msk_v3_dot(vs, p) / vs[im];
 		msk_v3_sub(a0, p, ua);
-		{
-			double du_ = msk_v3_dot(ua, e1) - c2[0], dv_ = msk_v3_dot(ua, e2) - c2[1];
-			za[0] = (cg * du_ + sgn * dv_) / al;
-			za[1] = (-sgn * du_ + cg * dv_) / be;
-		}
+		sec_zeta(&S, msk_v3_dot(ua, e1), msk_v3_dot(ua, e2), za);
 		/* the arc's side of its chord: z . m > cos(phi/2), m its midpoint */
 		double tm = th1 + dir * 0.5 * phi, chord = 2 * sin(0.5 * phi);
 		double ch = chord * sqrt(al * al * pow(sin(tm), 2) + be * be * pow(cos(tm), 2));
@@ -1203,20 +1249,7 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		}
 	}
 arc:
-#undef ZETA2
-	res->arc = ellarc_len(al, be, th1, th1 + dir * phi);
-	res->npts = phi > 0 ? MSK_WRAP_NPTS : 2;
-	{
-		double co[MSK_WRAP_NPTS], si[MSK_WRAP_NPTS];
-		arc_trig(th1, dir * phi, res->npts, co, si);
-		for (int i = 0; i < res->npts; i++) {
-			double ca = al * co[i], sb = be * si[i];
-			double u = c2[0] + cg * ca - sgn * sb, v = c2[1] + sgn * ca + cg * sb;
-			for (int j = 0; j < 3; j++) res->pts[i][j] = p[j] + u * e1[j] + v * e2[j];
-		}
-	}
-	memcpy(res->t1, res->pts[0], sizeof res->t1);
-	memcpy(res->t2, res->pts[res->npts - 1], sizeof res->t2);
+	ell_arc_points(&S, p, e1, e2, th1, dir * phi, res);
 	finish(res, p, s);
 	res->mandatory = 1;     /* OpenSim's WrapEllipsoid: always mandatoryWrap */
 	if (hasalt) {
@@ -1227,7 +1260,9 @@ arc:
 		 * changes where sv crosses the axis (glmax2 of the default model:
 		 * up to -0.98 mm at hip flexion 100-112 deg) */
 		msk_wrapres r2_;
-		wrap_ellipsoid(w, method, sampled, 0, cont, 1, fanc, p, s, &r2_);
+		ell_rules ra = r;
+		ra.lift = 0; ra.alt = 1;
+		wrap_ellipsoid(w, ra, fanc, p, s, &r2_);
 		if (r2_.wrapped && r2_.len < res->len) *res = r2_;
 	}
 }
@@ -1266,7 +1301,11 @@ int msk_wrap_path(const msk_wrap *w, int method, const double p[3],
 	switch (w->type) {
 	case MSK_WRAP_SPHERE: wrap_sphere(w, p, s, res); break;
 	case MSK_WRAP_CYLINDER: wrap_cylinder(w, p, s, res); break;
-	default: wrap_ellipsoid(w, method, sampled, lift, cont, 0, NULL, p, s, res); break;
+	default: {
+		ell_rules r = { method, sampled, lift, cont, 0 };
+		wrap_ellipsoid(w, r, NULL, p, s, res);
+		break;
+	}
 	}
 	return MSK_OK;
 }
