@@ -1066,6 +1066,105 @@ static void ell_arc_points(const ell_section *S, const double *p, const double *
 	memcpy(res->t2, res->pts[res->npts - 1], sizeof res->t2);
 }
 
+/* The arc of the section from tangent point th1 over phi in direction dir
+ * (on the unit circle, zp, zs, zc: P, S and the Frans point c1 there),
+ * by OpenSim's choice (below) or, grazing, the taut arc over the small
+ * cap.  flipped, r1, r2: ell_c1's answer and the chord's ends (axial
+ * case); p, e1, e2: the wrapping plane. */
+static void ell_choose_arc(const msk_wrap *w, const ell_section *S, int flipped, int grazing,
+                           const double *zp, const double *zs, const double *zc,
+                           const double *p, const double *e1, const double *e2, const double *r1, const double *r2,
+                           double *th1_out, double *phi_out, int *dir_out)
+{
+	const double al = S->al, be = S->be;
+	double t, nz[2];
+	double dzx = zs[0] - zp[0], dzy = zs[1] - zp[1];
+	nz[0] = -dzy; nz[1] = dzx;
+	if (nz[0] * (zc[0] - zp[0]) + nz[1] * (zc[1] - zp[1]) < 0) { nz[0] = -nz[0]; nz[1] = -nz[1]; }
+	t = hypot(nz[0], nz[1]);
+	nz[0] /= t; nz[1] /= t;
+	/* OpenSim's choice (WrapEllipsoid::wrapLine, CalcDistanceOnEllipsoid):
+	 * - each tangent point is the one (of the two from P, of the two from S)
+	 *   nearest to c1: OpenSim's Levenberg-Marquardt search starts at c1
+	 *   and ends in the nearest solution.  Mostly both lie on c1's side of
+	 *   P-S; near the onset of wrapping c1 may lie on the big cap while the
+	 *   tangent points are those of the small one;
+	 * - the arc between them is the one that subtends less than pi at a0,
+	 *   the point where the plane meets the ellipsoid axis most normal to
+	 *   it, i.e. the arc on the side of the chord t1-t2 away from a0 (when
+	 *   a0 is inside the section and the chord is 1 mm or more; else the
+	 *   shorter one: OpenSim then takes the chord).  That is the taut arc
+	 *   unless a0 lies beyond the chord (c1 on the big cap): then OpenSim's
+	 *   path runs the other way round, across P-S (kept: OpenSim's length);
+	 * - with a quadrant, an arc that leaves t1 back towards P or reaches t2
+	 *   from S's side is replaced by the other one ("far side wrap").
+	 * Sidedness and nearness along the section are affine-invariant, so all
+	 * of it is decided on the unit circle (zeta). */
+	double th1, th2, phi;
+	int dir;
+	{
+		double gc = atan2(zc[1], zc[0]), rp = hypot(zp[0], zp[1]), rs = hypot(zs[0], zs[1]);
+		double ap = atan2(zp[1], zp[0]), as = atan2(zs[1], zs[0]);
+		double bp = rp > 1 ? acos(1 / rp) : 0, bs = rs > 1 ? acos(1 / rs) : 0;
+		double g1 = gc, g2 = gc;
+		if (flipped == 2) {     /* axial, from the chord ends */
+			double z1[2], z2[2], u[3];
+			msk_v3_sub(r1, p, u);
+			sec_zeta(S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z1);
+			msk_v3_sub(r2, p, u);
+			sec_zeta(S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z2);
+			g1 = atan2(z1[1], z1[0]);
+			g2 = atan2(z2[1], z2[0]);
+		}
+		th1 = fabs(remainder(ap + bp - g1, TWO_PI)) <= fabs(remainder(ap - bp - g1, TWO_PI)) ? ap + bp : ap - bp;
+		th2 = fabs(remainder(as + bs - g2, TWO_PI)) <= fabs(remainder(as - bs - g2, TWO_PI)) ? as + bs : as - bs;
+	}
+	if (grazing) {
+		/* P-S barely enters (chord < 1e-4 of the radii): the wrapping plane
+		 * through c1 is ill-conditioned there (c1 within rounding of P-S,
+		 * OpenSim's own length jumps by up to ~0.1 mm at single points);
+		 * take the taut arc over the small cap, which keeps the length and
+		 * its slope continuous where wrapping starts. */
+		double no[2] = {-dzy, dzx};
+		if (no[0] * zp[0] + no[1] * zp[1] < 0) { no[0] = -no[0]; no[1] = -no[1]; }
+		phi = circ_wrap(zp, zs, no, &th1, &th2, &dir);
+		goto done;
+	}
+	double ccw = th2 - th1 - TWO_PI * floor((th2 - th1) / TWO_PI);   /* [0, 2pi) */
+	/* the shorter arc first */
+	if (ccw <= MSK_PI) { phi = ccw; dir = 1; } else { phi = TWO_PI - ccw; dir = -1; }
+	{
+		double vs[3], a0[3], ua[3], za[2];
+		int im = 0;
+		msk_v3_cross(e1, e2, vs);
+		for (int i = 1; i < 3; i++)
+			if (fabs(vs[i]) > fabs(vs[im])) im = i;
+		memset(a0, 0, sizeof a0);
+		a0[im] = msk_v3_dot(vs, p) / vs[im];
+		msk_v3_sub(a0, p, ua);
+		sec_zeta(S, msk_v3_dot(ua, e1), msk_v3_dot(ua, e2), za);
+		/* the arc's side of its chord: z . m > cos(phi/2), m its midpoint */
+		double tm = th1 + dir * 0.5 * phi, chord = 2 * sin(0.5 * phi);
+		double ch = chord * sqrt(al * al * pow(sin(tm), 2) + be * be * pow(cos(tm), 2));
+		if (hypot(za[0], za[1]) < 1 && ch >= 0.001 &&
+		    za[0] * cos(tm) + za[1] * sin(tm) > cos(0.5 * phi)) {
+			phi = TWO_PI - phi;     /* a0 on the short arc's side */
+			dir = -dir;
+		}
+	}
+	if (w->quad_axis >= 0 && w->quad_sign) {
+		/* travel direction at t1 along P->t1, and at t2 along t2->S */
+		double g1 = dir * (-sin(th1) * (cos(th1) - zp[0]) + cos(th1) * (sin(th1) - zp[1]));
+		double g2 = dir * (-sin(th2) * (zs[0] - cos(th2)) + cos(th2) * (zs[1] - sin(th2)));
+		if (g1 < 0 || g2 < 0) {
+			phi = TWO_PI - phi;
+			dir = -dir;
+		}
+	}
+done:
+	*th1_out = th1; *phi_out = phi; *dir_out = dir;
+}
+
 static void wrap_ellipsoid(const msk_wrap *w, ell_rules r, double *fanc, const double *p, const double *s,
                            msk_wrapres *res)
 {
@@ -1166,89 +1265,9 @@ static void wrap_ellipsoid(const msk_wrap *w, ell_rules r, double *fanc, const d
 	sec_zeta(&S, 0.0, 0.0, zp);
 	sec_zeta(&S, L, 0.0, zs);
 	sec_zeta(&S, msk_v3_dot(uc, e1), msk_v3_dot(uc, e2), zc);
-	double dzx = zs[0] - zp[0], dzy = zs[1] - zp[1], nz[2] = {-dzy, dzx};
-	if (nz[0] * (zc[0] - zp[0]) + nz[1] * (zc[1] - zp[1]) < 0) { nz[0] = -nz[0]; nz[1] = -nz[1]; }
-	t = hypot(nz[0], nz[1]);
-	nz[0] /= t; nz[1] /= t;
-	/* OpenSim's choice (WrapEllipsoid::wrapLine, CalcDistanceOnEllipsoid):
-	 * - each tangent point is the one (of the two from P, of the two from S)
-	 *   nearest to c1: OpenSim's Levenberg-Marquardt search starts at c1
-	 *   and ends in the nearest solution.  Mostly both lie on c1's side of
-	 *   P-S; near the onset of wrapping c1 may lie on the big cap while the
-	 *   tangent points are those of the small one;
-	 * - the arc between them is the one that subtends less than pi at a0,
-	 *   the point where the plane meets the ellipsoid axis most normal to
-	 *   it, i.e. the arc on the side of the chord t1-t2 away from a0 (when
-	 *   a0 is inside the section and the chord is 1 mm or more; else the
-	 *   shorter one: OpenSim then takes the chord).  That is the taut arc
-	 *   unless a0 lies beyond the chord (c1 on the big cap): then OpenSim's
-	 *   path runs the other way round, across P-S (kept: OpenSim's length);
-	 * - with a quadrant, an arc that leaves t1 back towards P or reaches t2
-	 *   from S's side is replaced by the other one ("far side wrap").
-	 * Sidedness and nearness along the section are affine-invariant, so all
-	 * of it is decided on the unit circle (zeta). */
-	double th1, th2, phi;
+	double th1, phi;
 	int dir;
-	{
-		double gc = atan2(zc[1], zc[0]), rp = hypot(zp[0], zp[1]), rs = hypot(zs[0], zs[1]);
-		double ap = atan2(zp[1], zp[0]), as = atan2(zs[1], zs[0]);
-		double bp = rp > 1 ? acos(1 / rp) : 0, bs = rs > 1 ? acos(1 / rs) : 0;
-		double g1 = gc, g2 = gc;
-		if (flipped == 2) {     /* axial, from the chord ends */
-			double z1[2], z2[2], u[3];
-			msk_v3_sub(r1, p, u);
-			sec_zeta(&S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z1);
-			msk_v3_sub(r2, p, u);
-			sec_zeta(&S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z2);
-			g1 = atan2(z1[1], z1[0]);
-			g2 = atan2(z2[1], z2[0]);
-		}
-		th1 = fabs(remainder(ap + bp - g1, TWO_PI)) <= fabs(remainder(ap - bp - g1, TWO_PI)) ? ap + bp : ap - bp;
-		th2 = fabs(remainder(as + bs - g2, TWO_PI)) <= fabs(remainder(as - bs - g2, TWO_PI)) ? as + bs : as - bs;
-	}
-	if (grazing) {
-		/* P-S barely enters (chord < 1e-4 of the radii): the wrapping plane
-		 * through c1 is ill-conditioned there (c1 within rounding of P-S,
-		 * OpenSim's own length jumps by up to ~0.1 mm at single points);
-		 * take the taut arc over the small cap, which keeps the length and
-		 * its slope continuous where wrapping starts. */
-		double no[2] = {-dzy, dzx};
-		if (no[0] * zp[0] + no[1] * zp[1] < 0) { no[0] = -no[0]; no[1] = -no[1]; }
-		phi = circ_wrap(zp, zs, no, &th1, &th2, &dir);
-		goto arc;
-	}
-	double ccw = th2 - th1 - TWO_PI * floor((th2 - th1) / TWO_PI);   /* [0, 2pi) */
-	/* the shorter arc first */
-	if (ccw <= MSK_PI) { phi = ccw; dir = 1; } else { phi = TWO_PI - ccw; dir = -1; }
-	{
-		double vs[3], a0[3], ua[3], za[2];
-		int im = 0;
-		msk_v3_cross(e1, e2, vs);
-		for (int i = 1; i < 3; i++)
-			if (fabs(vs[i]) > fabs(vs[im])) im = i;
-		memset(a0, 0, sizeof a0);
-		a0[im] = msk_v3_dot(vs, p) / vs[im];
-		msk_v3_sub(a0, p, ua);
-		sec_zeta(&S, msk_v3_dot(ua, e1), msk_v3_dot(ua, e2), za);
-		/* the arc's side of its chord: z . m > cos(phi/2), m its midpoint */
-		double tm = th1 + dir * 0.5 * phi, chord = 2 * sin(0.5 * phi);
-		double ch = chord * sqrt(al * al * pow(sin(tm), 2) + be * be * pow(cos(tm), 2));
-		if (hypot(za[0], za[1]) < 1 && ch >= 0.001 &&
-		    za[0] * cos(tm) + za[1] * sin(tm) > cos(0.5 * phi)) {
-			phi = TWO_PI - phi;     /* a0 on the short arc's side */
-			dir = -dir;
-		}
-	}
-	if (w->quad_axis >= 0 && w->quad_sign) {
-		/* travel direction at t1 along P->t1, and at t2 along t2->S */
-		double g1 = dir * (-sin(th1) * (cos(th1) - zp[0]) + cos(th1) * (sin(th1) - zp[1]));
-		double g2 = dir * (-sin(th2) * (zs[0] - cos(th2)) + cos(th2) * (zs[1] - sin(th2)));
-		if (g1 < 0 || g2 < 0) {
-			phi = TWO_PI - phi;
-			dir = -dir;
-		}
-	}
-arc:
+	ell_choose_arc(w, &S, flipped, grazing, zp, zs, zc, p, e1, e2, r1, r2, &th1, &phi, &dir);
 	ell_arc_points(&S, p, e1, e2, th1, dir * phi, res);
 	finish(res, p, s);
 	res->mandatory = 1;     /* OpenSim's WrapEllipsoid: always mandatoryWrap */
