@@ -329,6 +329,20 @@ static inline void closest_reg_n(int n, const double *a, const double *u, double
 static void closest_reg_ellipsoid(const double *a, const double *u, double *x, double *warm) { closest_reg_n(3, a, u, x, warm); }
 static void closest_reg_ellipse(const double *a, const double *u, double *x) { closest_reg_n(2, a, u, x, NULL); }
 
+/* closest_on_ellipse's case u near 0: on the y axis when a >= b or v is
+ * beyond the evolute's cusp, else the off-axis pair (x > 0 taken) */
+static void closest_u_near_0(double a, double b, double u, double v, double *x, double *y)
+{
+	if (a >= b || fabs(v) >= b - a * a / b) {
+		*x = u; *y = v >= 0 ? b : -b;
+	} else {
+		double q;
+		*y = b * b * v / (b * b - a * a);
+		q = *y / b;
+		*x = a * sqrt(fabs(1 - q * q));
+	}
+}
+
 /* Closest point (x, y) on (x/a)^2 + (y/b)^2 = 1 to (u, v); tol: "near 0". */
 static void closest_on_ellipse(double a, double b, double u, double v, double *x, double *y, double tol)
 {
@@ -338,28 +352,8 @@ static void closest_on_ellipse(double a, double b, double u, double v, double *x
 		else { *x = u; *y = v < 0 ? -b : b; }
 		return;
 	}
-	if (nx) {
-		if (a >= b || fabs(v) >= b - a * a / b) {
-			*x = u; *y = v >= 0 ? b : -b;
-		} else {
-			double q;
-			*y = b * b * v / (b * b - a * a);
-			q = *y / b;
-			*x = a * sqrt(fabs(1 - q * q));
-		}
-		return;
-	}
-	if (ny) {
-		if (b >= a || fabs(u) >= a - b * b / a) {
-			*x = u >= 0 ? a : -a; *y = v;
-		} else {
-			double q;
-			*x = a * a * u / (a * a - b * b);
-			q = *x / a;
-			*y = b * sqrt(fabs(1 - q * q));
-		}
-		return;
-	}
+	if (nx) { closest_u_near_0(a, b, u, v, x, y); return; }
+	if (ny) { closest_u_near_0(b, a, v, u, y, x); return; }   /* the same with the axes swapped */
 	double aa[2] = {a, b}, uu[2] = {u, v}, xx[2];
 	closest_reg_ellipse(aa, uu, xx);
 	*x = xx[0]; *y = xx[1];
