@@ -18,7 +18,7 @@
 
 #include <ode/ode.h>
 
-#define PI 3.14159265358979323846
+#define PI MSK_PI
 
 struct msk_scene_ode {
 	dGeomID sphere;
@@ -26,7 +26,7 @@ struct msk_scene_ode {
 	int n;
 };
 
-static double dot(const double a[3], const double b[3]) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
 
 void msk_contact_par_default(msk_contact_par *p)
 {
@@ -62,14 +62,14 @@ int msk_contact_par_check(const msk_contact_par *p, msk_err *err)
 double msk_contact_force(const msk_contact_par *p, double r, double d, const double n[3],
                          const double v[3], double f[3])
 {
-	double vn = -dot(v, n), vt[3], k, fh, fhs, fhc, vs, vr, ff;
+	double vn = -msk_v3_dot(v, n), vt[3], k, fh, fhs, fhc, vs, vr, ff;
 	int i;
 	for (i = 0; i < 3; i++) vt[i] = v[i] + vn * n[i];
 	k = 0.5 * pow(p->stiffness, 2.0 / 3.0);
 	fh = (4.0 / 3.0) * k * sqrt(r * k) * pow(sqrt(d * d + p->cf), 1.5);
 	fhs = fh * (0.5 + 0.5 * tanh(p->bd * d));
 	fhc = fhs * (1 + 1.5 * p->dissipation * vn) * (0.5 + 0.5 * tanh(p->bv * (vn + 2 / (3 * p->dissipation))));
-	vs = sqrt(dot(vt, vt) + p->cf);
+	vs = sqrt(msk_v3_dot(vt, vt) + p->cf);
 	vr = vs / p->vt;
 	ff = fhc * ((vr < 1 ? vr : 1) * (p->mu_d + 2 * (p->mu_s - p->mu_d) / (1 + vr * vr)) + p->mu_v * vs);
 	for (i = 0; i < 3; i++) f[i] = fhc * n[i] - ff * vt[i] / vs;
@@ -79,7 +79,7 @@ double msk_contact_force(const msk_contact_par *p, double r, double d, const dou
 void msk_contact_force_lin(const msk_contact_par *p, double r, double d, const double n[3],
                            const double v[3], msk_contact_lin *o)
 {
-	double vn = -dot(v, n), vt[3], k, A, e, fh, dfh, T, dT, fhs, dfhs, c = p->dissipation;
+	double vn = -msk_v3_dot(v, n), vt[3], k, A, e, fh, dfh, T, dT, fhs, dfhs, c = p->dissipation;
 	double hc, S, dS, vs, vr, gm, dg, kk, dk, a, vtn;
 	int i;
 	for (i = 0; i < 3; i++) vt[i] = v[i] + vn * n[i];
@@ -100,7 +100,7 @@ void msk_contact_force_lin(const msk_contact_par *p, double r, double d, const d
 	o->dfn_dd = dfhs * hc * S;
 	o->dfn_dvn = fhs * (1.5 * c * S + hc * dS);
 	/* friction: |ft| = fn g(vs) |vt| / vs, g(vs) = min(vr, 1) (mu_d + 2 (mu_s - mu_d) / (1 + vr^2)) + mu_v vs */
-	vtn = sqrt(dot(vt, vt));
+	vtn = sqrt(msk_v3_dot(vt, vt));
 	vs = sqrt(vtn * vtn + p->cf);
 	vr = vs / p->vt;
 	if (vr < 1) {
@@ -122,9 +122,9 @@ void msk_contact_force_lin(const msk_contact_par *p, double r, double d, const d
 		/* any tangent */
 		double ax[3] = { 1, 0, 0 }, q;
 		if (fabs(n[0]) > 0.9) { ax[0] = 0; ax[1] = 1; }
-		q = dot(ax, n);
+		q = msk_v3_dot(ax, n);
 		for (i = 0; i < 3; i++) o->t1[i] = ax[i] - q * n[i];
-		q = sqrt(dot(o->t1, o->t1));
+		q = sqrt(msk_v3_dot(o->t1, o->t1));
 		for (i = 0; i < 3; i++) o->t1[i] /= q;
 	}
 }
@@ -232,7 +232,7 @@ int msk_scene_add_box(msk_scene *s, const double c[3], const double size[3], dou
 double msk_scene_height(const msk_scene *s, const double x[3])
 {
 	double d[3] = { x[0] - s->p0[0], x[1] - s->p0[1], x[2] - s->p0[2] };
-	return dot(d, s->n);
+	return msk_v3_dot(d, s->n);
 }
 
 int msk_scene_sphere(msk_scene *s, const double c[3], double r, msk_contact_pt *out, int max)
@@ -265,8 +265,8 @@ int msk_scene_sphere(msk_scene *s, const double c[3], double r, msk_contact_pt *
 			double d = g.depth - MSK_CONTACT_MARGIN, nn[3], len;
 			double cp[3] = { c[0] - g.pos[0], c[1] - g.pos[1], c[2] - g.pos[2] };
 			for (k = 0; k < 3; k++) nn[k] = g.normal[k];
-			if (dot(nn, cp) < 0) for (k = 0; k < 3; k++) nn[k] = -nn[k];
-			len = sqrt(dot(nn, nn));
+			if (msk_v3_dot(nn, cp) < 0) for (k = 0; k < 3; k++) nn[k] = -nn[k];
+			len = sqrt(msk_v3_dot(nn, nn));
 			if (!(len > 0)) continue;
 			for (k = 0; k < 3; k++) {
 				p->n[k] = nn[k] / len;
@@ -366,7 +366,7 @@ double msk_contact_cop(const msk_scene *s, int n, const double (*x)[3], const do
 		msk_v3_cross(x[i], f[i], c);
 		for (k = 0; k < 3; k++) { F[k] += f[i][k]; M[k] += c[k]; xm[k] += x[i][k] / (n > 0 ? n : 1); }
 	}
-	Fn = dot(F, s->n);
+	Fn = msk_v3_dot(F, s->n);
 	/* moment about the plane point p0: M0 = M - p0 x F */
 	msk_v3_cross(s->p0, F, a);
 	for (k = 0; k < 3; k++) m0[k] = M[k] - a[k];
@@ -384,7 +384,7 @@ double msk_contact_cop(const msk_scene *s, int n, const double (*x)[3], const do
 	{
 		double d[3] = { P[0] - s->p0[0], P[1] - s->p0[1], P[2] - s->p0[2] }, c[3];
 		msk_v3_cross(d, F, c);
-		*T = dot(m0, s->n) - dot(c, s->n);
+		*T = msk_v3_dot(m0, s->n) - msk_v3_dot(c, s->n);
 	}
 	return Fn;
 }

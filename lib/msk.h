@@ -91,6 +91,7 @@ typedef struct msk_progress {
 void msk_progress_start(msk_progress *p, const char *what, const char *unit, double total, double every);
 const char *msk_progress_line(msk_progress *p, double done);
 
+#include "msk_util.h"
 #include "msk_table.h"
 #include "msk_model.h"
 #include "msk_motion.h"

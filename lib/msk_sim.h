@@ -96,6 +96,14 @@ typedef struct msk_sim_opts {
 } msk_sim_opts;
 
 #define MSK_SIM_STEP 0.001
+/* msk_sim_new refuses an initial coordinate beyond +-MSK_SIM_Q_MAX (rad or
+ * m) and an initial speed beyond speed_max (MSK_ERANGE, naming it); an
+ * error of the physics engine (ODE) is MSK_EDIVERGE with its message, never
+ * an abort. */
+#define MSK_SIM_Q_MAX 1000.0
+/* The most steps a run takes (1e12: 31 years of simulated time at 1 ms):
+ * the bound for step counts derived from user numbers (msk_step_count). */
+#define MSK_SIM_MAX_STEPS 1000000000000L
 #define MSK_SIM_FAST_STEP 0.004     /* default step of the fast mode, s */
 #define MSK_SIM_PATH_TOL (0.5 * 3.14159265358979323846 / 180)
 #define MSK_SIM_STOP_K 2000.0
@@ -141,6 +149,16 @@ void msk_sim_free(msk_sim *s);
  * latter); the value at the step's end shifts the input by h/2 (an O(h)
  * error: under pulse trains 1.5 deg at 2.5 ms in fast mode). */
 void msk_sim_set_excitation(msk_sim *s, const double *u);
+/* The input rule of a step (the one place it is written): the step from
+ * time t to t + h holds the input at its midpoint.  msk_sim_input_time is
+ * that midpoint for the next step of s, msk_sim_time(s) + h / 2 (a tool
+ * whose input clock starts at t0 adds t0).  msk_sim_input_at interpolates
+ * the input there between two samples, ua at ta and ub at ta + span:
+ * u[k] = (1 - w) ua[k] + w ub[k], w = (t - ta) / span clipped to [0, 1]
+ * (1 when span <= 0), for k in idx[0..n-1], or 0..n-1 when idx is NULL. */
+double msk_sim_input_time(const msk_sim *s);
+void msk_sim_input_at(double t, double ta, const double *ua, double span, const double *ub,
+                      int n, const int *idx, double *u);
 /* Set excitations, activations = clip(u) and fibres in static equilibrium at
  * the current posture (the start of a run).  0 or MSK_E*. */
 int msk_sim_start(msk_sim *s, const double *u, msk_err *err);

@@ -187,16 +187,16 @@ void sim_contact_forces(msk_sim *s)
 				int r2, k2;
 				msk_v3_cross(cp[j].n, L.t1, t2);
 				for (k2 = 0; k2 < 3; k2++) { dir[0][k2] = cp[j].n[k2]; dir[1][k2] = L.t1[k2]; dir[2][k2] = t2[k2]; }
-				vs = dot(v, cp[j].n);
-				v1 = dot(v, L.t1);
-				v2 = dot(v, t2);
+				vs = msk_v3_dot(v, cp[j].n);
+				v1 = msk_v3_dot(v, L.t1);
+				v2 = msk_v3_dot(v, t2);
 				/* normal: centred damping, stiffness on the speed change */
 				g = 0.5 * L.dfn_dvn + 0.5 * s->h * L.dfn_dd;
 				g3[0] = g > 1e-9 ? g : 1e-9;
 				g3[1] = L.c1;
 				g3[2] = L.c2;
 				vel[0] = vs; vel[1] = v1; vel[2] = v2;
-				f3[0] = L.fn; f3[1] = dot(L.ft, L.t1); f3[2] = 0;
+				f3[0] = L.fn; f3[1] = msk_v3_dot(L.ft, L.t1); f3[2] = 0;
 				for (r2 = 0; r2 < 3; r2++) {
 					dJointID jd;
 					double a2[3], tgt = 1 + s->h * (vel[r2] + f3[r2] / g3[r2]);
@@ -261,7 +261,7 @@ static void gather(const msk_sim *s)
 	for (ci = 0; ci < c->nc; ci++) {
 		int sp = c->csph[ci];
 		const double *f = c->cfe[ci];
-		double fn = dot(f, c->cn[ci]);
+		double fn = msk_v3_dot(f, c->cn[ci]);
 		for (k = 0; k < 3; k++) c->f[sp][k] += f[k];
 		w[sp] += fabs(fn);
 	}
@@ -272,7 +272,7 @@ static void gather(const msk_sim *s)
 			double fn;
 			if (c->csph[ci] != i) continue;
 			f = c->cfe[ci];
-			fn = fabs(dot(f, c->cn[ci]));
+			fn = fabs(msk_v3_dot(f, c->cn[ci]));
 			for (k = 0; k < 3; k++) xs[k] += fn * c->cx[ci][k];
 			ws += fn;
 		}
@@ -283,7 +283,7 @@ static void gather(const msk_sim *s)
 			for (ci = 0; ci < c->nc; ci++)
 				if (c->csph[ci] == i) {
 					const double *f = c->cfe[ci];
-					fnt += dot(f, c->cn[ci]);
+					fnt += msk_v3_dot(f, c->cn[ci]);
 				}
 			w[i] = fnt;
 		}

@@ -258,4 +258,15 @@ const char *msk_progress_line(msk_progress *p, double done)
 		else snprintf(p->line, sizeof p->line, "%s: %.4g of %.4g %s (0 %%), %.1f s", p->what, done, p->total, p->unit, el);
 	} else snprintf(p->line, sizeof p->line, "%s: %.4g %s, %.1f s", p->what, done, p->unit, el);
 	return p->line;
+
+}
+
+int msk_step_count(double span, double step, double slack, long max, long *n)
+{
+	double c;
+	if (!isfinite(span) || !isfinite(step) || !(step > 0) || !isfinite(slack)) return MSK_ERANGE;
+	c = floor(span / step + slack);
+	if (!(c >= 0) || !(c <= (double)max) || !(c < 9e18)) return MSK_ERANGE;
+	*n = (long)c;
+	return MSK_OK;
 }

@@ -77,8 +77,7 @@
 
 #include "msk.h"
 
-#define PI 3.14159265358979323846
-#define TWO_PI (2.0 * PI)
+#define TWO_PI (2.0 * MSK_PI)
 
 /* OpenSim WrapEllipsoid constants */
 #define MU_BLEND_MIN 0.7073
@@ -88,33 +87,7 @@
 #define ELL_BAND 1e-4           /* |sum (x/a)^2 - 1| below this: on the surface */
 #define ROUND_BAND 1e-9         /* same for sphere/cylinder, relative to r */
 
-/* ---- small vector helpers ---- */
-static double dot3(const double *a, const double *b)
-{
-	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-static double norm3(const double *a) { return sqrt(dot3(a, a)); }
-static void sub3(double *r, const double *a, const double *b)
-{
-	r[0] = a[0] - b[0]; r[1] = a[1] - b[1]; r[2] = a[2] - b[2];
-}
-static void axpy3(double *r, const double *a, double t, const double *b)
-{
-	r[0] = a[0] + t * b[0]; r[1] = a[1] + t * b[1]; r[2] = a[2] + t * b[2];
-}
-static void cross3(double *r, const double *a, const double *b)
-{
-	double x = a[1] * b[2] - a[2] * b[1];
-	double y = a[2] * b[0] - a[0] * b[2];
-	double z = a[0] * b[1] - a[1] * b[0];
-	r[0] = x; r[1] = y; r[2] = z;
-}
-static double dist3(const double *a, const double *b)
-{
-	double d[3];
-	sub3(d, a, b);
-	return norm3(d);
-}
+/* ---- small vector helpers (msk_util.h) ---- */
 static int dsign(double a) { return a >= 0.0 ? 1 : -1; }  /* OpenSim's DSIGN */
 
 /* A unit vector normal to the unit vector e, in the direction of pref when
@@ -124,10 +97,10 @@ static void perp_unit(double *n, const double *e, const double *pref)
 {
 	double t, ax[3] = {0, 0, 0};
 	if (pref) {
-		t = dot3(pref, e);
-		axpy3(n, pref, -t, e);
-		t = norm3(n);
-		if (t > 1e-6 * norm3(pref)) {
+		t = msk_v3_dot(pref, e);
+		msk_v3_axpy(pref, -t, e, n);
+		t = msk_v3_norm(n);
+		if (t > 1e-6 * msk_v3_norm(pref)) {
 			n[0] /= t; n[1] /= t; n[2] /= t;
 			return;
 		}
@@ -136,8 +109,8 @@ static void perp_unit(double *n, const double *e, const double *pref)
 	for (int i = 1; i < 3; i++)
 		if (fabs(e[i]) < fabs(e[k])) k = i;
 	ax[k] = 1;
-	cross3(n, e, ax);
-	t = norm3(n);
+	msk_v3_cross(e, ax, n);
+	t = msk_v3_norm(n);
 	n[0] /= t; n[1] /= t; n[2] /= t;
 }
 
@@ -243,8 +216,8 @@ static double carlson_rd(double x, double y, double z)
  * complete integral, needed only when the two ends of an arc differ in n). */
 static double ell_e_part(double phi, double k2, double *n_out)
 {
-	double n = nearbyint(phi / PI);
-	double f = phi - n * PI;
+	double n = nearbyint(phi / MSK_PI);
+	double f = phi - n * MSK_PI;
 	double s = sin(f), c = cos(f), q = 1 - k2 * s * s;
 	double e = s * carlson_rf(c * c, q, 1);
 	if (k2 != 0) e -= k2 / 3 * s * s * s * carlson_rd(c * c, q, 1);
@@ -268,8 +241,8 @@ static double ellarc_len(double al, double be, double ta, double tb)
 	double big = fmax(al, be), small = fmin(al, be), r = small / big, k2 = 1 - r * r;
 	double na, nb, ea, eb, d;
 	if (al >= be) {
-		ea = ell_e_part(0.5 * PI - ta, k2, &na);
-		eb = ell_e_part(0.5 * PI - tb, k2, &nb);
+		ea = ell_e_part(0.5 * MSK_PI - ta, k2, &na);
+		eb = ell_e_part(0.5 * MSK_PI - tb, k2, &nb);
 	} else {
 		ea = ell_e_part(ta, k2, &na);
 		eb = ell_e_part(tb, k2, &nb);
@@ -303,7 +276,7 @@ static void arc_trig(double th0, double dphi, int n, double *co, double *si)
  * Halley's method (cubic: from a warm start one step and a check) inside a
  * bisection bracket, to full precision.  *warm: a guess in (used when it
  * is inside the bracket), the root out. */
-static inline void cp_reg_n(int n, const double *a, const double *u, double *x, double *warm)
+static inline void closest_reg_n(int n, const double *a, const double *u, double *x, double *warm)
 {
 	int im = 0;
 	double amax = a[0], un = 0, c[3], au[3], iq[3];
@@ -353,11 +326,25 @@ static inline void cp_reg_n(int n, const double *a, const double *u, double *x, 
 }
 
 /* the two sizes, each with its loops unrolled */
-static void cp_reg3(const double *a, const double *u, double *x, double *warm) { cp_reg_n(3, a, u, x, warm); }
-static void cp_reg2(const double *a, const double *u, double *x) { cp_reg_n(2, a, u, x, NULL); }
+static void closest_reg_ellipsoid(const double *a, const double *u, double *x, double *warm) { closest_reg_n(3, a, u, x, warm); }
+static void closest_reg_ellipse(const double *a, const double *u, double *x) { closest_reg_n(2, a, u, x, NULL); }
+
+/* closest_on_ellipse's case u near 0: on the y axis when a >= b or v is
+ * beyond the evolute's cusp, else the off-axis pair (x > 0 taken) */
+static void closest_u_near_0(double a, double b, double u, double v, double *x, double *y)
+{
+	if (a >= b || fabs(v) >= b - a * a / b) {
+		*x = u; *y = v >= 0 ? b : -b;
+	} else {
+		double q;
+		*y = b * b * v / (b * b - a * a);
+		q = *y / b;
+		*x = a * sqrt(fabs(1 - q * q));
+	}
+}
 
 /* Closest point (x, y) on (x/a)^2 + (y/b)^2 = 1 to (u, v); tol: "near 0". */
-static void cp2(double a, double b, double u, double v, double *x, double *y, double tol)
+static void closest_on_ellipse(double a, double b, double u, double v, double *x, double *y, double tol)
 {
 	int nx = fabs(u) <= tol, ny = fabs(v) <= tol;
 	if (nx && ny) {
@@ -365,37 +352,17 @@ static void cp2(double a, double b, double u, double v, double *x, double *y, do
 		else { *x = u; *y = v < 0 ? -b : b; }
 		return;
 	}
-	if (nx) {
-		if (a >= b || fabs(v) >= b - a * a / b) {
-			*x = u; *y = v >= 0 ? b : -b;
-		} else {
-			double q;
-			*y = b * b * v / (b * b - a * a);
-			q = *y / b;
-			*x = a * sqrt(fabs(1 - q * q));
-		}
-		return;
-	}
-	if (ny) {
-		if (b >= a || fabs(u) >= a - b * b / a) {
-			*x = u >= 0 ? a : -a; *y = v;
-		} else {
-			double q;
-			*x = a * a * u / (a * a - b * b);
-			q = *x / a;
-			*y = b * sqrt(fabs(1 - q * q));
-		}
-		return;
-	}
+	if (nx) { closest_u_near_0(a, b, u, v, x, y); return; }
+	if (ny) { closest_u_near_0(b, a, v, u, y, x); return; }   /* the same with the axes swapped */
 	double aa[2] = {a, b}, uu[2] = {u, v}, xx[2];
-	cp_reg2(aa, uu, xx);
+	closest_reg_ellipse(aa, uu, xx);
 	*x = xx[0]; *y = xx[1];
 }
 
 /* Closest point on the ellipsoid with radii a to u.  A coordinate of u near
  * 0 (or axis 'special' >= 0) restricts the search to that principal
  * section, as OpenSim's findClosestPoint does. */
-static int cp3(const double *a, const double *u, double *x, int special, double tol,
+static int closest_on_ellipsoid(const double *a, const double *u, double *x, int special, double tol,
                double *warm)
 {
 	if (special < 0) {
@@ -409,10 +376,10 @@ static int cp3(const double *a, const double *u, double *x, int special, double 
 			}
 	}
 	switch (special) {
-	case 0: x[0] = u[0]; cp2(a[1], a[2], u[1], u[2], &x[1], &x[2], tol); return 0;
-	case 1: x[1] = u[1]; cp2(a[2], a[0], u[2], u[0], &x[2], &x[0], tol); return 0;
-	case 2: x[2] = u[2]; cp2(a[0], a[1], u[0], u[1], &x[0], &x[1], tol); return 0;
-	default: cp_reg3(a, u, x, warm); return 1;
+	case 0: x[0] = u[0]; closest_on_ellipse(a[1], a[2], u[1], u[2], &x[1], &x[2], tol); return 0;
+	case 1: x[1] = u[1]; closest_on_ellipse(a[2], a[0], u[2], u[0], &x[2], &x[0], tol); return 0;
+	case 2: x[2] = u[2]; closest_on_ellipse(a[0], a[1], u[0], u[1], &x[0], &x[1], tol); return 0;
+	default: closest_reg_ellipsoid(a, u, x, warm); return 1;
 	}
 }
 
@@ -424,7 +391,7 @@ static int cp3(const double *a, const double *u, double *x, int special, double 
  * safeguarded by bisection.  Without the pole (u on the plane of the
  * smallest axes, beyond its evolute) the closest points are off that plane:
  * t = -amin^2, the smallest-axis coordinate from the surface equation (on
- * the side of u, + for u = 0).  cp3 (OpenSim's closest point) is not used:
+ * the side of u, + for u = 0).  closest_on_ellipsoid (OpenSim's closest point) is not used:
  * on round ellipsoids its root sits at its bracket end. */
 static void lift_point(const double *a, const double *u, double *x)
 {
@@ -475,7 +442,7 @@ static void nowrap(msk_wrapres *res, const double *p, const double *s, int why)
 	memcpy(res->t1, p, sizeof res->t1);
 	memcpy(res->t2, s, sizeof res->t2);
 	res->arc = 0;
-	res->len = dist3(p, s);
+	res->len = msk_v3_dist(p, s);
 	res->npts = 0;
 }
 
@@ -483,30 +450,30 @@ static void finish(msk_wrapres *res, const double *p, const double *s)
 {
 	res->wrapped = 1;
 	res->why = MSK_WRAPR_WRAP;
-	res->len = dist3(p, res->t1) + res->arc + dist3(res->t2, s);
+	res->len = msk_v3_dist(p, res->t1) + res->arc + msk_v3_dist(res->t2, s);
 }
 
 /* ---- sphere ---- */
 static void wrap_sphere(const msk_wrap *w, const double *p, const double *s, msk_wrapres *res)
 {
 	double r = w->dim[0], band = ROUND_BAND * r;
-	double pn = norm3(p), sn = norm3(s), d[3], e1[3], e2[3], f[3], L, tf;
+	double pn = msk_v3_norm(p), sn = msk_v3_norm(s), d[3], e1[3], e2[3], f[3], L, tf;
 	if (pn < r - band || sn < r - band) { nowrap(res, p, s, MSK_WRAPR_INSIDE); return; }
-	sub3(d, s, p);
-	L = norm3(d);
+	msk_v3_sub(s, p, d);
+	L = msk_v3_norm(d);
 	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
 	e1[0] = d[0] / L; e1[1] = d[1] / L; e1[2] = d[2] / L;
-	tf = -dot3(p, e1);
-	axpy3(f, p, tf, e1);            /* foot of the centre on the line */
+	tf = -msk_v3_dot(p, e1);
+	msk_v3_axpy(p, tf, e1, f);            /* foot of the centre on the line */
 	int onp = pn < r + band, ons = sn < r + band, hit;
 	if (onp || ons)
-		hit = (!onp || dot3(p, d) < 0) && (!ons || dot3(s, d) > 0);
+		hit = (!onp || msk_v3_dot(p, d) < 0) && (!ons || msk_v3_dot(s, d) > 0);
 	else
-		hit = norm3(f) < r && tf > 0 && tf < L;
+		hit = msk_v3_norm(f) < r && tf > 0 && tf < L;
 	if (!hit) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
 
 	/* e2: in the plane (centre, P, S), away from the centre = short side */
-	double fn = norm3(f);
+	double fn = msk_v3_norm(f);
 	if (fn > 1e-12 * r) {
 		e2[0] = f[0] / fn; e2[1] = f[1] / fn; e2[2] = f[2] / fn;
 	} else {                        /* line through the centre: any plane */
@@ -517,8 +484,8 @@ static void wrap_sphere(const msk_wrap *w, const double *p, const double *s, msk
 	double n2[2] = {0, 1};
 	if (w->quad_axis >= 0 && w->quad_sign && e2[w->quad_axis] * w->quad_sign < 0)
 		n2[1] = -1;             /* the short side is forbidden: go round */
-	double zp[2] = {dot3(p, e1) / r, dot3(p, e2) / r};
-	double zs[2] = {dot3(s, e1) / r, dot3(s, e2) / r};
+	double zp[2] = {msk_v3_dot(p, e1) / r, msk_v3_dot(p, e2) / r};
+	double zs[2] = {msk_v3_dot(s, e1) / r, msk_v3_dot(s, e2) / r};
 	double th1, th2;
 	int dir;
 	double phi = circ_wrap(zp, zs, n2, &th1, &th2, &dir);
@@ -563,8 +530,8 @@ static void wrap_cylinder(const msk_wrap *w, const double *p, const double *s, m
 		wrap = mand = hit;
 	} else {
 		double near12[3], d3[3];
-		sub3(d3, s, p);
-		axpy3(near12, p, t12, d3);
+		msk_v3_sub(s, p, d3);
+		msk_v3_axpy(p, t12, d3, near12);
 		int sp = dsign(p[ax]) == sg, ss = dsign(s[ax]) == sg;
 		if (sp || ss)
 			wrap = hit || (dsign(p[ax]) != dsign(s[ax]) && dsign(near12[ax]) != sg);
@@ -638,21 +605,21 @@ static void wrap_cylinder(const msk_wrap *w, const double *p, const double *s, m
 typedef struct warm { int n; double t[2], s[2]; } warm;
 static const warm WARM0 = { 0, { 0, 0 }, { 0, 0 } };
 
-static void blade(const double *a, const double *r1, const double *rr, double t, double tol, double *f,
+static void fan_blade(const double *a, const double *r1, const double *rr, double t, double tol, double *f,
                   warm *w)
 {
 	double q[3], x[3], v[3], n, s = -1;
-	axpy3(q, r1, t, rr);
+	msk_v3_axpy(r1, t, rr, q);
 	if (w->n == 1) s = w->s[1];
 	else if (w->n >= 2 && w->t[1] != w->t[0])
 		s = w->s[1] + (w->s[1] - w->s[0]) * (t - w->t[1]) / (w->t[1] - w->t[0]);
-	if (cp3(a, q, x, -1, tol, &s)) {
+	if (closest_on_ellipsoid(a, q, x, -1, tol, &s)) {
 		w->t[0] = w->t[1]; w->s[0] = w->s[1];
 		w->t[1] = t; w->s[1] = s;
 		if (w->n < 2) w->n++;
 	}
-	sub3(v, x, q);
-	n = norm3(v);
+	msk_v3_sub(x, q, v);
+	n = msk_v3_norm(v);
 	if (n > 0) { f[0] = v[0] / n; f[1] = v[1] / n; f[2] = v[2] / n; }
 	else f[0] = f[1] = f[2] = 0;
 }
@@ -665,7 +632,7 @@ static void fan_sampled(const double *a, const double *r1, const double *rr, dou
 	warm w = WARM0;
 	sum[0] = sum[1] = sum[2] = 0;
 	for (int i = i0; i <= i1; i++) {
-		blade(a, r1, rr, (double)i / NUM_FAN_SAMPLES, tol, f, &w);
+		fan_blade(a, r1, rr, (double)i / NUM_FAN_SAMPLES, tol, f, &w);
 		for (int k = 0; k < 3; k++) sum[k] += f[k];
 	}
 }
@@ -686,14 +653,18 @@ static const double GK_WG[4] = {        /* Gauss 7 at GK_X[1], [3], [5], [7] */
 	0.381830050505118944950369775488975, 0.417959183673469387755102040816327};
 
 /* int_ta^tb f dt into I: 0, or -1 when f varies on the sample scale */
-static int fan_int(const double *a, const double *r1, const double *rr, double tol,
-                   double ta, double tb, double *I, int depth)
+/* One Gauss-Kronrod 7-15 panel of the blades over [ta, tb]: the Kronrod
+ * estimate into K, the largest component of |K15 - G7| returned (the
+ * error estimate of both adaptive integrals, fan_int and fan_cint) */
+static double fan_gk15(const double *a, const double *r1, const double *rr, double tol,
+                       double ta, double tb, double *K)
 {
-	double c = 0.5 * (ta + tb), h = 0.5 * (tb - ta), K[3] = {0, 0, 0}, G[3] = {0, 0, 0}, f[3], err = 0;
+	double c = 0.5 * (ta + tb), h = 0.5 * (tb - ta), G[3] = {0, 0, 0}, f[3], err = 0;
 	warm w = WARM0;
+	K[0] = K[1] = K[2] = 0;
 	for (int n = 0; n < 15; n++) {  /* nodes in increasing t: warm starts */
 		int j = n < 8 ? n : 14 - n;
-		blade(a, r1, rr, c + (n < 7 ? -1 : 1) * h * GK_X[j], tol, f, &w);
+		fan_blade(a, r1, rr, c + (n < 7 ? -1 : 1) * h * GK_X[j], tol, f, &w);
 		for (int k = 0; k < 3; k++) {
 			K[k] += GK_WK[j] * f[k];
 			if (j & 1) G[k] += GK_WG[j >> 1] * f[k];
@@ -704,6 +675,13 @@ static int fan_int(const double *a, const double *r1, const double *rr, double t
 		G[k] *= h;
 		err = fmax(err, fabs(K[k] - G[k]));
 	}
+	return err;
+}
+
+static int fan_int(const double *a, const double *r1, const double *rr, double tol,
+                   double ta, double tb, double *I, int depth)
+{
+	double c = 0.5 * (ta + tb), K[3], err = fan_gk15(a, r1, rr, tol, ta, tb, K);
 	if (err <= 1e-6 * (tb - ta)) {    /* then K15 itself is good to ~1e-12 */
 		memcpy(I, K, sizeof K);
 		return 0;
@@ -727,17 +705,45 @@ static int fan_piece(const double *a, const double *r1, const double *rr, double
 		return 0;
 	}
 	warm w = WARM0;
-	blade(a, r1, rr, ta, tol, fa, &w);
-	blade(a, r1, rr, ta + d, tol, f1, &w);
-	blade(a, r1, rr, ta + 2 * d, tol, f2, &w);
+	fan_blade(a, r1, rr, ta, tol, fa, &w);
+	fan_blade(a, r1, rr, ta + d, tol, f1, &w);
+	fan_blade(a, r1, rr, ta + 2 * d, tol, f2, &w);
 	for (int k = 0; k < 3; k++) da[k] = (-3 * fa[k] + 4 * f1[k] - f2[k]) / (2 * d);
 	w = WARM0;
-	blade(a, r1, rr, tb, tol, fb, &w);
-	blade(a, r1, rr, tb - d, tol, f1, &w);
-	blade(a, r1, rr, tb - 2 * d, tol, f2, &w);
+	fan_blade(a, r1, rr, tb, tol, fb, &w);
+	fan_blade(a, r1, rr, tb - d, tol, f1, &w);
+	fan_blade(a, r1, rr, tb - 2 * d, tol, f2, &w);
 	for (int k = 0; k < 3; k++) db[k] = (3 * fb[k] - 4 * f1[k] + f2[k]) / (2 * d);
 	for (int k = 0; k < 3; k++)
 		sum[k] = N * I[k] + 0.5 * (fa[k] + fb[k]) + (db[k] - da[k]) / (12 * N);
+	return 0;
+}
+
+/* Where the chord r1 -> r1 + rr crosses the medial disk of the ellipsoid
+ * with radii a (the plane normal to the shortest axis k, inside
+ * sum_j (a_j x_j / (a_j^2 - a_k^2))^2 < 1), the blades of the fan jump:
+ * 1 with *ts when the chord crosses it at a parameter in (lo, hi), 0 when
+ * it does not, -1 when it reaches that plane in (lo, hi) but two radii are
+ * (nearly) equal (no disk, only a segment of the long axis). */
+static int fan_disk_cross(const double *a, const double *r1, const double *rr, double lo, double hi, double *ts)
+{
+	int k = 0;
+	for (int j = 1; j < 3; j++)
+		if (a[j] < a[k]) k = j;
+	if (rr[k] != 0) {
+		double t = -r1[k] / rr[k];
+		if (t > lo && t < hi) {
+			double qs[3], e = 0;
+			msk_v3_axpy(r1, t, rr, qs);
+			for (int j = 0; j < 3; j++) {
+				if (j == k) continue;
+				double g = a[j] * a[j] - a[k] * a[k];
+				if (!(g > 1e-6 * a[k] * a[k])) return -1;
+				e += (a[j] * qs[j] / g) * (a[j] * qs[j] / g);
+			}
+			if (e < 1) { *ts = t; return 1; }
+		}
+	}
 	return 0;
 }
 
@@ -745,26 +751,14 @@ static int fan_piece(const double *a, const double *r1, const double *rr, double
 static int fan_sum(const double *a, const double *r1, const double *rr, double tol, double *sum)
 {
 	const int N = NUM_FAN_SAMPLES;
-	int k = 0, cut = N - 2;
+	int cut = N - 2;
 	double s1[3];
-	for (int j = 1; j < 3; j++)
-		if (a[j] < a[k]) k = j;
-	if (rr[k] != 0) {
-		double ts = -r1[k] / rr[k];
-		if (ts > 0 && ts < 1) {
-			double qs[3], e = 0;
-			axpy3(qs, r1, ts, rr);
-			for (int j = 0; j < 3; j++) {
-				if (j == k) continue;
-				double g = a[j] * a[j] - a[k] * a[k];
-				if (!(g > 1e-6 * a[k] * a[k])) return -1;   /* (nearly) equal radii */
-				e += (a[j] * qs[j] / g) * (a[j] * qs[j] / g);
-			}
-			if (e < 1) {            /* crosses the medial disk: the blades jump */
-				if (floor(ts * N) == ts * N) return -1;
-				cut = (int)floor(ts * N);
-			}
-		}
+	double ts;
+	int cross = fan_disk_cross(a, r1, rr, 0, 1, &ts);
+	if (cross < 0) return -1;                       /* (nearly) equal radii */
+	if (cross) {                                    /* the blades jump at ts */
+		if (floor(ts * N) == ts * N) return -1;
+		cut = (int)floor(ts * N);
 	}
 	sum[0] = sum[1] = sum[2] = 0;
 	if (cut >= 1) {
@@ -779,7 +773,7 @@ static int fan_sum(const double *a, const double *r1, const double *rr, double t
 }
 
 /* ---- msk's continuous fan (MSK_WRAP_CONT) ----
- * OpenSim's sum over the samples t_i = i/N jumps by one blade (~2/298 of
+ * OpenSim's sum over the samples t_i = i/N jumps by one fan_blade (~2/298 of
  * it, turning the plane: 3-10 um of length on addmagMid/addmagProx of the
  * default model) whenever the medial-disk crossing ts of the chord passes
  * a sample.  msk's rule replaces it by its continuous counterpart, the
@@ -814,21 +808,7 @@ static int fan_sum(const double *a, const double *r1, const double *rr, double t
 static void fan_cint(const double *a, const double *r1, const double *rr, double tol,
                      double ta, double tb, double *I, int depth)
 {
-	double c = 0.5 * (ta + tb), h = 0.5 * (tb - ta), K[3] = {0, 0, 0}, G[3] = {0, 0, 0}, f[3], err = 0;
-	warm w = WARM0;
-	for (int n = 0; n < 15; n++) {  /* nodes in increasing t: warm starts */
-		int j = n < 8 ? n : 14 - n;
-		blade(a, r1, rr, c + (n < 7 ? -1 : 1) * h * GK_X[j], tol, f, &w);
-		for (int k = 0; k < 3; k++) {
-			K[k] += GK_WK[j] * f[k];
-			if (j & 1) G[k] += GK_WG[j >> 1] * f[k];
-		}
-	}
-	for (int k = 0; k < 3; k++) {
-		K[k] *= h;
-		G[k] *= h;
-		err = fmax(err, fabs(K[k] - G[k]));
-	}
+	double c = 0.5 * (ta + tb), K[3], err = fan_gk15(a, r1, rr, tol, ta, tb, K);
 	if (err <= 1e-6 * (tb - ta) || depth >= FAN_CDEPTH) {
 		memcpy(I, K, sizeof K);
 		return;
@@ -846,37 +826,20 @@ static void fan_cmid(const double *a, const double *r1, const double *rr, double
 	warm w = WARM0;
 	I[0] = I[1] = I[2] = 0;
 	for (int i = 0; i < FAN_CMID; i++) {
-		blade(a, r1, rr, ta + (i + 0.5) * h, tol, f, &w);
+		fan_blade(a, r1, rr, ta + (i + 0.5) * h, tol, f, &w);
 		for (int k = 0; k < 3; k++) I[k] += h * f[k];
 	}
 }
 
 /* N int_{T0}^{T1} f dt over the chord r1 -> r1 + rr, cut at the crossing of
- * the medial disk (OpenSim's fan_sum test: the plane normal to the shortest
- * axis k, inside sum_j (a_j x_j / (a_j^2 - a_k^2))^2 < 1) */
+ * the medial disk (fan_disk_cross, as OpenSim's fan_sum) */
 static void fan_cont(const double *a, const double *r1, const double *rr, double tol, int sampled,
                      double *sum)
 {
 	const double N = NUM_FAN_SAMPLES, T0 = 0.5 / N, T1 = (N - 1.5) / N;
-	double cut[3] = {T0, T1, T1}, I[3];
-	int k = 0, np = 1;
-	for (int j = 1; j < 3; j++)
-		if (a[j] < a[k]) k = j;
-	if (rr[k] != 0) {
-		double ts = -r1[k] / rr[k];
-		if (ts > T0 && ts < T1) {
-			double qs[3], e = 0;
-			int disk = 1;
-			axpy3(qs, r1, ts, rr);
-			for (int j = 0; j < 3; j++) {
-				if (j == k) continue;
-				double g = a[j] * a[j] - a[k] * a[k];
-				if (!(g > 1e-6 * a[k] * a[k])) { disk = 0; break; }
-				e += (a[j] * qs[j] / g) * (a[j] * qs[j] / g);
-			}
-			if (disk && e < 1) { cut[1] = ts; np = 2; }
-		}
-	}
+	double cut[3] = {T0, T1, T1}, I[3], ts;
+	int np = 1;
+	if (fan_disk_cross(a, r1, rr, T0, T1, &ts) > 0) { cut[1] = ts; np = 2; }
 	sum[0] = sum[1] = sum[2] = 0;
 	for (int p = 0; p < np; p++) {
 		if (sampled) fan_cmid(a, r1, rr, tol, cut[p], cut[p + 1], I);
@@ -927,11 +890,11 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 	double l3 = (a[0] + a[1] + a[2]) / 3;           /* OpenSim's unit length, unscaled */
 	double rr[3], mid[3], mu[3], fanw = -INFINITY;
 	int best = 0;
-	sub3(rr, r2, r1);
-	axpy3(mid, r1, 0.5, rr);
+	msk_v3_sub(r2, r1, rr);
+	msk_v3_axpy(r1, 0.5, rr, mid);
 	if (hasalt) *hasalt = 0;
-	if (norm3(rr) <= 1e-12 * l3) {   /* degenerate chord (grazing) */
-		cp3(a, mid, c1, -1, tol, NULL);
+	if (msk_v3_norm(rr) <= 1e-12 * l3) {   /* degenerate chord (grazing) */
+		closest_on_ellipsoid(a, mid, c1, -1, tol, NULL);
 		return 0;
 	}
 	for (int i = 0; i < 3; i++) mu[i] = fabs(e1[i]);
@@ -940,7 +903,7 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 	double tb = -r1[best] / rr[best], sv[3], cf[3];
 	int im = (best + 1) % 3, iM = (best + 2) % 3;
 	if (a[im] > a[iM]) { int t_ = im; im = iM; iM = t_; }
-	axpy3(sv, r1, tb, rr);
+	msk_v3_axpy(r1, tb, rr, sv);
 	if (hasalt) {
 		/* msk's rule (MSK_WRAP_CONT): sv inside the evolute of the section,
 		 * (aM xM)^(2/3) + (am xm)^(2/3) < (aM^2 - am^2)^(2/3), has a
@@ -955,11 +918,11 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 		cf[best] = sv[best];
 		alt_point(a[iM], a[im], sv[iM], sv[im], &cf[iM], &cf[im]);
 	} else {
-		cp3(a, sv, cf, best, tol, NULL);      /* Frans: closest point in that section */
+		closest_on_ellipsoid(a, sv, cf, best, tol, NULL);      /* Frans: closest point in that section */
 	}
 
 	if (method == MSK_WRAP_MIDPOINT) {
-		cp3(a, mid, c1, -1, tol, NULL);
+		closest_on_ellipsoid(a, mid, c1, -1, tol, NULL);
 		if (hasalt) *hasalt = 0;
 	} else {
 		double mub = mu[best];
@@ -983,18 +946,18 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 					fan_sampled(a, r1, rr, tol, 1, NUM_FAN_SAMPLES - 2, vs);
 				if (fanc) { memcpy(fanc, vs, sizeof vs); fanc[3] = 1; }
 			}
-			double nv = norm3(vs);
+			double nv = msk_v3_norm(vs);
 			if (nv > 0)
 				for (int k = 0; k < 3; k++) vs[k] /= nv;
-			axpy3(q, mid, l3, vs);
-			cp3(a, q, cfan, -1, tol, NULL);
+			msk_v3_axpy(mid, l3, vs, q);
+			closest_on_ellipsoid(a, q, cfan, -1, tol, NULL);
 			if (mub <= MU_BLEND_MIN) {
 				memcpy(c1, cfan, 3 * sizeof *c1);
 				fanw = 1;
 			} else {
 				double tt = (mub - MU_BLEND_MIN) / (MU_BLEND_MAX - MU_BLEND_MIN);
 				for (int k = 0; k < 3; k++) q[k] = tt * cf[k] + (1 - tt) * cfan[k];
-				cp3(a, q, c1, -1, tol, NULL);
+				closest_on_ellipsoid(a, q, c1, -1, tol, NULL);
 				fanw = 1 - tt;
 			}
 		}
@@ -1009,7 +972,7 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 			if (fanw > 0) {
 				double q[3] = {c1[0], c1[1], c1[2]};
 				q[ax] *= 1 - fanw;      /* towards the bisection (0) */
-				cp3(a, q, c1, -1, tol, NULL);
+				closest_on_ellipsoid(a, q, c1, -1, tol, NULL);
 			}
 			return 1;
 		}
@@ -1021,58 +984,31 @@ static int ell_c1(const msk_wrap *w, int method, int sampled, int cont, int alt,
 
 /* flags: lift (MSK_WRAP_LIFT), cont (MSK_WRAP_CONT); alt: the Frans point's
  * other branch (ell_c1), for msk's rule only */
-static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift, int cont, int alt,
-                           double *fanc, const double *p, const double *s, msk_wrapres *res)
+/* The section of an ellipsoid by the wrapping plane, in the plane's (u, v):
+ * the ellipse with centre c, half-axes al, be along (cos g, sin g) and
+ * (-sin g, cos g) (cg, sg = cos g, sin g).  sec_zeta maps (u, v) to the
+ * unit circle (the wrap's sidedness and nearness are affine invariants, so
+ * they are decided there). */
+typedef struct ell_section { double c[2], cg, sg, al, be; } ell_section;
+
+static void sec_zeta(const ell_section *S, double u, double v, double z[2])
 {
-	const double *a = w->dim;
-	double dp[3], ds[3], ep = -1, es = -1, d[3], e1[3], L;
-	for (int i = 0; i < 3; i++) {
-		dp[i] = p[i] / (a[i] * a[i]);
-		ds[i] = s[i] / (a[i] * a[i]);
-		ep += p[i] * dp[i];
-		es += s[i] * ds[i];
-	}
-	if (ep < -ELL_BAND || es < -ELL_BAND || (lift && (ep < 0 || es < 0))) {
-		/* OpenSim: an end point inside the object, no wrap.  The length
-		 * then jumps where the point crosses the surface: just outside,
-		 * a path that runs through the object wraps over it to the point,
-		 * just inside it is the straight chord (glmax1 over
-		 * Gmax_at_pelvis in msk's default model, +0.81 mm).  MSK_WRAP_LIFT
-		 * (msk's continuous rule): each end inside (also within the
-		 * surface band, so that nothing changes where a point crosses the
-		 * surface) is lifted onto its closest surface point, where the
-		 * path runs as if the point sat on the surface, and the segment
-		 * between the lifted ends is wrapped as usual.  Returned with
-		 * why = MSK_WRAPR_INSIDE, wrapped or not, with t1/t2 the lifted
-		 * ends when there is no wrap; lib/path.c adds the stretch from
-		 * the surface down to the point (its component along the path
-		 * there, 0 when wrapped). */
-		double pl[3], sl[3];
-		if (!lift) { nowrap(res, p, s, MSK_WRAPR_INSIDE); return; }
-		memcpy(pl, p, sizeof pl);
-		memcpy(sl, s, sizeof sl);
-		if (ep < 0) lift_point(a, p, pl);
-		if (es < 0) lift_point(a, s, sl);
-		if (dist3(pl, sl) <= 1e-9 * (a[0] + a[1] + a[2])) {
-			nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
-			return;
-		}
-		wrap_ellipsoid(w, method, sampled, 0, cont, 0, NULL, pl, sl, res);
-		if (!res->wrapped) nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
-		res->why = MSK_WRAPR_INSIDE;
-		return;
-	}
-	{       /* OpenSim: P and S in the same direction from the centre */
-		double pn = norm3(p), sn = norm3(s);
-		if (pn > 0 && sn > 0 && fabs(dot3(p, s) / (pn * sn) - 1) < 1e-4) {
-			nowrap(res, p, s, MSK_WRAPR_MISS);
-			return;
-		}
-	}
-	sub3(d, s, p);
-	L = norm3(d);
-	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
-	for (int i = 0; i < 3; i++) e1[i] = d[i] / L;
+	double du = u - S->c[0], dv = v - S->c[1];
+	z[0] = (S->cg * du + S->sg * dv) / S->al;
+	z[1] = (-S->sg * du + S->cg * dv) / S->be;
+}
+
+/* msk's rules on top of OpenSim's ellipsoid (msk_wrap_path's method bits) */
+typedef struct ell_rules { int method, sampled, lift, cont, alt; } ell_rules;
+
+/* Does the segment p -> p + d cross the ellipsoid with radii a?  dp, ds:
+ * D p and D s (D = diag(1/a^2)), ep, es: p'Dp - 1 and s'Ds - 1.  An end on
+ * the surface (within ELL_BAND) counts when the segment leaves it inwards.
+ * *l1 <= *l2: where the chord (p + l d)' D (p + l d) = 1 meets the surface,
+ * clipped to [0, 1]. */
+static int ell_chord_hits(const double *a, const double *dp, const double *ds, double ep, double es,
+                          const double *d, double *l1_out, double *l2_out)
+{
 	/* chord: (p + l d)' D (p + l d) = 1 */
 	double A = 0, B = 0, C = ep, disc, l1, l2;
 	for (int i = 0; i < 3; i++) {
@@ -1082,7 +1018,7 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	disc = B * B - 4 * A * C;
 	int onp = fabs(ep) <= ELL_BAND, ons = fabs(es) <= ELL_BAND, hit;
 	if (onp || ons) {
-		hit = (!onp || dot3(dp, d) < 0) && (!ons || dot3(ds, d) > 0);
+		hit = (!onp || msk_v3_dot(dp, d) < 0) && (!ons || msk_v3_dot(ds, d) > 0);
 		if (disc < 0) disc = 0;
 	} else {
 		hit = disc > 0;
@@ -1095,59 +1031,49 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 	if (l1 > l2) { double t = l1; l1 = l2; l2 = t; }
 	if (!(onp || ons))
 		hit = hit && l1 > 0 && l1 < 1 && l2 > 0 && l2 < 1;
-	if (!hit) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
-	l1 = fmin(fmax(l1, 0), 1);
-	l2 = fmin(fmax(l2, 0), 1);
-	double r1[3], r2[3], c1[3];
-	axpy3(r1, p, l1, d);
-	axpy3(r2, p, l2, d);
-	int hasalt = 0;
-	double fan0[4] = {0, 0, 0, 0};
-	if (!fanc) fanc = fan0;
-	int flipped = ell_c1(w, method, sampled, cont, alt, a, e1, r1, r2, c1, cont && !alt ? &hasalt : NULL, fanc);
-	int grazing = flipped != 1 && (l2 - l1) * L < 1e-4 * (a[0] + a[1] + a[2]) / 3;
+	if (!hit) return 0;
+	*l1_out = fmin(fmax(l1, 0), 1);
+	*l2_out = fmin(fmax(l2, 0), 1);
+	return 1;
+}
 
-	/* wrapping plane x = p + u e1 + v e2, with c1 at v > 0 */
-	double e2[3], wv[3], t;
-	sub3(wv, c1, p);
-	t = dot3(wv, e1);
-	axpy3(wv, wv, -t, e1);
-	t = norm3(wv);
-	if (t > 1e-12 * L) {
-		for (int i = 0; i < 3; i++) e2[i] = wv[i] / t;
-	} else {                        /* c1 on the line: away from the centre */
-		double f[3];
-		axpy3(f, p, -dot3(p, e1), e1);
-		perp_unit(e2, e1, f);
+/* The arc of section S from angle th1 over dphi (on the unit circle) as
+ * the wrap's points in 3-D (the plane x = p + u e1 + v e2), its length,
+ * and its tangent points t1, t2. */
+static void ell_arc_points(const ell_section *S, const double *p, const double *e1, const double *e2,
+                           double th1, double dphi, msk_wrapres *res)
+{
+	const double al = S->al, be = S->be, cg = S->cg, sgn = S->sg, *c2 = S->c;
+	double phi = fabs(dphi);
+	res->arc = ellarc_len(al, be, th1, th1 + dphi);
+	res->npts = phi > 0 ? MSK_WRAP_NPTS : 2;
+	{
+		double co[MSK_WRAP_NPTS], si[MSK_WRAP_NPTS];
+		arc_trig(th1, dphi, res->npts, co, si);
+		for (int i = 0; i < res->npts; i++) {
+			double ca = al * co[i], sb = be * si[i];
+			double u = c2[0] + cg * ca - sgn * sb, v = c2[1] + sgn * ca + cg * sb;
+			for (int j = 0; j < 3; j++) res->pts[i][j] = p[j] + u * e1[j] + v * e2[j];
+		}
 	}
-	/* section conic Q(u,v) = [u v] M [u v]' + 2 b.[u v] + c */
-	double de1[3], de2[3];
-	for (int i = 0; i < 3; i++) {
-		de1[i] = e1[i] / (a[i] * a[i]);
-		de2[i] = e2[i] / (a[i] * a[i]);
-	}
-	double m00 = dot3(e1, de1), m01 = dot3(e1, de2), m11 = dot3(e2, de2);
-	double b0 = dot3(e1, dp), b1 = dot3(e2, dp), det = m00 * m11 - m01 * m01;
-	double c2[2] = {-(m11 * b0 - m01 * b1) / det, -(m00 * b1 - m01 * b0) / det};
-	double k = -(ep + b0 * c2[0] + b1 * c2[1]);
-	if (!(k > 1e-14)) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
-	/* principal axes of M: R0 = (cos g, sin g), R1 = (-sin g, cos g) */
-	double g = 0.5 * atan2(2 * m01, m00 - m11), cg = cos(g), sgn = sin(g);
-	double lam0 = m00 * cg * cg + 2 * m01 * cg * sgn + m11 * sgn * sgn;
-	double lam1 = m00 + m11 - lam0;
-	double al = sqrt(k / lam0), be = sqrt(k / lam1);
-	/* zeta: section -> unit circle */
-#define ZETA(z, u, v) do { double du_ = (u) - c2[0], dv_ = (v) - c2[1]; \
-	(z)[0] = (cg * du_ + sgn * dv_) / al; (z)[1] = (-sgn * du_ + cg * dv_) / be; } while (0)
-	double zp[2], zs[2], zc[2], uc[3];
-	sub3(uc, c1, p);
-	ZETA(zp, 0.0, 0.0);
-	ZETA(zs, L, 0.0);
-	ZETA(zc, dot3(uc, e1), dot3(uc, e2));
-#undef ZETA
-#define ZETA2(z, u, v) do { double du_ = (u) - c2[0], dv_ = (v) - c2[1]; \
-	(z)[0] = (cg * du_ + sgn * dv_) / al; (z)[1] = (-sgn * du_ + cg * dv_) / be; } while (0)
-	double dzx = zs[0] - zp[0], dzy = zs[1] - zp[1], nz[2] = {-dzy, dzx};
+	memcpy(res->t1, res->pts[0], sizeof res->t1);
+	memcpy(res->t2, res->pts[res->npts - 1], sizeof res->t2);
+}
+
+/* The arc of the section from tangent point th1 over phi in direction dir
+ * (on the unit circle, zp, zs, zc: P, S and the Frans point c1 there),
+ * by OpenSim's choice (below) or, grazing, the taut arc over the small
+ * cap.  flipped, r1, r2: ell_c1's answer and the chord's ends (axial
+ * case); p, e1, e2: the wrapping plane. */
+static void ell_choose_arc(const msk_wrap *w, const ell_section *S, int flipped, int grazing,
+                           const double *zp, const double *zs, const double *zc,
+                           const double *p, const double *e1, const double *e2, const double *r1, const double *r2,
+                           double *th1_out, double *phi_out, int *dir_out)
+{
+	const double al = S->al, be = S->be;
+	double t, nz[2];
+	double dzx = zs[0] - zp[0], dzy = zs[1] - zp[1];
+	nz[0] = -dzy; nz[1] = dzx;
 	if (nz[0] * (zc[0] - zp[0]) + nz[1] * (zc[1] - zp[1]) < 0) { nz[0] = -nz[0]; nz[1] = -nz[1]; }
 	t = hypot(nz[0], nz[1]);
 	nz[0] /= t; nz[1] /= t;
@@ -1177,10 +1103,10 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		double g1 = gc, g2 = gc;
 		if (flipped == 2) {     /* axial, from the chord ends */
 			double z1[2], z2[2], u[3];
-			sub3(u, r1, p);
-			ZETA2(z1, dot3(u, e1), dot3(u, e2));
-			sub3(u, r2, p);
-			ZETA2(z2, dot3(u, e1), dot3(u, e2));
+			msk_v3_sub(r1, p, u);
+			sec_zeta(S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z1);
+			msk_v3_sub(r2, p, u);
+			sec_zeta(S, msk_v3_dot(u, e1), msk_v3_dot(u, e2), z2);
 			g1 = atan2(z1[1], z1[0]);
 			g2 = atan2(z2[1], z2[0]);
 		}
@@ -1196,25 +1122,21 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 		double no[2] = {-dzy, dzx};
 		if (no[0] * zp[0] + no[1] * zp[1] < 0) { no[0] = -no[0]; no[1] = -no[1]; }
 		phi = circ_wrap(zp, zs, no, &th1, &th2, &dir);
-		goto arc;
+		goto done;
 	}
 	double ccw = th2 - th1 - TWO_PI * floor((th2 - th1) / TWO_PI);   /* [0, 2pi) */
 	/* the shorter arc first */
-	if (ccw <= PI) { phi = ccw; dir = 1; } else { phi = TWO_PI - ccw; dir = -1; }
+	if (ccw <= MSK_PI) { phi = ccw; dir = 1; } else { phi = TWO_PI - ccw; dir = -1; }
 	{
 		double vs[3], a0[3], ua[3], za[2];
 		int im = 0;
-		cross3(vs, e1, e2);
+		msk_v3_cross(e1, e2, vs);
 		for (int i = 1; i < 3; i++)
 			if (fabs(vs[i]) > fabs(vs[im])) im = i;
 		memset(a0, 0, sizeof a0);
-		a0[im] = dot3(vs, p) / vs[im];
-		sub3(ua, a0, p);
-		{
-			double du_ = dot3(ua, e1) - c2[0], dv_ = dot3(ua, e2) - c2[1];
-			za[0] = (cg * du_ + sgn * dv_) / al;
-			za[1] = (-sgn * du_ + cg * dv_) / be;
-		}
+		a0[im] = msk_v3_dot(vs, p) / vs[im];
+		msk_v3_sub(a0, p, ua);
+		sec_zeta(S, msk_v3_dot(ua, e1), msk_v3_dot(ua, e2), za);
 		/* the arc's side of its chord: z . m > cos(phi/2), m its midpoint */
 		double tm = th1 + dir * 0.5 * phi, chord = 2 * sin(0.5 * phi);
 		double ch = chord * sqrt(al * al * pow(sin(tm), 2) + be * be * pow(cos(tm), 2));
@@ -1233,21 +1155,114 @@ static void wrap_ellipsoid(const msk_wrap *w, int method, int sampled, int lift,
 			dir = -dir;
 		}
 	}
-arc:
-#undef ZETA2
-	res->arc = ellarc_len(al, be, th1, th1 + dir * phi);
-	res->npts = phi > 0 ? MSK_WRAP_NPTS : 2;
-	{
-		double co[MSK_WRAP_NPTS], si[MSK_WRAP_NPTS];
-		arc_trig(th1, dir * phi, res->npts, co, si);
-		for (int i = 0; i < res->npts; i++) {
-			double ca = al * co[i], sb = be * si[i];
-			double u = c2[0] + cg * ca - sgn * sb, v = c2[1] + sgn * ca + cg * sb;
-			for (int j = 0; j < 3; j++) res->pts[i][j] = p[j] + u * e1[j] + v * e2[j];
+done:
+	*th1_out = th1; *phi_out = phi; *dir_out = dir;
+}
+
+static void wrap_ellipsoid(const msk_wrap *w, ell_rules r, double *fanc, const double *p, const double *s,
+                           msk_wrapres *res)
+{
+	const double *a = w->dim;
+	double dp[3], ds[3], ep = -1, es = -1, d[3], e1[3], L;
+	for (int i = 0; i < 3; i++) {
+		dp[i] = p[i] / (a[i] * a[i]);
+		ds[i] = s[i] / (a[i] * a[i]);
+		ep += p[i] * dp[i];
+		es += s[i] * ds[i];
+	}
+	if (ep < -ELL_BAND || es < -ELL_BAND || (r.lift && (ep < 0 || es < 0))) {
+		/* OpenSim: an end point inside the object, no wrap.  The length
+		 * then jumps where the point crosses the surface: just outside,
+		 * a path that runs through the object wraps over it to the point,
+		 * just inside it is the straight chord (glmax1 over
+		 * Gmax_at_pelvis in msk's default model, +0.81 mm).  MSK_WRAP_LIFT
+		 * (msk's continuous rule): each end inside (also within the
+		 * surface band, so that nothing changes where a point crosses the
+		 * surface) is lifted onto its closest surface point, where the
+		 * path runs as if the point sat on the surface, and the segment
+		 * between the lifted ends is wrapped as usual.  Returned with
+		 * why = MSK_WRAPR_INSIDE, wrapped or not, with t1/t2 the lifted
+		 * ends when there is no wrap; lib/path.c adds the stretch from
+		 * the surface down to the point (its component along the path
+		 * there, 0 when wrapped). */
+		double pl[3], sl[3];
+		if (!r.lift) { nowrap(res, p, s, MSK_WRAPR_INSIDE); return; }
+		memcpy(pl, p, sizeof pl);
+		memcpy(sl, s, sizeof sl);
+		if (ep < 0) lift_point(a, p, pl);
+		if (es < 0) lift_point(a, s, sl);
+		if (msk_v3_dist(pl, sl) <= 1e-9 * (a[0] + a[1] + a[2])) {
+			nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
+			return;
+		}
+		ell_rules r0 = r;
+		r0.lift = 0; r0.alt = 0;
+		wrap_ellipsoid(w, r0, NULL, pl, sl, res);
+		if (!res->wrapped) nowrap(res, pl, sl, MSK_WRAPR_INSIDE);
+		res->why = MSK_WRAPR_INSIDE;
+		return;
+	}
+	{       /* OpenSim: P and S in the same direction from the centre */
+		double pn = msk_v3_norm(p), sn = msk_v3_norm(s);
+		if (pn > 0 && sn > 0 && fabs(msk_v3_dot(p, s) / (pn * sn) - 1) < 1e-4) {
+			nowrap(res, p, s, MSK_WRAPR_MISS);
+			return;
 		}
 	}
-	memcpy(res->t1, res->pts[0], sizeof res->t1);
-	memcpy(res->t2, res->pts[res->npts - 1], sizeof res->t2);
+	msk_v3_sub(s, p, d);
+	L = msk_v3_norm(d);
+	if (L == 0) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
+	for (int i = 0; i < 3; i++) e1[i] = d[i] / L;
+	double l1, l2;
+	if (!ell_chord_hits(a, dp, ds, ep, es, d, &l1, &l2)) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
+	double r1[3], r2[3], c1[3];
+	msk_v3_axpy(p, l1, d, r1);
+	msk_v3_axpy(p, l2, d, r2);
+	int hasalt = 0;
+	double fan0[4] = {0, 0, 0, 0};
+	if (!fanc) fanc = fan0;
+	int flipped = ell_c1(w, r.method, r.sampled, r.cont, r.alt, a, e1, r1, r2, c1, r.cont && !r.alt ? &hasalt : NULL, fanc);
+	int grazing = flipped != 1 && (l2 - l1) * L < 1e-4 * (a[0] + a[1] + a[2]) / 3;
+
+	/* wrapping plane x = p + u e1 + v e2, with c1 at v > 0 */
+	double e2[3], wv[3], t;
+	msk_v3_sub(c1, p, wv);
+	t = msk_v3_dot(wv, e1);
+	msk_v3_axpy(wv, -t, e1, wv);
+	t = msk_v3_norm(wv);
+	if (t > 1e-12 * L) {
+		for (int i = 0; i < 3; i++) e2[i] = wv[i] / t;
+	} else {                        /* c1 on the line: away from the centre */
+		double f[3];
+		msk_v3_axpy(p, -msk_v3_dot(p, e1), e1, f);
+		perp_unit(e2, e1, f);
+	}
+	/* section conic Q(u,v) = [u v] M [u v]' + 2 b.[u v] + c */
+	double de1[3], de2[3];
+	for (int i = 0; i < 3; i++) {
+		de1[i] = e1[i] / (a[i] * a[i]);
+		de2[i] = e2[i] / (a[i] * a[i]);
+	}
+	double m00 = msk_v3_dot(e1, de1), m01 = msk_v3_dot(e1, de2), m11 = msk_v3_dot(e2, de2);
+	double b0 = msk_v3_dot(e1, dp), b1 = msk_v3_dot(e2, dp), det = m00 * m11 - m01 * m01;
+	double c2[2] = {-(m11 * b0 - m01 * b1) / det, -(m00 * b1 - m01 * b0) / det};
+	double k = -(ep + b0 * c2[0] + b1 * c2[1]);
+	if (!(k > 1e-14)) { nowrap(res, p, s, MSK_WRAPR_MISS); return; }
+	/* principal axes of M: R0 = (cos g, sin g), R1 = (-sin g, cos g) */
+	double g = 0.5 * atan2(2 * m01, m00 - m11), cg = cos(g), sgn = sin(g);
+	double lam0 = m00 * cg * cg + 2 * m01 * cg * sgn + m11 * sgn * sgn;
+	double lam1 = m00 + m11 - lam0;
+	double al = sqrt(k / lam0), be = sqrt(k / lam1);
+	ell_section S = { { c2[0], c2[1] }, cg, sgn, al, be };
+	double zp[2], zs[2], zc[2], uc[3];
+	msk_v3_sub(c1, p, uc);
+	sec_zeta(&S, 0.0, 0.0, zp);
+	sec_zeta(&S, L, 0.0, zs);
+	sec_zeta(&S, msk_v3_dot(uc, e1), msk_v3_dot(uc, e2), zc);
+	double th1, phi;
+	int dir;
+	ell_choose_arc(w, &S, flipped, grazing, zp, zs, zc, p, e1, e2, r1, r2, &th1, &phi, &dir);
+	ell_arc_points(&S, p, e1, e2, th1, dir * phi, res);
 	finish(res, p, s);
 	res->mandatory = 1;     /* OpenSim's WrapEllipsoid: always mandatoryWrap */
 	if (hasalt) {
@@ -1258,7 +1273,9 @@ arc:
 		 * changes where sv crosses the axis (glmax2 of the default model:
 		 * up to -0.98 mm at hip flexion 100-112 deg) */
 		msk_wrapres r2_;
-		wrap_ellipsoid(w, method, sampled, 0, cont, 1, fanc, p, s, &r2_);
+		ell_rules ra = r;
+		ra.lift = 0; ra.alt = 1;
+		wrap_ellipsoid(w, ra, fanc, p, s, &r2_);
 		if (r2_.wrapped && r2_.len < res->len) *res = r2_;
 	}
 }
@@ -1297,7 +1314,11 @@ int msk_wrap_path(const msk_wrap *w, int method, const double p[3],
 	switch (w->type) {
 	case MSK_WRAP_SPHERE: wrap_sphere(w, p, s, res); break;
 	case MSK_WRAP_CYLINDER: wrap_cylinder(w, p, s, res); break;
-	default: wrap_ellipsoid(w, method, sampled, lift, cont, 0, NULL, p, s, res); break;
+	default: {
+		ell_rules r = { method, sampled, lift, cont, 0 };
+		wrap_ellipsoid(w, r, NULL, p, s, res);
+		break;
+	}
 	}
 	return MSK_OK;
 }
@@ -1309,9 +1330,9 @@ int msk_wrap_path_body(const msk_wrap *w, int method, const double p[3],
 	int rc;
 	if (!w || !p || !s || !res) return MSK_EINVAL;
 	msk_wrap_frame(w, R, o);
-	sub3(d, p, o);
+	msk_v3_sub(p, o, d);
 	for (int i = 0; i < 3; i++) pw[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
-	sub3(d, s, o);
+	msk_v3_sub(s, o, d);
 	for (int i = 0; i < 3; i++) sw[i] = R[i] * d[0] + R[3 + i] * d[1] + R[6 + i] * d[2];
 	rc = msk_wrap_path(w, method, pw, sw, res);
 	if (rc < 0) return rc;

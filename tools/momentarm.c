@@ -17,8 +17,8 @@
 
 #define PROG "momentarm"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
+#define PI MSK_PI
+#define DEG MSK_RAD_PER_DEG
 #define H (0.5 * DEG)
 
 struct opts {
@@ -234,6 +234,19 @@ static size_t cat(char *row, size_t n, const char *s, char c)
 	return n + l + 1;
 }
 
+/* -A: the 1-degree grid over coordinate cc's range, under -r's cap of
+ * MSK_CLI_MAXGRID points; 0 with *nk, or 1 after a message */
+static int a_grid(const msk_coord *cc, int *nk)
+{
+	long n;
+	if (!isfinite(cc->lo) || !isfinite(cc->hi) || msk_step_count(cc->hi - cc->lo, DEG, 1e-9, MSK_CLI_MAXGRID - 1, &n)) {
+		fprintf(stderr, PROG ": -A: coordinate %s: range %g:%g rad: not a finite range of at most %d points of 1 deg\n",
+		        cc->name, cc->lo, cc->hi, MSK_CLI_MAXGRID);
+		return 1;
+	}
+	*nk = (int)n + 1;
+	return 0;
+}
 
 /* the state both modes share */
 struct run {
@@ -341,6 +354,14 @@ static int all_main(struct run *x)
 	elem *all = NULL;
 	double *r = NULL, *L = NULL;
 	int na = 0, c, i, k, rc, ret = 1;
+	/* every grid first, so that a range no sweep can cover ends the run
+	 * before any output */
+	for (c = 0; c < m->ncoord; c++) {
+		const msk_coord *cc = &m->coord[c];
+		int nk;
+		if (cc->indep >= 0 || cc->locked || cc->type != MSK_COORD_ROT) continue;
+		if (a_grid(cc, &nk)) goto out;
+	}
 	fprintf(x->out, "## %s\n", msk_prov_command());
 	fprintf(x->out, "## momentarm -m %s -A: every muscle over every free coordinate it crosses, 1 deg grid\n", o->model);
 	fprintf(x->out, "# coordinate\tangle[deg]\tmuscle\tmoment_arm[cm]\tlength[cm]\n");
@@ -355,7 +376,7 @@ static int all_main(struct run *x)
 			if (msk_path_crosses(m, e.kind, e.idx, c)) add_elem(&all, &na, e.kind, e.idx);
 		}
 		if (!na) continue;
-		nk = (int)floor((cc->hi - cc->lo) / DEG + 1e-9) + 1;
+		if (a_grid(cc, &nk)) goto out;
 		free(r); free(L);
 		r = malloc(sizeof(double) * (size_t)nk * (size_t)na);
 		L = malloc(sizeof(double) * (size_t)nk * (size_t)na);

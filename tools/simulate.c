@@ -27,8 +27,8 @@
 
 #define PROG "simulate"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
+#define PI MSK_PI
+#define DEG MSK_RAD_PER_DEG
 #define STR(x) #x
 #define XSTR(x) STR(x)
 #define DT_OUT 0.01     /* output interval the default -d is nearest to, s */
@@ -118,6 +118,17 @@ static int check_dt(struct opts *o)
 	if (fabs(r - floor(r + 0.5)) > 1e-6 || r < 0.5) {
 		fprintf(stderr, PROG ": -d %g is not a multiple of the step %g\n", o->dt, o->step);
 		return 2;
+	}
+	{
+		long n;
+		if (msk_step_count(o->dt, o->step, 0.5, MSK_SIM_MAX_STEPS, &n)) {
+			fprintf(stderr, PROG ": -d %g: more than %ld steps of %g s between output rows\n", o->dt, MSK_SIM_MAX_STEPS, o->step);
+			return 2;
+		}
+		if (o->tend >= 0 && msk_step_count(o->tend, o->step, 1e-9, MSK_SIM_MAX_STEPS, &n)) {
+			fprintf(stderr, PROG ": -t %g: more than %ld steps of %g s\n", o->tend, MSK_SIM_MAX_STEPS, o->step);
+			return 2;
+		}
 	}
 	return 0;
 }
@@ -400,7 +411,7 @@ typedef struct input {
 	/* LCM: the newest message's time and excitations */
 	msk_lcmio_rx *rx;
 	int got;
-	double lt;
+	double lt, lt0;         /* newest and first message time */
 	double *lu;
 	const msk_model *m;
 	char *tsel;             /* per coordinate: has a torque input (table column or -E) */
@@ -410,6 +421,8 @@ typedef struct input {
 	int tgot, terr;
 	double tt, *ltau;
 	char tmsg[256];
+	double tfirst;          /* time of the first row */
+	double step;            /* integration step: input times more than MSK_SIM_MAX_STEPS steps after the first are refused */
 } input;
 
 static int check_row(input *in, const msk_model *m, double *u, double *t, msk_err *err)
@@ -420,7 +433,15 @@ static int check_row(input *in, const msk_model *m, double *u, double *t, msk_er
 		double v = in->row[c];
 		if (isnan(v))
 			return msk_err_set(err, MSK_EPARSE, in->name, line, c + 1, "column '%s': NaN", msk_rd_name(in->rd, c));
-		if (c == in->tcol) { *t = v; continue; }
+		if (c == in->tcol) {
+			long n;
+			if (in->have1 && v > in->tfirst && msk_step_count(v - in->tfirst, in->step, 0, MSK_SIM_MAX_STEPS, &n))
+				return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column 'time': time %.10g s is more than %ld steps of %g s after the first row (%.10g s)",
+				                   v, MSK_SIM_MAX_STEPS, in->step, in->tfirst);
+			if (!isfinite(v))
+				return msk_err_set(err, MSK_ERANGE, in->name, line, c + 1, "column 'time': time %g is not finite", v);
+			*t = v; continue;
+		}
 		if (in->map[c] < 0) continue;
 		if (in->map[c] >= m->nmus) { u[in->map[c]] = v; continue; }     /* a joint torque, N m */
 		if (v < 0 || v > 1)
@@ -446,7 +467,7 @@ static int next_row(input *in, const msk_model *m, msk_err *err)
 		return msk_err_set(err, MSK_EPARSE, in->name, msk_rd_line(in->rd), in->tcol + 1,
 		                   "column 'time': time %g does not increase (previous row %g)", t, in->t1);
 	in->t1 = t;
-	if (!in->have1) { in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)(m->nmus + m->ncoord)); }
+	if (!in->have1) { in->tfirst = in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)(m->nmus + m->ncoord)); }
 	in->have1 = 1;
 	return 1;
 }
@@ -623,10 +644,10 @@ int main(int argc, char **argv)
 	FILE *out = stdout, *fin = NULL;
 	input in;
 	ocol *cols = NULL;
-	int ncols = 0, rc, ret = 1, opened = 0, i, per, fmt = MSK_FMT_TSV;
+	int ncols = 0, rc, ret = 1, opened = 0, i, fmt = MSK_FMT_TSV;
 	char *klock = NULL;
 	double *q0 = NULL, *qd0 = NULL, *u = NULL, *row = NULL, t0 = 0, start;
-	long n = 0, nstep = -1;
+	long n = 0, nstep = -1, per = 1;
 	lcm_t *lout = NULL;
 	char buf[1400], prov[2048];
 	const char **labels = NULL;
@@ -648,6 +669,7 @@ int main(int argc, char **argv)
 		return 1;
 	}
 	in.m = m;
+	in.step = o.step;
 	q0 = malloc(sizeof(double) * (size_t)m->ncoord);
 	qd0 = calloc((size_t)m->ncoord + 1, sizeof(double));
 	klock = calloc((size_t)m->ncoord + 1, 1);
@@ -776,8 +798,12 @@ int main(int argc, char **argv)
 	}
 	if (o.lcm_out && !(lout = lcm_create(o.lcm_out))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_out); goto out; }
 
-	per = (int)floor(o.dt / o.step + 0.5);
-	if (o.tend >= 0) nstep = (long)floor((o.tend - t0) / o.step + 1e-9);
+	msk_step_count(o.dt, o.step, 0.5, MSK_SIM_MAX_STEPS, &per);   /* bounded in parse() */
+	if (o.tend >= 0 && msk_step_count(o.tend - t0, o.step, 1e-9, MSK_SIM_MAX_STEPS, &nstep)) {
+		if (o.tend < t0) fprintf(stderr, PROG ": -t %g is before the input's first time %.10g s\n", o.tend, t0);
+		else fprintf(stderr, PROG ": -t %g: more than %ld steps of %g s after the input's first time %.10g s\n", o.tend, MSK_SIM_MAX_STEPS, o.step, t0);
+		goto out;
+	}
 	fill_row(m, s, t0, cols, ncols, row);
 	if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto out; }
 	if (lout && publish(lout, o.chan_out, m, s, t0)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
@@ -785,7 +811,7 @@ int main(int argc, char **argv)
 	show = !o.quiet && isatty(2);
 	msk_progress_start(&prog, PROG, "s", nstep >= 0 ? nstep * o.step : 0, 0.5);
 	for (n = 1; nstep < 0 || n <= nstep; n++) {
-		double t = t0 + n * o.step, tm = t - 0.5 * o.step;
+		double t = t0 + n * o.step, tm = t0 + msk_sim_input_time(s);
 		/* excitations over the step [t - h, t]: the input at its midpoint
 		 * (the step holds it; the midpoint keeps the step second order in
 		 * the input, msk_sim_set_excitation); LCM: the newest up to t */
@@ -812,11 +838,7 @@ int main(int argc, char **argv)
 				}
 				break;
 			}
-			if (in.t1 > in.t0) {
-				double w = (tm - in.t0) / (in.t1 - in.t0);
-				if (w < 0) w = 0;
-				for (i = 0; i < m->nmus + m->ncoord; i++) u[i] = in.u0[i] + w * (in.u1[i] - in.u0[i]);
-			} else memcpy(u, in.u1, sizeof(double) * (size_t)(m->nmus + m->ncoord));
+			msk_sim_input_at(tm, in.t0, in.u0, in.t1 - in.t0, in.u1, m->nmus + m->ncoord, NULL, u);
 		}
 		if (in.tlcm) {
 			/* -E: the command for the step's start (t - h) */
