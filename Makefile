@@ -124,3 +124,42 @@ install: all
 
 clean:
 	rm -rf build build-san report share/models/*.msk
+
+# ---- the model as an FMI 2.0 co-simulation FMU (fmu/, man/msk-fmu.7) ----
+#   make fmu [MODEL=FILE.msk]  ->  build/fmu/msk.fmu
+# The library is compiled again position-independent with hidden symbols
+# (only fmi2* are exported) and linked in; ODE stays a shared library
+# (Debian's libode.a is not position-independent): the .so needs libode8
+# and the C/C++ runtime only.  The FMI headers are FMPy's (mk/fmpy.sh makes build/venv).
+MODEL   ?= share/models/default.msk
+FMU_DIR := $(BUILD)/fmu
+FMU_LIB_C := $(filter-out lib/lcmio.c,$(LIB_C))
+FMU_OBJ := $(FMU_LIB_C:%.c=$(FMU_DIR)/obj/%.o) $(LIB_CC:%.cc=$(FMU_DIR)/obj/%.o)
+FMU_PIC := -fPIC -fvisibility=hidden -ffunction-sections -fdata-sections
+FMU_LIBS := $(shell pkg-config --libs ode 2>/dev/null) -lstdc++ -lm -lpthread
+.PHONY: fmu
+fmu: $(FMU_DIR)/msk.fmu
+FMI_INC = "$$(sh mk/fmpy.sh include)"
+$(FMU_DIR)/obj/lib/%.o: lib/%.c $(HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) $(CFLAGS) $(FMU_PIC) -c $< -o $@
+$(FMU_DIR)/obj/lib/%.o: lib/%.cc $(HDRS)
+	@mkdir -p $(@D)
+	$(CXX) $(CPPFLAGS) $(CXXFLAGS) $(FMU_PIC) -c $< -o $@
+$(FMU_DIR)/libmsk_pic.a: $(FMU_OBJ)
+	rm -f $@ && ar rcs $@ $^
+$(FMU_DIR)/obj/fmu/%.o: fmu/%.c fmu/fmu_vars.h $(HDRS) mk/fmpy.sh
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -Ifmu -I$(FMI_INC) $(CFLAGS) $(FMU_PIC) -c $< -o $@
+$(FMU_DIR)/mkmd: fmu/mkmd.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A)
+	$(CC) $(CPPFLAGS) -Ifmu $(CFLAGS) fmu/mkmd.c fmu/fmu_vars.c $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
+$(FMU_DIR)/msk.so: $(FMU_DIR)/obj/fmu/fmu.o $(FMU_DIR)/obj/fmu/fmu_vars.o $(FMU_DIR)/libmsk_pic.a
+	$(CC) -shared $(OPT) -o $@ $(FMU_DIR)/obj/fmu/fmu.o $(FMU_DIR)/obj/fmu/fmu_vars.o $(FMU_DIR)/libmsk_pic.a \
+	  -Wl,--exclude-libs,ALL -Wl,--gc-sections -Wl,--no-undefined $(FMU_LIBS)
+$(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
+	rm -rf $(FMU_DIR)/pkg && mkdir -p $(FMU_DIR)/pkg/binaries/linux64 $(FMU_DIR)/pkg/resources
+	cp $(FMU_DIR)/msk.so $(FMU_DIR)/pkg/binaries/linux64/msk.so
+	cp $(MODEL) $(FMU_DIR)/pkg/resources/model.msk
+	$(FMU_DIR)/mkmd $(FMU_DIR)/pkg/resources/model.msk $(FMU_DIR)/pkg/modelDescription.xml
+	rm -f $@.tmp && cd $(FMU_DIR)/pkg && python3 -c 'import zipfile,os,sys; z=zipfile.ZipFile(sys.argv[1],"w",zipfile.ZIP_DEFLATED); [z.write(os.path.join(d,f),os.path.relpath(os.path.join(d,f),".")) for d,_,fs in sorted(os.walk(".")) for f in sorted(fs)]; z.close()' ../msk.fmu.tmp
+	mv $@.tmp $@

@@ -181,4 +181,13 @@ int msk_sim_body_free(const msk_sim *s, int b);
 /* z-x-y body-fixed angles (OpenSim pelvis tilt, list, rotation) of R. */
 void msk_sim_angles_zxy(const double R[9], double a[3]);
 
+/* The state of a simulation as bytes (lib/sim_state.c): everything a step
+ * reads, ODE's bodies included, so that a restored simulation continues bit
+ * for bit as the saved one did.  For the same model and options in the same
+ * build (a header checks the sizes).  0 or MSK_EINVAL (too small a buffer, a
+ * state of another model or mode). */
+size_t msk_sim_state_size(const msk_sim *s);
+int msk_sim_state_save(const msk_sim *s, void *buf, size_t n, msk_err *err);
+int msk_sim_state_restore(msk_sim *s, const void *buf, size_t n, msk_err *err);
+
 #endif

@@ -1,0 +1,105 @@
+/* mkmd.c -- writes the FMU's modelDescription.xml for a compiled model
+ * (make fmu): mkmd MODEL.msk OUT.xml.  The variables come from fmu_vars(),
+ * which the FMU itself reads, and the GUID from the model file's bytes,
+ * which the FMU checks at fmi2Instantiate. */
+#include "fmu_vars.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *causality(int k)
+{
+	switch (k) {
+	case FV_STEP: case FV_Q0: case FV_F0S: case FV_FAST: case FV_FREE: case FV_PASSIVE: return "parameter";
+	case FV_EXC: case FV_GEXC: return "input";
+	default: return "output";
+	}
+}
+
+static void xml_text(FILE *fp, const char *s)
+{
+	for (; *s; s++) {
+		if (*s == '&') fputs("&amp;", fp);
+		else if (*s == '<') fputs("&lt;", fp);
+		else if (*s == '>') fputs("&gt;", fp);
+		else if (*s == '"') fputs("&quot;", fp);
+		else putc(*s, fp);
+	}
+}
+
+int main(int argc, char **argv)
+{
+	msk_model *m = NULL;
+	msk_err err;
+	fmu_var *v;
+	char guid[39], tmp[4096], num[64];
+	int n, i, k, no = 0;
+	FILE *fp;
+	if (argc != 3) { fprintf(stderr, "usage: mkmd MODEL.msk OUT.xml\n"); return 2; }
+	if (msk_model_load(argv[1], &m, &err)) {
+		char buf[600];
+		msk_err_format(&err, buf, sizeof buf);
+		fprintf(stderr, "mkmd: %s\n", buf);
+		return 1;
+	}
+	if (fmu_guid(argv[1], guid) || !(v = fmu_vars(m, &n))) { fprintf(stderr, "mkmd: %s: cannot read\n", argv[1]); return 1; }
+	snprintf(tmp, sizeof tmp, "%s.tmp", argv[2]);
+	if (!(fp = fopen(tmp, "w"))) { fprintf(stderr, "mkmd: %s: cannot write\n", tmp); return 1; }
+	fprintf(fp, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+	        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"msk_");
+	xml_text(fp, m->name);
+	fprintf(fp, "\" guid=\"%s\"\n  description=\"msk: muscle-driven forward dynamics of the lower limb (ODE, Hill muscles, ligaments)\"\n"
+	        "  generationTool=\"msk %s (fmu/mkmd.c)\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n"
+	        "  <CoSimulation modelIdentifier=\"msk\" canHandleVariableCommunicationStepSize=\"true\"\n"
+	        "    canInterpolateInputs=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\"\n"
+	        "    canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
+	        "  <UnitDefinitions>\n"
+	        "    <Unit name=\"s\"><BaseUnit s=\"1\"/></Unit>\n"
+	        "    <Unit name=\"m\"><BaseUnit m=\"1\"/></Unit>\n"
+	        "    <Unit name=\"m/s\"><BaseUnit m=\"1\" s=\"-1\"/></Unit>\n"
+	        "    <Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/></Unit>\n"
+	        "    <Unit name=\"rad/s\"><BaseUnit rad=\"1\" s=\"-1\"/><DisplayUnit name=\"deg/s\" factor=\"57.29577951308232\"/></Unit>\n"
+	        "    <Unit name=\"N\"><BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/></Unit>\n"
+	        "  </UnitDefinitions>\n"
+	        "  <LogCategories>\n"
+	        "    <Category name=\"logStatusError\" description=\"errors: bad inputs, failed steps\"/>\n"
+	        "    <Category name=\"logStatusWarning\" description=\"warnings\"/>\n"
+	        "  </LogCategories>\n"
+	        "  <DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"%g\"/>\n"
+	        "  <ModelVariables>\n", guid, MSK_VERSION, FMU_STEP_DEFAULT);
+	for (i = 0; i < n; i++) {
+		const char *c = causality(v[i].kind);
+		int par = v[i].kind == FV_STEP || v[i].kind == FV_Q0 || v[i].kind == FV_F0S || v[i].type == FV_BOOL;
+		fprintf(fp, "    <!-- %d --><ScalarVariable name=\"", i + 1);
+		xml_text(fp, v[i].name);
+		fprintf(fp, "\" valueReference=\"%u\" causality=\"%s\" variability=\"%s\"", v[i].vr, c,
+		        par ? "fixed" : "continuous");
+		if (par) fputs(" initial=\"exact\"", fp);
+		fputs(" description=\"", fp);
+		xml_text(fp, v[i].desc);
+		fputs("\">", fp);
+		if (v[i].type == FV_BOOL) fprintf(fp, "<Boolean start=\"%s\"/>", v[i].start != 0 ? "true" : "false");
+		else {
+			fputs("<Real", fp);
+			if (v[i].unit) fprintf(fp, " unit=\"%s\"", v[i].unit);
+			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
+			if (v[i].kind == FV_F0S) fputs(" min=\"0\"", fp);
+			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
+			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
+			fputs("/>", fp);
+		}
+		fputs("</ScalarVariable>\n", fp);
+	}
+	fputs("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n", fp);
+	for (k = 0; k < 2; k++) {
+		for (i = 0; i < n; i++)
+			if (!strcmp(causality(v[i].kind), "output")) { fprintf(fp, "      <Unknown index=\"%d\"/>\n", i + 1); no++; }
+		fputs(k == 0 ? "    </Outputs>\n    <InitialUnknowns>\n" : "    </InitialUnknowns>\n", fp);
+	}
+	fputs("  </ModelStructure>\n</fmiModelDescription>\n", fp);
+	if (fclose(fp) || rename(tmp, argv[2])) { fprintf(stderr, "mkmd: %s: write error\n", argv[2]); remove(tmp); return 1; }
+	free(v);
+	msk_model_free(m);
+	return 0;
+}
