@@ -9,7 +9,8 @@
  * the fibre lengths of the two previous steps (BDF2), the re-aimed hinge
  * axes and the ball joints' dual bases, the driven bodies' pose
  * derivatives, the joint feedback of the last step (msk_sim_reaction), and
- * ODE's bodies: position, quaternion, linear and angular velocity.  ODE's
+ * ODE's bodies: position, quaternion, rotation matrix, linear and angular
+ * velocity.  ODE's
  * dWorldStep keeps nothing else from one step to the next (no warm start:
  * the Dantzig LCP solver starts from zero; the force accumulators are
  * cleared at the end of a step; hinge anchors, axes and reference
@@ -77,7 +78,7 @@ static void walk(msk_sim *s, struct io *io)
 	}
 	for (b = 0; b < m->nbody; b++) {
 		sbody *B = &s->b[b];
-		double x[13];
+		double x[25];
 		blk(io, B->dR, sizeof B->dR);
 		blk(io, B->dp, sizeof B->dp);
 		if (B->kind != B_DYN) continue;
@@ -85,7 +86,9 @@ static void walk(msk_sim *s, struct io *io)
 			const dReal *p = dBodyGetPosition(B->id), *q = dBodyGetQuaternion(B->id);
 			const dReal *v = dBodyGetLinearVel(B->id), *w = dBodyGetAngularVel(B->id);
 			for (k = 0; k < 3; k++) { x[k] = p[k]; x[7 + k] = v[k]; x[10 + k] = w[k]; }
+			const dReal *R = dBodyGetRotation(B->id);
 			for (k = 0; k < 4; k++) x[3 + k] = q[k];
+			for (k = 0; k < 12; k++) x[13 + k] = R[k];
 		}
 		blk(io, x, sizeof x);
 		if (io->dir == 2) {
@@ -93,6 +96,15 @@ static void walk(msk_sim *s, struct io *io)
 			for (k = 0; k < 4; k++) q[k] = x[3 + k];
 			dBodySetPosition(B->id, x[0], x[1], x[2]);
 			dBodySetQuaternion(B->id, q);
+			/* dBodySetQuaternion normalises q again and recomputes R: a
+			 * last-bit change that the knee's re-aimed hinge grows to
+			 * 1e-11 rad in 0.5 s.  ODE's getters point into the body's
+			 * own (non-const) storage: the saved bits go back there */
+			{
+				dReal *qb = (dReal *)dBodyGetQuaternion(B->id), *Rb = (dReal *)dBodyGetRotation(B->id);
+				for (k = 0; k < 4; k++) qb[k] = x[3 + k];
+				for (k = 0; k < 12; k++) Rb[k] = x[13 + k];
+			}
 			dBodySetLinearVel(B->id, x[7], x[8], x[9]);
 			dBodySetAngularVel(B->id, x[10], x[11], x[12]);
 			dBodySetForce(B->id, 0, 0, 0);

@@ -46,7 +46,12 @@ for fast, h in ((False, 0.001), (True, 0.004)):
     c.t = t_saved
     if bits(c.get(outs)) != bits(run[k_saved]):
         sys.exit("FAIL: %s: deserialised state's outputs differ" % mode)
-    print("ok - %s mode: serialised state (%d bytes) deserialised into another instance: outputs bit for bit" % (mode, len(blob)))
+    for k, u in enumerate(ins[k_saved + 1:k_saved + 51]):
+        c.set(u)
+        c.step(h)
+        if bits(c.get(outs)) != bits(run[k_saved + 1 + k]):
+            sys.exit("FAIL: %s: deserialised state: step %d after it differs" % (mode, k))
+    print("ok - %s mode: serialised state (%d bytes) deserialised into another instance: outputs and 50 steps on bit for bit" % (mode, len(blob)))
     c.f.freeFMUstate(st)
     c.close()
     a.f.freeFMUstate(saved)
