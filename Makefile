@@ -87,6 +87,7 @@ share/models/default.msk: $(MODEL_TABLES) $(BUILD)/bin/mkmodel
 
 check: deps
 	@$(MAKE) --no-print-directory build
+	@$(MAKE) --no-print-directory fmu || echo "== no FMU (FMPy not installable?): tests/fmu skip =="
 	@$(MAKE) --no-print-directory test-run
 	@echo "== again under AddressSanitizer + UndefinedBehaviorSanitizer =="
 	@$(MAKE) --no-print-directory BUILD=build-san SAN=1 build-san-only
@@ -163,3 +164,7 @@ $(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
 	$(FMU_DIR)/mkmd $(FMU_DIR)/pkg/resources/model.msk $(FMU_DIR)/pkg/modelDescription.xml
 	rm -f $@.tmp && cd $(FMU_DIR)/pkg && python3 -c 'import zipfile,os,sys; z=zipfile.ZipFile(sys.argv[1],"w",zipfile.ZIP_DEFLATED); [z.write(os.path.join(d,f),os.path.relpath(os.path.join(d,f),".")) for d,_,fs in sorted(os.walk(".")) for f in sorted(fs)]; z.close()' ../msk.fmu.tmp
 	mv $@.tmp $@
+# the FMU's overhead per step (make bench): a small C host dlopen-ing msk.so
+$(BUILD)/bench/bench_fmu: bench/bench_fmu.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu
+	@mkdir -p $(@D)
+	$(CC) $(CPPFLAGS) -Ifmu -I$(FMI_INC) $(CFLAGS) bench/bench_fmu.c fmu/fmu_vars.c $(LIB_A) $(LDFLAGS) $(LDLIBS) -ldl -o $@

@@ -8,6 +8,7 @@ for b in "$MSK_BENCH"/bench_*; do
 	load
 	case $(basename "$b") in
 	bench_simulate) "$b" 10 ;;   # 10 s of the full default model
+	bench_fmu) "$b" "$MSK_BENCH/../fmu/pkg" 2 ;;
 	*) "$b" ;;
 	esac || echo "bench: $(basename "$b") failed"
 done
