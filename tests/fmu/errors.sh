@@ -1,7 +1,7 @@
 # Bad input to the FMU: an FMI error status and a logged message, never a
 # crash; the instance stays usable where the standard allows.
 . "$TESTDIR/../lib.sh"
-. "$TESTDIR/setup.sh"
+. "$TESTDIR/setup.inc"
 "$PY" - <<'PY' || die "errors"
 import math, sys
 import fmutest as ft

@@ -2,7 +2,7 @@
 # FMU's inputs gives simulate's hip-flexion curve for the same excitations
 # and step, within 1e-9 rad over 1 s, in the default and the fast mode.
 . "$TESTDIR/../lib.sh"
-. "$TESTDIR/setup.sh"
+. "$TESTDIR/setup.inc"
 fesgen -g hip-flexion_r -t 1 > exc.tsv || die "fesgen"
 simulate -d 0.001 -s time,hip_flexion_r,knee_angle_r exc.tsv > sim.tsv || die "simulate"
 simulate -f -k 0.004 -d 0.004 -s time,hip_flexion_r,knee_angle_r exc.tsv > simf.tsv || die "simulate -f"

@@ -2,7 +2,7 @@
 # 100 Hz on the knee's external torque holds the knee at 30 deg with the
 # quadriceps off, settling within 1 deg.
 . "$TESTDIR/../lib.sh"
-. "$TESTDIR/setup.sh"
+. "$TESTDIR/setup.inc"
 "$PY" -c "
 import sys
 from fmpy import read_model_description

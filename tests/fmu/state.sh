@@ -3,7 +3,7 @@
 # deserialise into a second instance), in both modes; two instances with
 # different parameters in one process stay independent.
 . "$TESTDIR/../lib.sh"
-. "$TESTDIR/setup.sh"
+. "$TESTDIR/setup.inc"
 fesgen -g hip-flexion_r -t 1 > exc.tsv || die "fesgen"
 "$PY" - <<'PY' || die "state"
 import struct, sys

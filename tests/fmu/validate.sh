@@ -1,7 +1,7 @@
 # FMPy's validation of the FMU (model description against the schema and
 # FMPy's rules) and its modelDescription.xml against the model.
 . "$TESTDIR/../lib.sh"
-. "$TESTDIR/setup.sh"
+. "$TESTDIR/setup.inc"
 "$PY" - <<'PY' || die "validation"
 import os, sys
 from fmpy.validation import validate_fmu

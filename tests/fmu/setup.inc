@@ -1,4 +1,4 @@
-# setup.sh -- sourced by tests/fmu/*.sh after lib.sh: the FMU of the plain
+# setup.inc -- sourced by tests/fmu/*.sh after lib.sh: the FMU of the plain
 # build and FMPy's python (mk/fmpy.sh), or a clean skip.
 ROOT=$(cd "$TESTDIR/../.." && pwd)
 [ "${MSK_SAN:-0}" = 1 ] && skip "the FMU is a shared object loaded by Python: tested in the plain build's pass"
