@@ -6,7 +6,9 @@
  * bench_simulate), one step, every coordinate read back.  The FMU does it
  * with fmi2SetReal, fmi2DoStep (communication step = step) and
  * fmi2GetReal.  Runs alternate (loop, FMU, loop, FMU, ...) and the fastest
- * of each is compared, so that the load of a shared machine affects both.
+ * of each is compared, so that the load of a shared machine affects both;
+ * times are the thread's CPU time (wall time on a loaded machine swings by
+ * tens of per cent between runs of the same loop).
  *   bench_fmu PKGDIR [SECONDS]   (PKGDIR: the unzipped FMU, build/fmu/pkg) */
 #define _XOPEN_SOURCE 700   /* realpath */
 #include "msk.h"
@@ -25,7 +27,7 @@
 static double now(void)
 {
 	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
+	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
 	return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
@@ -82,7 +84,7 @@ static double run_sim(const msk_model *m, int fast, double h, long n, double *qs
 }
 
 static double run_fmu(const struct api *f, const char *guid, const char *res, const msk_model *m, const fmu_var *v, int nv,
-                      int fast, double h, long n, double *qsum)
+                      int fast, double h, long n, double *qsum, double *tcalls)
 {
 	fmi2CallbackFunctions cb = { logger, calloc, free, NULL, NULL };
 	fmi2ValueReference *ve = malloc(sizeof *ve * (size_t)(m->nmus + 1)), *vq = malloc(sizeof *vq * (size_t)(m->ncoord + 1)), vs = 0, vf = 0;
@@ -112,6 +114,14 @@ static double run_fmu(const struct api *f, const char *guid, const char *res, co
 		for (i = 0; i < m->ncoord; i++) *qsum += q[i];
 	}
 	t = now() - t0;
+	/* the interface alone: the same set and get calls without the steps */
+	t0 = now();
+	for (k = 0; k < n; k++) {
+		for (i = 0; i < m->nmus; i++) u[i] = pulse_mean(i, k * h, (k + 1) * h);
+		if (f->set(c, ve, (size_t)m->nmus, u) || f->get(c, vq, (size_t)m->ncoord, q)) exit(1);
+		for (i = 0; i < m->ncoord; i++) *qsum += 0 * q[i];
+	}
+	*tcalls = now() - t0;
 	f->free_(c);
 	free(ve); free(vq); free(u); free(q);
 	return t;
@@ -142,17 +152,20 @@ int main(int argc, char **argv)
 	SYM(setb, "fmi2SetBoolean") SYM(step, "fmi2DoStep") SYM(free_, "fmi2FreeInstance")
 	if (msk_model_load(model, &m, &e) || fmu_guid(model, guid) || !(v = fmu_vars(m, &nv))) { fprintf(stderr, "bench_fmu: %s: cannot load\n", model); return 1; }
 	for (fast = 1; fast >= 0; fast--) {
-		double h = fast ? MSK_SIM_FAST_STEP : MSK_SIM_STEP, ts = 1e30, tf = 1e30, qs = 0, qf = 0;
+		double h = fast ? MSK_SIM_FAST_STEP : MSK_SIM_STEP, ts = 1e30, tf = 1e30, tc = 1e30, qs = 0, qf = 0;
 		long n = (long)floor(T / h + 0.5);
 		int r;
 		for (r = 0; r < 5; r++) {
-			double a = 0, b = 0, x = run_sim(m, fast, h, n, &a), y = run_fmu(&f, guid, res, m, v, nv, fast, h, n, &b);
+			double a = 0, b = 0, z, x = run_sim(m, fast, h, n, &a), y = run_fmu(&f, guid, res, m, v, nv, fast, h, n, &b, &z);
+			if (z < tc) tc = z;
 			if (x < ts) ts = x;
 			if (y < tf) tf = y;
 			qs = a; qf = b;
 		}
-		printf("fmu %s mode, step %g ms, %ld steps, fastest of 5 runs each: msk_sim loop %.2f us/step, FMU %.2f us/step: overhead %+.2f %% (same result: %s)\n",
-		       fast ? "fast" : "default", h * 1e3, n, 1e6 * ts / n, 1e6 * tf / n, 100 * (tf - ts) / ts, qs == qf ? "yes" : "NO");
+		printf("fmu %s mode, step %g ms, %ld steps, fastest of 5 runs each: msk_sim loop %.2f us/step, FMU %.2f us/step (CPU): overhead %+.2f %%;"
+		       " the FMI calls alone (set %d excitations, get %d coordinates, no step) %.3f us/step = %.2f %% of a step (same result: %s)\n",
+		       fast ? "fast" : "default", h * 1e3, n, 1e6 * ts / n, 1e6 * tf / n, 100 * (tf - ts) / ts,
+		       m->nmus, m->ncoord, 1e6 * tc / n, 100 * tc / ts, qs == qf ? "yes" : "NO");
 	}
 	free(v);
 	msk_model_free(m);
