@@ -120,6 +120,7 @@ install: all
 	-cp -R share/lcm $(DESTDIR)$(PREFIX)/share/msk/ 2>/dev/null
 	install -m 644 man/*.1 $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 644 man/*.5 $(DESTDIR)$(PREFIX)/share/man/man5
+	install -d $(DESTDIR)$(PREFIX)/share/man/man7 && install -m 644 man/*.7 $(DESTDIR)$(PREFIX)/share/man/man7
 	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib
 	install -m 644 lib/msk*.h $(DESTDIR)$(PREFIX)/include
 
