@@ -253,4 +253,13 @@ int msk_sim_torque_ok(const msk_sim *s, int c);
  * torque beyond wmax); |tau w| <= pmax.  A bound <= 0 is absent. */
 double msk_sim_act_limit(double tau, double w, double tmax, double wmax, double pmax);
 
+/* The state of a simulation as bytes (lib/sim_state.c): everything a step
+ * reads, ODE's bodies included, so that a restored simulation continues bit
+ * for bit as the saved one did.  For the same model and options in the same
+ * build (a header checks the sizes).  0 or MSK_EINVAL (too small a buffer, a
+ * state of another model or mode). */
+size_t msk_sim_state_size(const msk_sim *s);
+int msk_sim_state_save(const msk_sim *s, void *buf, size_t n, msk_err *err);
+int msk_sim_state_restore(msk_sim *s, const void *buf, size_t n, msk_err *err);
+
 #endif
