@@ -1430,6 +1430,30 @@ static int is_muscle_tag(const char *t)
 	       (l >= 17 && !strcmp(t + l - 17, "Muscle_Deprecated"));
 }
 
+/* The parts of a muscle element the import does not carry into the model
+ * (its own force curves and the parameters of its class's force law: the
+ * model's muscles use msk's Hill law), counted by class and element, e.g.
+ * "Schutte1993Muscle/tendon_force_length_curve". */
+static void muscle_unmapped(ctx *c, xmlNode *n)
+{
+	static const char *used[] = { "max_isometric_force", "optimal_fiber_length",
+		"tendon_slack_length", "pennation_angle", "pennation_angle_at_optimal", "Vmax",
+		"max_contraction_velocity", "activation_time_constant", "deactivation_time_constant",
+		"minimum_activation", "damping", "fiber_damping", "time_scale", "activation1",
+		"activation2", "GeometryPath", "path", "geometry_path", "appliesForce", "isDisabled",
+		"min_control", "max_control", "optimal_force", "default_activation", NULL };
+	xmlNode *k;
+	char what[MSK_NAME];
+	int i, known;
+	for (k = first_el(n); k; k = next_el(k)) {
+		for (known = 0, i = 0; used[i]; i++)
+			if (tag_is(k, used[i])) known = 1;
+		if (known) continue;
+		snprintf(what, sizeof what, "%s/%s", tag(n), tag(k));
+		unmapped(c, what);
+	}
+}
+
 static int read_muscle(ctx *c, xmlNode *n)
 {
 	msk_muscle mu;
@@ -1468,6 +1492,7 @@ static int read_muscle(ctx *c, xmlNode *n)
 	if (!strcmp(mu.base, "patlig") || mu.f0 <= 1) mu.placeholder = 1;
 	if ((rc = read_path(c, n, mu.name, &mu.p0, &mu.np, &mu.w0, &mu.nw))) return rc;
 	if ((rc = msk_model_add_muscle(c->m, &mu)) < 0) return fail(c, n, rc, "out of memory");
+	muscle_unmapped(c, n);
 	return 0;
 }
 

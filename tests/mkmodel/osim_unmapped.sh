@@ -1,0 +1,52 @@
+# mkmodel -i lists on stderr, by kind and count, everything it does not map
+# (a silent drop is a defect): a small .osim generated from
+# tests/data/osim/leg4x.osim with one element of each kind the importer
+# leaves out (marker, actuator, controller, probe, contact geometry, a
+# constraint class it ignores, a force class it does not know, a muscle's own
+# curve and force-law parameter), then each shipped reference model in
+# ../shared/reference/opensim (skipped without ../shared).
+. "$TESTDIR/../lib.sh"
+src="$TESTDIR/../data/osim/leg4x.osim"
+[ -f "$src" ] || die "no $src"
+list() { sed -n "s|^mkmodel: $1: not mapped: ||p" err.txt; }
+
+awk '
+/<\/ConstraintSet>/ { sub(/<groups \/>/, "") }
+/<CoordinateCouplerConstraint name="pf_con">/ {
+	print "<WeldConstraint name=\"weld\"><isEnforced>true</isEnforced></WeldConstraint>" }
+/<Millard2012EquilibriumMuscle name="recfem_r">/ { print; print "<ActiveForceLengthCurve name=\"afl\"><min_norm_active_fiber_length>0.47</min_norm_active_fiber_length></ActiveForceLengthCurve><fiber_force_length_curve_x>1</fiber_force_length_curve_x>"; next }
+/<ContactHalfSpace name="floor">/ { print "<ContactSphere name=\"heel\"><radius>0.03</radius></ContactSphere>" }
+/<\/Model>/ {
+	print "<ControllerSet name=\"controllerset\"><objects><PrescribedController name=\"pc\"/></objects><groups /></ControllerSet>"
+	print "<ProbeSet name=\"probeset\"><objects><Umberger2010MuscleMetabolicsProbe name=\"met\"/><JointInternalPowerProbe name=\"jp\"/></objects><groups /></ProbeSet>"
+}
+{ print }' "$src" > kinds.osim
+grep -q '<ProbeSet' kinds.osim && grep -q WeldConstraint kinds.osim && grep -q ContactSphere kinds.osim || die "kinds.osim not generated"
+mkmodel -i kinds.osim -o kinds.msk 2> err.txt || die "kinds.osim: $(cat err.txt)"
+[ -s kinds.msk ] || die "no model written"
+got=$(list kinds.osim)
+want="1 WeldConstraint, 1 Millard2012EquilibriumMuscle/ActiveForceLengthCurve, 1 Millard2012EquilibriumMuscle/fiber_force_length_curve_x, 1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 Marker, 1 ContactSphere, 1 ContactHalfSpace, 1 PrescribedController, 1 Umberger2010MuscleMetabolicsProbe, 1 JointInternalPowerProbe"
+[ "$got" = "$want" ] || die "kinds.osim not-mapped list:
+got:  $got
+want: $want"
+pass "one element of each unmapped kind listed with its count"
+# the unmodified file: only what it has
+mkmodel -i "$src" -o leg.msk 2> err.txt || die "leg4x: $(cat err.txt)"
+got=$(sed -n 's|^mkmodel: .*leg4x.osim: not mapped: ||p' err.txt)
+[ "$got" = "1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 Marker, 1 ContactHalfSpace" ] || die "leg4x list: $got"
+pass "leg4x.osim: its four unmapped elements"
+
+ref=$SHARED/reference/opensim
+[ -d "$ref" ] || skip "no ../shared/reference/opensim"
+check() {  # file, expected list
+	mkmodel -i "$ref/$1" -o ref.msk 2> err.txt || die "$1: $(cat err.txt)"
+	got=$(sed -n "s|^mkmodel: .*/$1: not mapped: ||p" err.txt)
+	[ "$got" = "$2" ] || die "$1 not-mapped list:
+got:  $got
+want: $2"
+	pass "$1: $(echo "$2" | tr ',' '\n' | wc -l) kinds listed"
+}
+S=Schutte1993Muscle T=Thelen2003Muscle M=Millard2012EquilibriumMuscle
+check Arnold2010_pelvisFixed.osim "90 $S/tendon_force_length_curve, 90 $S/active_force_length_curve, 90 $S/passive_force_length_curve, 90 $S/force_velocity_curve, 6 $T/Vmax0, 6 $T/FmaxTendonStrain, 6 $T/FmaxMuscleStrain, 6 $T/KshapeActive, 6 $T/KshapePassive, 6 $T/Af, 6 $T/Flen, 39 Marker"
+check Rajagopal2016.osim "80 $M/ignore_tendon_compliance, 80 $M/ActiveForceLengthCurve, 80 $M/ForceVelocityCurve, 80 $M/FiberForceLengthCurve, 80 $M/TendonForceLengthCurve, 17 CoordinateActuator, 66 Marker"
+check gait2392_thelen2003muscle.osim "92 $T/FmaxTendonStrain, 92 $T/FmaxMuscleStrain, 92 $T/KshapeActive, 92 $T/KshapePassive, 92 $T/Af, 92 $T/Flen"
