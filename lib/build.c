@@ -6,6 +6,7 @@
  */
 #include "msk.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -815,12 +816,46 @@ out:
 	return rc;
 }
 
+static int groups_tab(ctx *c);
 static int read_groups(ctx *c)
 {
-	int rc = open_tab(c, "groups.tsv", 0), kg, km;
-	long r;
+	int rc = open_tab(c, "groups.tsv", 0);
 	if (rc == 1) return 0;
 	if (rc) return rc;
+	return groups_tab(c);
+}
+
+/* A groups table (group, muscle: the format of groups.tsv) added to a model
+ * built or imported; a muscle the model lacks is file:line:col.  With
+ * optional set, such a table adds nothing and returns 1 (the paper's Table 7
+ * groups offered to an imported model that may not use Arnold's names). */
+int msk_model_read_groups(msk_model *m, const char *file, int optional, msk_err *err)
+{
+	ctx c;
+	FILE *fp;
+	int rc, kg, km;
+	long r;
+	memset(&c, 0, sizeof c);
+	c.m = m; c.err = err;
+	if (!(fp = fopen(file, "r"))) return msk_err_set(err, MSK_EIO, file, 0, 0, "cannot open: %s", strerror(errno));
+	rc = msk_tab_read_fp(fp, file, &c.t, err);
+	fclose(fp);
+	if (!rc && !(rc = col(&c, "group", &kg)) && !(rc = col(&c, "muscle", &km)))
+		for (r = 0; r < c.t->nrow; r++) {
+			const char *mn = msk_tab_str(c.t, r, km);
+			if (msk_model_muscle(m, mn) >= 0) continue;
+			rc = optional ? 1 : rowerr(&c, r, km, MSK_ENOTFOUND, "unknown muscle '%s' in model %s", mn, m->name);
+			break;
+		}
+	if (!rc) rc = groups_tab(&c);
+	msk_tab_free(c.t);
+	return rc;
+}
+
+static int groups_tab(ctx *c)
+{
+	int rc, kg, km;
+	long r;
 	if ((rc = col(c, "group", &kg)) || (rc = col(c, "muscle", &km))) return rc;
 	for (r = 0; r < c->t->nrow; r++) {
 		const char *g = msk_tab_str(c->t, r, kg);

@@ -252,6 +252,11 @@ void msk_msgs_clear(msk_msgs *w);
  * leg as written, the left leg mirrored from it.  Data errors fail with
  * file:line:column in err; warnings go to warn (may be NULL). */
 int msk_model_build(const char *dir, msk_model **out, msk_msgs *warn, msk_err *err);
+/* Add the groups of a groups table (columns group, muscle; the format of a
+ * model folder's groups.tsv; group names get the muscle's side, _r or _l)
+ * to m.  A muscle m lacks: MSK_ENOTFOUND at file:line:col, or, with
+ * optional set, 1 and nothing added. */
+int msk_model_read_groups(msk_model *m, const char *file, int optional, msk_err *err);
 /* Mirror name: "femur_r" -> "femur_l", "patellofemoral_r_tx" -> "patellofemoral_l_tx";
  * returns 0 when the name has no right-side marker. */
 int msk_side_mirror(const char *name, char *out, size_t n);

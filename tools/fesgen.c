@@ -28,7 +28,7 @@ enum { RC_NONE = -1, RC_MODEL = -2 };   /* -k: off, per-muscle model field */
 
 struct opts {
 	const char *model, *ago, *mus, *anta, *delay, *amp, *ramp, *profile;
-	const char *tdelay, *widen, *charge, *f05, *url, *out;
+	const char *tdelay, *widen, *charge, *f05, *url, *out, *gfile;
 	double period, duty, dur, step, ctime, freq, pw_us, cur_ma;
 	int cycles, recruit, apportion, curves, sparse, realtime, flush, verbose;
 };
@@ -76,6 +76,7 @@ static void help(void)
 	      "  -K         print recruitment curves of the -M muscles (u = 0..1, or 0..-i mA)\n"
 	      "common\n"
 	      "  -m MODEL   model [default];  -o FILE  write to FILE (.sto/.mot by extension) [stdout]\n"
+	      "  -x FILE    more muscle groups: a table of group, muscle (the format of groups.tsv)\n"
 	      "  -l URL     publish msk_excitation_t on LCM channel MSK_EXCITATION instead\n"
 	      "  -R         pace rows to the wall clock;  -u  flush every row\n"
 	      "  -v         verbose;  -h  help;  -V  version\n\n"
@@ -106,9 +107,10 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->period = 2; o->duty = 0.5; o->dur = NAN; o->step = 0.001;
 	o->cycles = 1; o->ctime = 1.235; o->freq = 30; o->pw_us = 300; o->cur_ma = NAN;
 	o->recruit = RC_NONE; o->apportion = MSK_APPORTION_PCSA;
-	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:w:A:r:t:d:Si:f:q:Q:F:G:c:C:T:W:k:e:Kl:Ro:uvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:w:A:r:t:d:Si:f:q:Q:F:G:c:C:T:W:k:e:Kl:Ro:uvhVx:")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
+		case 'x': o->gfile = optarg; break;
 		case 'g': o->ago = optarg; break;
 		case 'M': o->mus = optarg; break;
 		case 'a': o->anta = optarg; break;
@@ -551,6 +553,7 @@ int main(int argc, char **argv)
 	g.o = &o;
 	g.out = stdout;
 	if ((rc = msk_model_open(o.model, &g.m, &err))) { errmsg(&err); return 1; }
+	if (o.gfile && msk_model_read_groups(g.m, o.gfile, 0, &err)) { errmsg(&err); msk_model_free(g.m); return 1; }
 	if ((rc = setup(&g))) { ret = rc; goto out; }
 	if (o.out) {
 		if (msk_afile_open(&af, o.out, &err)) { errmsg(&err); goto out; }

@@ -45,7 +45,7 @@ struct t10 { char mov[16], base[MSK_NAME]; double rmse, nmse; };
 struct opts {
 	struct t10 t10[MAXT10];   /* -T: the rows of that case */
 	int nt10;
-	const char *ref, *joints, *hs_sim, *hs_ref, *hs_col, *band, *out, *table10, *flip, *model;
+	const char *ref, *joints, *hs_sim, *hs_ref, *hs_col, *band, *out, *table10, *flip, *model, *gfile;
 	double thr, k;
 	int nmse, fit, verbose;
 	char **sim;
@@ -90,6 +90,7 @@ static void help(void)
 	      "fit mode (-F): excitations that make the swinging right leg (pelvis fixed) track REF,\n"
 	      "static optimisation first guess, NLopt GN_DIRECT_L then LN_BOBYQA; report on stdout\n"
 	      "  -m MODEL   model [default]\n"
+	      "  -x FILE    more muscle groups: a table of group, muscle (the format of groups.tsv)\n"
 	      "  -o FILE    write the fitted excitation table (time[s], <muscle>.excitation) [required]\n"
 	      "  -c FILE    also write the fitted simulation's joint angles (cycle[%], deg)\n"
 	      "  -i FILE    base excitation from FILE (e.g. an earlier fit) instead of static optimisation\n"
@@ -148,7 +149,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->thr = 20;
 	o->k = 1;
 	o->nmse = MSK_NMSE_VAR;
-	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vhV")) != -1) {
+	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vhVx:")) != -1) {
 		if (strchr("cizCSgKBwanGstAR", ch)) nfit = ch;
 		switch (ch) {
 		case 'c': o->curves_out = optarg; break;
@@ -209,6 +210,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'o': o->out = optarg; break;
 		case 'F': o->fit = 1; break;
 		case 'm': o->model = optarg; break;
+		case 'x': o->gfile = optarg; break;
 		case 'v': o->verbose = 1; break;
 		case 'h': help();
 			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
@@ -903,6 +905,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 		goto out;
 	}
 	if ((rc = msk_model_open(o->model, &m, &err))) { err_out(&err); goto out; }
+	if (o->gfile && (rc = msk_model_read_groups(m, o->gfile, 0, &err))) { err_out(&err); goto out; }
 	T = o->fo.cycle;
 	refr = malloc(sizeof(double) * NP * (size_t)nj);
 	qfix = malloc(sizeof(double) * (size_t)m->ncoord);

@@ -80,6 +80,12 @@ static int is_dir(const char *p)
 	return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+static int is_file(const char *p)
+{
+	struct stat st;
+	return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+}
+
 static int ndof(const msk_model *m, int *coupled, int *locked)
 {
 	int i, n = 0;
@@ -154,6 +160,19 @@ int main(int argc, char **argv)
 			for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", o.osim, rep.line[i]);
 		}
 		msk_osim_report_clear(&rep);
+		if (!rc) {
+			/* the paper's Table 7 groups (the default model's groups.tsv)
+			 * on a model that has every muscle they name (Arnold's names) */
+			snprintf(dir, sizeof dir, "%s/models/default/groups.tsv", msk_sharedir());
+			if (is_file(dir)) {
+				rc = msk_model_read_groups(m, dir, 1, &err);
+				if (rc == 1 && !o.quiet)
+					fprintf(stderr, PROG ": %s: Table 7 groups not mapped (the model lacks muscles of %s)\n", o.osim, dir);
+				else if (!rc && !o.quiet)
+					fprintf(stderr, PROG ": %s: Table 7 groups mapped by muscle name (%s)\n", o.osim, dir);
+				if (rc == 1) rc = 0;
+			}
+		}
 	} else {
 		/* a table folder (a path, or NAME under $MSK_SHAREDIR/models/), or
 		 * else any model msk_model_open takes (.msk, .osim) */
