@@ -28,6 +28,8 @@ CXXFLAGS ?= -g
 CXXFLAGS += -std=c++14 -Wall -Wextra $(OPT) $(PKG_CFLAGS)
 LDFLAGS += $(OPT)
 LDLIBS  += $(PKG_LIBS) -lcholmod -lsuitesparseconfig -lstdc++ -lm
+# the viewer's live server (lib/view_srv.c)
+LDLIBS  += $(shell pkg-config --libs libmicrohttpd 2>/dev/null)
 
 LIB_C   := $(sort $(wildcard lib/*.c))
 LIB_CC  := $(sort $(wildcard lib/*.cc))
@@ -124,3 +126,9 @@ install: all
 
 clean:
 	rm -rf build build-san report share/models/*.msk
+
+# the viewer's page script (lib/view_page.js) as a C string for lib/view.c
+$(BUILD)/gen/view_page.h: lib/view_page.js
+	@mkdir -p $(@D)
+	awk 'BEGIN { print "static const char view_page_js[] =" } { gsub(/\\/, "\\\\"); gsub(/"/, "\\\""); print "\"" $$0 "\\n\"" } END { print ";" }' $< > $@.tmp && mv $@.tmp $@
+$(BUILD)/lib/view.o: $(BUILD)/gen/view_page.h

@@ -5,6 +5,9 @@
 set -u
 PKGS="build-essential pkg-config libode-dev libeigen3-dev libnlopt-dev libccd-dev \
 liblcm-dev liblcm-bin libglib2.0-dev libsuitesparse-dev libxml2-dev gnuplot-nox gawk"
+# the viewer (mskview): three.js for its page, libmicrohttpd for its live
+# server, headless Chromium for its still images and browser tests
+PKGS="$PKGS libjs-three libmicrohttpd-dev chromium-headless-shell"
 missing=""
 for p in $PKGS; do
 	s=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)

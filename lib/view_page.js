@@ -1,0 +1,226 @@
+// view_page.js -- the player of mskview's page (embedded by lib/view.c after
+// three.js and the data object MSK).  It draws what MSK holds: body
+// transforms and path points computed by msk's kinematics; it computes no
+// model geometry of its own.  The page's state is in #status (JSON) for tests.
+(function () {
+"use strict";
+var errors = [];
+window.addEventListener("error", function (e) { errors.push(String(e.message)); });
+function b64(s) {
+	var bin = atob(s), n = bin.length, u = new Uint8Array(n), i;
+	for (i = 0; i < n; i++) u[i] = bin.charCodeAt(i);
+	return u.buffer;
+}
+var M = MSK, nb = M.bodies.length, nm = M.muscles.length, nl = M.ligaments.length, nel = nm + nl;
+var X = new Float32Array(b64(M.X)), NP = new Uint16Array(b64(M.np)), P = new Float32Array(b64(M.P));
+var LEN = new Float32Array(b64(M.len)), ACT = new Float32Array(b64(M.act)), FRC = new Float32Array(b64(M.force));
+var nf = M.n, off = new Float64Array(nf + 1), k, e;
+// start of each frame's points
+for (k = 0; k < nf; k++) {
+	var s = 0;
+	for (e = 0; e < nel; e++) s += NP[k * nel + e];
+	off[k + 1] = off[k] + s;
+}
+var q = {}, qs = location.search.replace(/^\?/, "").split("&");
+for (k = 0; k < qs.length; k++) { var kv = qs[k].split("="); if (kv[0]) q[kv[0]] = decodeURIComponent(kv[1] || ""); }
+var $ = function (id) { return document.getElementById(id); };
+var W = window.innerWidth, H = window.innerHeight;
+var renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+renderer.setPixelRatio(1);
+renderer.setSize(W, H);
+renderer.setClearColor(0xf4f4f0);
+$("view").appendChild(renderer.domElement);
+var scene = new THREE.Scene();
+var camera = new THREE.PerspectiveCamera(35, W / H, 0.01, 100);
+scene.add(new THREE.HemisphereLight(0xffffff, 0x888877, 0.9));
+var sun = new THREE.DirectionalLight(0xffffff, 0.6);
+sun.position.set(2, 3, 2);
+scene.add(sun);
+var grid = new THREE.GridHelper(4, 40, 0xbbbbbb, 0xdddddd);
+scene.add(grid);
+// bodies: a group per body, its matrix the body's pose in ground
+var bodyG = [], boneMat = new THREE.MeshLambertMaterial({ color: 0xe8dcc4, transparent: true, opacity: 0.7 }), axes = [];
+for (k = 0; k < nb; k++) {
+	var g = new THREE.Group();
+	g.matrixAutoUpdate = false;
+	g.name = M.bodies[k];
+	scene.add(g);
+	bodyG.push(g);
+	var ax = new THREE.AxesHelper(0.08);
+	ax.visible = false;
+	g.add(ax);
+	axes.push(ax);
+}
+var Y = new THREE.Vector3(0, 1, 0);
+M.shapes.forEach(function (s) {
+	var a = new THREE.Vector3(s[1], s[2], s[3]), b = new THREE.Vector3(s[4], s[5], s[6]), r = s[7];
+	var d = b.clone().sub(a), L = d.length(), g = bodyG[s[0]];
+	if (L > 1e-9) {
+		var cyl = new THREE.Mesh(new THREE.CylinderBufferGeometry(r, r, L, 16, 1, true), boneMat);
+		cyl.position.copy(a.clone().add(b).multiplyScalar(0.5));
+		cyl.quaternion.setFromUnitVectors(Y, d.clone().normalize());
+		g.add(cyl);
+		[a, b].forEach(function (c) {
+			var sp = new THREE.Mesh(new THREE.SphereBufferGeometry(r, 16, 12), boneMat);
+			sp.position.copy(c);
+			g.add(sp);
+		});
+	} else {
+		var sp = new THREE.Mesh(new THREE.SphereBufferGeometry(r, 16, 12), boneMat);
+		sp.position.copy(a);
+		g.add(sp);
+	}
+});
+// paths: one line per muscle and ligament, positions rewritten each frame
+var lines = [], MAXP = 96;
+for (e = 0; e < nel; e++) {
+	var geo = new THREE.BufferGeometry();
+	geo.setAttribute("position", new THREE.BufferAttribute(new Float32Array(MAXP * 3), 3));
+	var mat = new THREE.LineBasicMaterial({ color: e < nm ? 0x3050c0 : 0x208020, linewidth: 2 });
+	var ln = new THREE.Line(geo, mat);
+	ln.frustumCulled = false;
+	ln.userData.el = e;
+	scene.add(ln);
+	lines.push(ln);
+}
+var picked = -1, cur = 0, colourBy = M.hasAct ? "act" : (M.hasForce ? "force" : "none");
+var live = { X: null };
+function frameData(k) {
+	if (M.live) return live;
+	return {
+		t: M.t[k], X: X.subarray(k * nb * 12, (k + 1) * nb * 12), np: NP.subarray(k * nel, (k + 1) * nel),
+		P: P.subarray(off[k] * 3, off[k + 1] * 3), len: LEN.subarray(k * nel, (k + 1) * nel),
+		act: M.hasAct ? ACT.subarray(k * nm, (k + 1) * nm) : null,
+		force: M.hasForce ? FRC.subarray(k * nm, (k + 1) * nm) : null
+	};
+}
+var blue = new THREE.Color(0x3050c0), red = new THREE.Color(0xe02010);
+function show(F) {
+	var b, i, j, p = 0;
+	if (!F || !F.X) return;
+	for (b = 0; b < nb; b++) {
+		var x = F.X, o = b * 12;
+		bodyG[b].matrix.set(x[o], x[o + 1], x[o + 2], x[o + 9], x[o + 3], x[o + 4], x[o + 5], x[o + 10],
+		                    x[o + 6], x[o + 7], x[o + 8], x[o + 11], 0, 0, 0, 1);
+		bodyG[b].matrixWorldNeedsUpdate = true;
+	}
+	for (e = 0; e < nel; e++) {
+		var n = F.np[e], arr = lines[e].geometry.attributes.position.array;
+		for (j = 0; j < n * 3; j++) arr[j] = F.P[p * 3 + j];
+		p += n;
+		lines[e].geometry.setDrawRange(0, n);
+		lines[e].geometry.attributes.position.needsUpdate = true;
+		lines[e].geometry.computeBoundingSphere();
+		if (e < nm) {
+			var v = 0;
+			if (colourBy === "act" && F.act) v = F.act[e];
+			else if (colourBy === "force" && F.force) v = F.force[e] / (M.f0[e] || 1);
+			v = Math.max(0, Math.min(1, v));
+			lines[e].material.color.copy(blue).lerp(red, v);
+		}
+		if (e === picked) lines[e].material.color.setHex(0xff00ff);
+	}
+	$("time").textContent = "t = " + F.t.toFixed(3) + " s" + (M.live ? "" : "  frame " + cur + " / " + (nf - 1));
+	if (picked >= 0) {
+		var s = (picked < nm ? M.muscles[picked] : M.ligaments[picked - nm]) + ": length " + (F.len[picked] * 1000).toFixed(1) + " mm";
+		if (picked < nm && F.act) s += ", activation " + F.act[picked].toFixed(3);
+		if (picked < nm && F.force) s += ", force " + F.force[picked].toFixed(1) + " N";
+		$("picked").textContent = s;
+	} else $("picked").textContent = "";
+	scene.updateMatrixWorld(true);
+	status(F);
+}
+// the page's state for tests and scripts: read back from the drawn objects
+function status(F) {
+	var pos = {}, b, v = new THREE.Vector3();
+	for (b = 0; b < nb; b++) {
+		v.setFromMatrixPosition(bodyG[b].matrixWorld);
+		pos[M.bodies[b]] = [v.x, v.y, v.z];
+	}
+	var st = { bodies: nb - 1, shapes: M.shapes.length, muscles: nm, ligaments: nl, frames: M.live ? liveCount : nf,
+		frame: cur, time: F.t, pos: pos, errors: errors, live: M.live };
+	if (M.live) { st.seq = F.seq; st.inorder = liveInOrder; st.received = liveCount; }
+	$("status").textContent = JSON.stringify(st);
+}
+// controls
+var controls = THREE.OrbitControls ? new THREE.OrbitControls(camera, renderer.domElement) : null;
+// the camera looks at the bodies' centre in the first frame, from the front right
+var ctr = new THREE.Vector3(0, 0.5, 0);
+if (!M.live && nf) {
+	ctr.set(0, 0, 0);
+	for (k = 1; k < nb; k++) ctr.add(new THREE.Vector3(X[k * 12 + 9], X[k * 12 + 10], X[k * 12 + 11]));
+	ctr.multiplyScalar(1 / Math.max(1, nb - 1));
+}
+camera.position.set(ctr.x + 1.8, ctr.y + 0.5, ctr.z + 2.4);
+if (controls) { controls.target.copy(ctr); controls.update(); }
+else camera.lookAt(ctr);
+var playing = !M.live && !("frame" in q) && nf > 1, speed = 1, t0 = null, tstart = 0;
+if ("speed" in q) speed = +q.speed || 1;
+var scrub = $("scrub");
+scrub.max = Math.max(0, nf - 1);
+function setFrame(k) {
+	cur = Math.max(0, Math.min(nf - 1, k | 0));
+	scrub.value = cur;
+	show(frameData(cur));
+}
+$("play").onclick = function () { playing = !playing; t0 = null; this.textContent = playing ? "pause" : "play"; };
+$("play").textContent = playing ? "pause" : "play";
+scrub.oninput = function () { playing = false; $("play").textContent = "play"; setFrame(+scrub.value); };
+$("speed").onchange = function () { speed = +this.value || 1; t0 = null; };
+$("speed").value = String(speed);
+$("axes").onchange = function () { var on = this.checked; axes.forEach(function (a) { a.visible = on; }); };
+$("colour").onchange = function () { colourBy = this.value; show(frameData(cur)); };
+$("colour").value = colourBy;
+var sel = $("muscle");
+M.muscles.concat(M.ligaments).forEach(function (n, i) {
+	var o = document.createElement("option"); o.value = i; o.textContent = n; sel.appendChild(o);
+});
+sel.onchange = function () { picked = +sel.value; show(frameData(cur)); };
+var ray = new THREE.Raycaster();
+ray.linePrecision = 0.01;
+renderer.domElement.addEventListener("click", function (ev) {
+	var r = renderer.domElement.getBoundingClientRect();
+	var mv = new THREE.Vector2((ev.clientX - r.left) / r.width * 2 - 1, -(ev.clientY - r.top) / r.height * 2 + 1);
+	ray.setFromCamera(mv, camera);
+	var hit = ray.intersectObjects(lines);
+	if (hit.length) { picked = hit[0].object.userData.el; sel.value = picked; show(frameData(cur)); }
+});
+window.addEventListener("resize", function () {
+	W = window.innerWidth; H = window.innerHeight;
+	camera.aspect = W / H; camera.updateProjectionMatrix(); renderer.setSize(W, H);
+});
+// live: frames from the server's event stream
+var liveCount = 0, liveInOrder = true, lastSeq = -1, fps = 0, nframes = 0, tfps = performance.now();
+if (M.live) {
+	$("scrub").style.display = "none"; $("play").style.display = "none";
+	var es = new EventSource("/stream");
+	es.onmessage = function (ev) {
+		var F = JSON.parse(ev.data);
+		if (F.seq <= lastSeq) liveInOrder = false;
+		lastSeq = F.seq;
+		liveCount++;
+		live = F;
+		F.recv = performance.now();
+		show(F);
+		draw();
+	};
+}
+function draw() { renderer.render(scene, camera); nframes++; }
+function tick(now) {
+	if (playing && nf > 1) {
+		if (t0 === null) { t0 = now; tstart = M.t[cur]; }
+		var t = tstart + (now - t0) / 1000 * speed, k = cur;
+		if (t > M.t[nf - 1]) { t0 = now; tstart = M.t[0]; k = 0; t = M.t[0]; }
+		while (k + 1 < nf && M.t[k + 1] <= t) k++;
+		if (k !== cur) setFrame(k);
+	}
+	if (controls) controls.update();
+	draw();
+	if (now - tfps > 1000) { fps = nframes * 1000 / (now - tfps); nframes = 0; tfps = now; $("fps").textContent = fps.toFixed(0) + " fps"; }
+	requestAnimationFrame(tick);
+}
+if (!M.live) setFrame("frame" in q ? +q.frame : 0);
+else status({ t: 0, X: null });
+draw();
+requestAnimationFrame(tick);
+})();
