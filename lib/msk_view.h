@@ -85,6 +85,9 @@ int msk_view_srv_open(const char *addr, int port, const char *page, size_t npage
  * connected client; a client that is too slow loses old events, never the
  * newest.  0 or MSK_ENOMEM. */
 int msk_view_srv_push(msk_view_srv *s, const char *data);
+/* The input ended: each client gets the newest event, then an "end" event,
+ * and its stream is closed (the page keeps its last pose). */
+void msk_view_srv_end(msk_view_srv *s);
 /* clients connected to /stream now, and events taken by clients so far */
 int msk_view_srv_clients(msk_view_srv *s);
 long msk_view_srv_served(msk_view_srv *s);

@@ -132,14 +132,18 @@ function show(F) {
 }
 // the page's state for tests and scripts: read back from the drawn objects
 function status(F) {
-	var pos = {}, b, v = new THREE.Vector3();
+	var pos = {}, scr = {}, b, v = new THREE.Vector3();
+	camera.updateMatrixWorld(true);
 	for (b = 0; b < nb; b++) {
 		v.setFromMatrixPosition(bodyG[b].matrixWorld);
 		pos[M.bodies[b]] = [v.x, v.y, v.z];
+		v.project(camera);
+		scr[M.bodies[b]] = [Math.round((v.x + 1) / 2 * W), Math.round((1 - v.y) / 2 * H)];
 	}
 	var st = { bodies: nb - 1, shapes: M.shapes.length, muscles: nm, ligaments: nl, frames: M.live ? liveCount : nf,
-		frame: cur, time: F.t, pos: pos, errors: errors, live: M.live };
-	if (M.live) { st.seq = F.seq; st.inorder = liveInOrder; st.received = liveCount; }
+		frame: cur, time: F.t, pos: pos, screen: scr, errors: errors, live: M.live };
+	st.fps = fps;
+	if (M.live) { st.seq = F.seq; st.inorder = liveInOrder; st.ended = liveEnded; st.received = liveCount; st.lat_ms_mean = latN ? latSum / latN : null; st.lat_ms_max = latMax; }
 	$("status").textContent = JSON.stringify(st);
 }
 // controls
@@ -190,19 +194,26 @@ window.addEventListener("resize", function () {
 	camera.aspect = W / H; camera.updateProjectionMatrix(); renderer.setSize(W, H);
 });
 // live: frames from the server's event stream
+var liveEnded = false, latN = 0, latSum = 0, latMax = 0;
 var liveCount = 0, liveInOrder = true, lastSeq = -1, fps = 0, nframes = 0, tfps = performance.now();
 if (M.live) {
 	$("scrub").style.display = "none"; $("play").style.display = "none";
 	var es = new EventSource("/stream");
+	es.addEventListener("end", function () { es.close(); liveEnded = true; status(live.X ? live : { t: 0, X: null }); });
+	es.onerror = function () { if (q.debug) console.log("msk stream error " + es.readyState); };
 	es.onmessage = function (ev) {
 		var F = JSON.parse(ev.data);
+		if (q.debug) console.log("msk event " + F.seq);
 		if (F.seq <= lastSeq) liveInOrder = false;
 		lastSeq = F.seq;
 		liveCount++;
 		live = F;
-		F.recv = performance.now();
 		show(F);
 		draw();
+		// publish-to-page latency: the sender's wall clock against the page's, after drawing
+		var lat = (Date.now() * 1000 - F.utime) / 1000;
+		latN++; latSum += lat; if (lat > latMax) latMax = lat;
+		status(F);
 	};
 }
 function draw() { renderer.render(scene, camera); nframes++; }
@@ -216,11 +227,12 @@ function tick(now) {
 	}
 	if (controls) controls.update();
 	draw();
-	if (now - tfps > 1000) { fps = nframes * 1000 / (now - tfps); nframes = 0; tfps = now; $("fps").textContent = fps.toFixed(0) + " fps"; }
+	if (now - tfps > 1000) { fps = nframes * 1000 / (now - tfps); nframes = 0; tfps = now; $("fps").textContent = fps.toFixed(0) + " fps"; if (!M.live || live.X) status(frameData(cur)); }
 	requestAnimationFrame(tick);
 }
-if (!M.live) setFrame("frame" in q ? +q.frame : 0);
+if (!M.live) setFrame("frame" in q ? (+q.frame < 0 ? nf - 1 : +q.frame) : 0);
 else status({ t: 0, X: null });
 draw();
-requestAnimationFrame(tick);
+// ?frame=K: a still (images, tests): drawn once, no animation loop
+if (!("frame" in q)) requestAnimationFrame(tick);
 })();

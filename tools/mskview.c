@@ -315,7 +315,7 @@ static int bodies_rows(const msk_model *m, const msk_motion *mo, const char *lis
 	return 0;
 }
 
-int live_main(const struct opts *o, const msk_model *m);
+static int live_main(const struct opts *o, const msk_model *m);
 
 int main(int argc, char **argv)
 {
@@ -359,9 +359,136 @@ out:
 }
 
 /* ---- live ---- */
-int live_main(const struct opts *o, const msk_model *m)
+static volatile sig_atomic_t stop;
+static void on_signal(int sig) { (void)sig; stop = 1; }
+
+static double now_s(void)
 {
-	(void)o; (void)m;
-	fprintf(stderr, PROG ": -l: live mode is not built yet\n");
-	return 1;
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+static void nap(double s)
+{
+	struct timespec ts;
+	ts.tv_sec = (time_t)s;
+	ts.tv_nsec = (long)((s - (double)ts.tv_sec) * 1e9);
+	nanosleep(&ts, NULL);
+}
+
+struct pend { int on; double t; long seq; long long utime; double *q, *act, *force; };
+
+/* the pending state as a frame, pushed to every client */
+static int push(msk_view *v, msk_view_srv *srv, struct pend *p, msk_err *e)
+{
+	char *js = NULL, *ev;
+	int rc;
+	v->n = 0; v->npt = 0;   /* one frame at a time */
+	if ((rc = msk_view_add(v, p->t, p->q, p->act, p->force, e)) < 0) return rc;
+	if ((rc = msk_view_frame_json(v, 0, p->seq, &js, e)) < 0) return rc;
+	ev = malloc(strlen(js) + 40);
+	if (!ev) { free(js); return msk_err_set(e, MSK_ENOMEM, "", 0, 0, "out of memory"); }
+	sprintf(ev, "{\"utime\":%lld,%s", p->utime, js + 1);
+	rc = msk_view_srv_push(srv, ev);
+	free(ev); free(js);
+	p->on = 0;
+	return rc < 0 ? msk_err_set(e, rc, "", 0, 0, "out of memory") : 0;
+}
+
+/* one msk_state_t into p: coordinates and muscles by name */
+static int take_state(const msk_model *m, const msk_state_t *s, struct pend *p, msk_err *e)
+{
+	int i;
+	msk_model_default_q(m, p->q);
+	for (i = 0; i < s->nq; i++) {
+		int c = msk_model_coord(m, s->coord[i]);
+		if (c < 0) return msk_err_set(e, MSK_ENOTFOUND, "", 0, 0, "coordinate '%s' is not in model '%s'", s->coord[i], m->name);
+		if (!isfinite(s->q[i])) return msk_err_set(e, MSK_ERANGE, "", 0, 0, "coordinate '%s': %g", s->coord[i], s->q[i]);
+		p->q[c] = s->q[i];
+	}
+	msk_model_couple(m, p->q);
+	for (i = 0; i < m->nmus; i++) p->act[i] = p->force[i] = 0;
+	for (i = 0; i < s->nm; i++) {
+		int k = msk_model_muscle(m, s->muscle[i]);
+		if (k < 0) return msk_err_set(e, MSK_ENOTFOUND, "", 0, 0, "muscle '%s' is not in model '%s'", s->muscle[i], m->name);
+		p->act[k] = s->activation[i];
+		p->force[k] = s->force[i];
+	}
+	if (!isfinite(s->t)) return msk_err_set(e, MSK_ERANGE, "", 0, 0, "t = %g", s->t);
+	p->t = s->t;
+	p->utime = (long long)s->utime;
+	p->on = 1;
+	return 0;
+}
+
+static int live_main(const struct opts *o, const msk_model *m)
+{
+	msk_lcmio_rx *rx = NULL;
+	msk_view_srv *srv = NULL;
+	msk_view *v = NULL;
+	msk_err e;
+	struct pend p = { 0 };
+	char *page = NULL;
+	size_t npage = 0;
+	FILE *mf;
+	int rc = 1, isfile = !strncmp(o->url, "file://", 7);
+	long nmsg = 0, npush = 0;
+	double last = -1e9, t0;
+	if (msk_lcmio_check_input_url(o->url, &e)) { report(&e); return 2; }
+	if (msk_view_new(m, &v, &e) < 0) return report(&e);
+	p.q = calloc((size_t)m->ncoord + 1, sizeof *p.q);
+	p.act = calloc((size_t)m->nmus + 1, sizeof *p.act);
+	p.force = calloc((size_t)m->nmus + 1, sizeof *p.force);
+	if (!p.q || !p.act || !p.force || !(mf = open_memstream(&page, &npage))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (msk_view_write_html(v, mf, "msk live", three_js(), 1, &e) < 0) { fclose(mf); report(&e); goto out; }
+	fclose(mf);
+	if (msk_lcmio_rx_open(o->url, o->chan, &rx, &e)) { report(&e); goto out; }
+	if (msk_view_srv_open(o->addr, o->port, page, npage, &srv, &e)) { report(&e); goto out; }
+	signal(SIGINT, on_signal);
+	signal(SIGTERM, on_signal);
+	signal(SIGPIPE, SIG_IGN);
+	if (!o->quiet) fprintf(stderr, PROG ": serving http://%s:%d/ (%s on %s)\n", o->addr, o->port, o->chan, o->url);
+	while (!stop) {
+		const void *d;
+		size_t n;
+		msk_state_t s;
+		int r = msk_lcmio_rx_next(rx, isfile ? 1 : 1e6, &d, &n, &e);
+		if (r < 0) { report(&e); goto out; }
+		if (r == 0) break;
+		if (msk_lcmio_decode_state(d, n, m->ncoord, m->nmus, &s, &e)) { msk_lcmio_rx_place(rx, &e); report(&e); goto out; }
+		r = take_state(m, &s, &p, &e);
+		msk_lcmio_free_state(&s);
+		if (r < 0) { msk_lcmio_rx_place(rx, &e); report(&e); goto out; }
+		p.seq = msk_lcmio_rx_number(rx);
+		nmsg++;
+		if (isfile && nmsg == 1) {
+			/* a log is replayed to a page that watches: its first message
+			 * checked, wait for the first client (60 s at most) */
+			t0 = now_s();
+			while (!stop && msk_view_srv_clients(srv) == 0 && now_s() - t0 < 60) nap(0.01);
+			if (!msk_view_srv_clients(srv)) { fprintf(stderr, PROG ": no browser connected to http://%s:%d/ within 60 s\n", o->addr, o->port); goto out; }
+		}
+		/* thinned to the display rate: the newest state when one is due */
+		if (now_s() - last >= 1 / o->rate) {
+			if (push(v, srv, &p, &e) < 0) { report(&e); goto out; }
+			last = now_s();
+			npush++;
+		}
+	}
+	if (p.on) {
+		if (push(v, srv, &p, &e) < 0) { report(&e); goto out; }
+		npush++;
+	}
+	msk_view_srv_end(srv);
+	if (o->verbose) fprintf(stderr, PROG ": %ld states received, %ld shown\n", nmsg, npush);
+	t0 = now_s();
+	while (!stop && (o->linger < 0 || now_s() - t0 < o->linger)) nap(0.02);
+	rc = 0;
+out:
+	msk_view_srv_free(srv);
+	msk_lcmio_rx_free(rx);
+	msk_view_free(v);
+	free(page); free(p.q); free(p.act); free(p.force);
+	return rc;
 }
