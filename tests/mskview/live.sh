@@ -27,6 +27,9 @@ pass "/ is the page, anything else 404"
 # a client that leaves mid-stream (the replay starts with it)
 timeout 0.4 curl -s -N "http://127.0.0.1:$port/stream" > part.txt
 grep -q '^data: {"utime"' part.txt || die "no event in the first 0.4 s: $(head -c 200 part.txt)"
+grep -o '"seq":[0-9]*' part.txt | cut -d: -f2 > seq.txt
+awk 'NR > 1 && $1 <= p { exit 1 } { p = $1 } END { exit NR < 2 }' seq.txt || die "stream order: $(tr '\n' ' ' < seq.txt)"
+pass "the stream's states in order, thinned: messages $(tr '\n' ' ' < seq.txt)"
 kill -0 $srv 2> /dev/null || die "the server ended when a client left: $(cat srv.txt)"
 pass "a client leaving mid-stream leaves the server running"
 for who in first second; do
