@@ -132,3 +132,8 @@ $(BUILD)/gen/view_page.h: lib/view_page.js
 	@mkdir -p $(@D)
 	awk 'BEGIN { print "static const char view_page_js[] =" } { gsub(/\\/, "\\\\"); gsub(/"/, "\\\""); print "\"" $$0 "\\n\"" } END { print ";" }' $< > $@.tmp && mv $@.tmp $@
 $(BUILD)/lib/view.o: $(BUILD)/gen/view_page.h
+
+# the README's picture, drawn by mskview (headless Chromium)
+doc/mskview-fig15.png: $(BUILD)/bin/mskview $(BUILD)/bin/fesgen $(BUILD)/bin/simulate
+	MSK_SHAREDIR=$(CURDIR)/share $(BUILD)/bin/fesgen -g hip-flexion | MSK_SHAREDIR=$(CURDIR)/share $(BUILD)/bin/simulate > $(BUILD)/fig15.tsv
+	MSK_SHAREDIR=$(CURDIR)/share $(BUILD)/bin/mskview -T msk -i -1 -W 640x560 -o $@ $(BUILD)/fig15.tsv

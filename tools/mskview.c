@@ -434,7 +434,7 @@ static int live_main(const struct opts *o, const msk_model *m)
 	FILE *mf;
 	int rc = 1, isfile = !strncmp(o->url, "file://", 7);
 	long nmsg = 0, npush = 0;
-	double last = -1e9, t0;
+	double last = -1e9, t0, tpush = 0, tmax = 0;
 	if (msk_lcmio_check_input_url(o->url, &e)) { report(&e); return 2; }
 	if (msk_view_new(m, &v, &e) < 0) return report(&e);
 	p.q = calloc((size_t)m->ncoord + 1, sizeof *p.q);
@@ -471,8 +471,11 @@ static int live_main(const struct opts *o, const msk_model *m)
 		}
 		/* thinned to the display rate: the newest state when one is due */
 		if (now_s() - last >= 1 / o->rate) {
+			double tp = now_s();
 			if (push(v, srv, &p, &e) < 0) { report(&e); goto out; }
 			last = now_s();
+			tpush += last - tp;
+			if (last - tp > tmax) tmax = last - tp;
 			npush++;
 		}
 	}
@@ -481,7 +484,9 @@ static int live_main(const struct opts *o, const msk_model *m)
 		npush++;
 	}
 	msk_view_srv_end(srv);
-	if (o->verbose) fprintf(stderr, PROG ": %ld states received, %ld shown\n", nmsg, npush);
+	if (o->verbose)
+		fprintf(stderr, PROG ": %ld states received, %ld shown; receipt to event queued (kinematics, paths, JSON): mean %.3f ms, max %.3f ms\n",
+		        nmsg, npush, npush ? tpush / npush * 1e3 : 0, tmax * 1e3);
 	t0 = now_s();
 	while (!stop && (o->linger < 0 || now_s() - t0 < o->linger)) nap(0.02);
 	rc = 0;
