@@ -1,0 +1,99 @@
+/* test_view.c -- the viewer's frames (lib/view.c): what the page draws is the
+ * library's kinematics (msk_kin_poses, msk_path_eval) to float precision,
+ * frame by frame, and its live JSON holds the same numbers; the column check
+ * names what does not belong to the model. */
+#include "msk.h"
+#include "msk_view.h"
+#include "tap.h"
+
+#include <stdlib.h>
+
+int main(void)
+{
+	msk_model *m = NULL;
+	msk_err err;
+	msk_view *v = NULL;
+	msk_pose *pose;
+	msk_path path;
+	double q[256], dmax = 0, pmax = 0;
+	int k, b, i, e, c;
+	long off = 0;
+	if (msk_model_open("default", &m, &err)) { printf("# no default model: %s\n1..0\n", err.msg); return 0; }
+	ok(msk_view_new(m, &v, &err) == 0, "an empty set of frames");
+	pose = malloc((size_t)m->nbody * sizeof *pose);
+	c = msk_model_coord(m, "hip_flexion_r");
+	/* three frames: hip flexion 0, 30, 60 deg; knee 0, 20, 40 deg */
+	for (k = 0; k < 3; k++) {
+		msk_model_default_q(m, q);
+		q[c] = k * 30 * 3.14159265358979 / 180;
+		q[msk_model_coord(m, "knee_angle_r")] = k * 20 * 3.14159265358979 / 180;
+		msk_model_couple(m, q);
+		ok(msk_view_add(v, 0.1 * k, q, NULL, NULL, &err) == 0, "frame %d added", k);
+	}
+	ok(v->n == 3 && v->nel == m->nmus + m->nlig, "3 frames of %d paths", v->nel);
+	for (k = 0; k < 3; k++) {
+		msk_model_default_q(m, q);
+		q[c] = k * 30 * 3.14159265358979 / 180;
+		q[msk_model_coord(m, "knee_angle_r")] = k * 20 * 3.14159265358979 / 180;
+		msk_model_couple(m, q);
+		msk_kin_poses(m, q, pose);
+		for (b = 0; b < m->nbody; b++)
+			for (i = 0; i < 3; i++) {
+				double d = fabs(v->X[(k * m->nbody + b) * 12 + 9 + i] - pose[b].p[i]);
+				if (d > dmax) dmax = d;
+			}
+		for (e = 0; e < v->nel; e++) {
+			int kind = e < m->nmus ? 0 : 1;
+			msk_path_eval(m, kind, kind ? e - m->nmus : e, q, pose, &path);
+			if (v->np[k * v->nel + e] != path.n) { pmax = 1; break; }
+			for (i = 0; i < path.n * 3; i++) {
+				double d = fabs(v->P[(off + i / 3) * 3 + i % 3] - path.x[i / 3][i % 3]);
+				if (d > pmax) pmax = d;
+			}
+			off += path.n;
+		}
+	}
+	ok(dmax < 1e-6, "body origins are msk_kin_poses' to float precision (max %.2g m)", dmax);
+	ok(pmax < 1e-6, "path points are msk_path_eval's, counts equal (max %.2g m)", pmax);
+	ok(off == v->npt, "every point stored once (%ld)", off);
+	/* the toes rise with the hip flexed: the frames differ where the leg moved */
+	b = msk_model_body(m, "toes_r");
+	ok(v->X[(2 * m->nbody + b) * 12 + 10] - v->X[b * 12 + 10] > 0.2, "toes rose %.3f m from frame 0 to 2",
+	   v->X[(2 * m->nbody + b) * 12 + 10] - v->X[b * 12 + 10]);
+	{
+		char *js = NULL;
+		ok(msk_view_frame_json(v, 2, 7, &js, &err) == 0 && js && !strncmp(js, "{\"seq\":7,\"t\":0.2,\"X\":[1,", 24),
+		   "live JSON of frame 2: %.40s", js ? js : "");
+		free(js);
+		ok(msk_view_frame_json(v, 3, 0, &js, &err) == MSK_EINVAL, "no frame 3");
+	}
+	ok(v->nshape >= m->nbody - 1, "%d shapes for %d bodies", v->nshape, m->nbody - 1);
+	for (i = 0, e = 1; i < v->nshape; i++) e &= v->shape[i].r > 0 && v->shape[i].r < 0.2;
+	ok(e, "shape radii in (0, 0.2) m");
+	{
+		msk_tab *t = NULL;
+		msk_view *w = NULL;
+		FILE *fp = tmpfile();
+		fputs("# time[s]\thip_flexion_r[deg]\tpsoas_r.force[N]\tfoo_bar\n0\t10\t100\t1\n0.1\t20\t200\t2\n", fp);
+		rewind(fp);
+		msk_tab_read_fp(fp, "m.tsv", &t, &err);
+		ok(msk_view_from_tab(t, m, &w, NULL, &err) == MSK_ENOTFOUND && strstr(err.msg, "'foo_bar'") && err.line == 1,
+		   "a column not in the model is named: %s", err.msg);
+		msk_tab_free(t);
+		fclose(fp);
+		fp = tmpfile();
+		fputs("# time[s]\thip_flexion_r[deg]\tpsoas_r.force[N]\n0\t10\t100\n0.1\t20\t200\n", fp);
+		rewind(fp);
+		msk_tab_read_fp(fp, "m.tsv", &t, &err);
+		ok(msk_view_from_tab(t, m, &w, NULL, &err) == 0 && w->n == 2 && w->has_force
+		   && fabs(w->force[1 * m->nmus + msk_model_muscle(m, "psoas_r")] - 200) < 1e-4,
+		   "forces taken from <muscle>.force");
+		msk_view_free(w);
+		msk_tab_free(t);
+		fclose(fp);
+	}
+	free(pose);
+	msk_view_free(v);
+	msk_model_free(m);
+	return tap_done();
+}
