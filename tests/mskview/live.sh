@@ -6,7 +6,7 @@
 # Everything on 127.0.0.1, each step bounded by timeout.
 . "$TESTDIR/../lib.sh"
 . "$TESTDIR/../lcmlog.sh"
-. "$TESTDIR/browser.sh"
+. "$TESTDIR/browser.shlib"
 br_find
 command -v curl > /dev/null || skip "no curl"
 fesgen -g hip-flexion > exc.tsv 2> err.txt || die "fesgen: $(cat err.txt)"

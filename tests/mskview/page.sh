@@ -4,7 +4,7 @@
 # precision, not the page's data) to 1e-6 m; stills of two frames differ where
 # the leg moved; no JavaScript error.
 . "$TESTDIR/../lib.sh"
-. "$TESTDIR/browser.sh"
+. "$TESTDIR/browser.shlib"
 br_find
 # the paper's Fig. 15 run, 0.5 s every 0.05 s
 fesgen -g hip-flexion > exc.tsv 2> err.txt || die "fesgen: $(cat err.txt)"
