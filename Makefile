@@ -38,6 +38,8 @@ CXXFLAGS ?= -g
 CXXFLAGS += -std=c++14 -Wall -Wextra $(OPT) $(PKG_CFLAGS)
 LDFLAGS += $(OPT)
 LDLIBS  += $(PKG_LIBS) -lcholmod -lsuitesparseconfig -lstdc++ -lm
+# the viewer's live server (lib/view_srv.c)
+LDLIBS  += $(shell pkg-config --libs libmicrohttpd 2>/dev/null)
 
 LIB_C   := $(sort $(wildcard lib/*.c))
 LIB_CC  := $(sort $(wildcard lib/*.cc))
@@ -196,7 +198,7 @@ clean:
 # and the C/C++ runtime only.  The FMI headers are FMPy's (mk/fmpy.sh makes build/venv).
 MODEL   ?= share/models/default.msk
 FMU_DIR := $(BUILD)/fmu
-FMU_LIB_C := $(filter-out lib/lcmio.c,$(LIB_C))
+FMU_LIB_C := $(filter-out lib/lcmio.c lib/view%.c,$(LIB_C))   # edge modules stay out of the FMU
 FMU_OBJ := $(FMU_LIB_C:%.c=$(FMU_DIR)/obj/%.o) $(LIB_CC:%.cc=$(FMU_DIR)/obj/%.o)
 FMU_PIC := -fPIC -fvisibility=hidden -ffunction-sections -fdata-sections
 FMU_LIBS := $(shell pkg-config --libs ode 2>/dev/null) -lstdc++ -lm -lpthread
@@ -230,3 +232,14 @@ $(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
 $(BUILD)/bench/bench_fmu: bench/bench_fmu.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Ifmu -I$(FMI_INC) $(CFLAGS) bench/bench_fmu.c fmu/fmu_vars.c $(LIB_A) $(LDFLAGS) $(LDLIBS) -ldl -o $@
+
+# the viewer's page script (lib/view_page.js) as a C string for lib/view.c
+$(BUILD)/gen/view_page.h: lib/view_page.js
+	@mkdir -p $(@D)
+	awk 'BEGIN { print "static const char view_page_js[] =" } { gsub(/\\/, "\\\\"); gsub(/"/, "\\\""); print "\"" $$0 "\\n\"" } END { print ";" }' $< > $@.tmp && mv $@.tmp $@
+$(BUILD)/lib/view.o: $(BUILD)/gen/view_page.h
+
+# the README's picture, drawn by mskview (headless Chromium)
+doc/mskview-fig15.png: $(BUILD)/bin/mskview $(BUILD)/bin/fesgen $(BUILD)/bin/simulate
+	MSK_SHAREDIR=$(CURDIR)/share $(BUILD)/bin/fesgen -g hip-flexion | MSK_SHAREDIR=$(CURDIR)/share $(BUILD)/bin/simulate > $(BUILD)/fig15.tsv
+	MSK_SHAREDIR=$(CURDIR)/share $(BUILD)/bin/mskview -T msk -i -1 -W 640x560 -o $@ $(BUILD)/fig15.tsv

@@ -11,6 +11,9 @@ set -u
 # ODE links it itself and msk calls none of it (README)
 PKGS="build-essential pkg-config clang libclang-rt-14-dev libode-dev libeigen3-dev libnlopt-dev \
 liblcm-dev liblcm-bin libglib2.0-dev libsuitesparse-dev libxml2-dev gawk"
+# the viewer (mskview): three.js for its page, libmicrohttpd for its live
+# server, headless Chromium for its still images and browser tests
+PKGS="$PKGS libjs-three libmicrohttpd-dev chromium-headless-shell"
 OPTIONAL="gnuplot-nox"
 WAIT=${MSK_DEPS_WAIT:-300}
 missing() {
