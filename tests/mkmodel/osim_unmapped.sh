@@ -25,7 +25,7 @@ grep -q '<ProbeSet' kinds.osim && grep -q WeldConstraint kinds.osim && grep -q C
 mkmodel -i kinds.osim -o kinds.msk 2> err.txt || die "kinds.osim: $(cat err.txt)"
 [ -s kinds.msk ] || die "no model written"
 got=$(list kinds.osim)
-want="1 WeldConstraint, 1 Millard2012EquilibriumMuscle/ActiveForceLengthCurve, 1 Millard2012EquilibriumMuscle/fiber_force_length_curve_x, 1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 Marker, 1 ContactSphere, 1 ContactHalfSpace, 1 PrescribedController, 1 Umberger2010MuscleMetabolicsProbe, 1 JointInternalPowerProbe"
+want="1 WeldConstraint, 1 Millard2012EquilibriumMuscle/ActiveForceLengthCurve, 1 Millard2012EquilibriumMuscle/fiber_force_length_curve_x, 1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 ContactSphere, 1 ContactHalfSpace, 1 PrescribedController, 1 Umberger2010MuscleMetabolicsProbe, 1 JointInternalPowerProbe"
 [ "$got" = "$want" ] || die "kinds.osim not-mapped list:
 got:  $got
 want: $want"
@@ -33,7 +33,7 @@ pass "one element of each unmapped kind listed with its count"
 # the unmodified file: only what it has
 mkmodel -i "$src" -o leg.msk 2> err.txt || die "leg4x: $(cat err.txt)"
 got=$(sed -n 's|^mkmodel: .*leg4x.osim: not mapped: ||p' err.txt)
-[ "$got" = "1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 Marker, 1 ContactHalfSpace" ] || die "leg4x list: $got"
+[ "$got" = "1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 ContactHalfSpace" ] || die "leg4x list: $got"
 pass "leg4x.osim: its four unmapped elements"
 
 ref=$SHARED/reference/opensim
@@ -47,6 +47,6 @@ want: $2"
 	pass "$1: $(echo "$2" | tr ',' '\n' | wc -l) kinds listed"
 }
 S=Schutte1993Muscle T=Thelen2003Muscle M=Millard2012EquilibriumMuscle
-check Arnold2010_pelvisFixed.osim "90 $S/tendon_force_length_curve, 90 $S/active_force_length_curve, 90 $S/passive_force_length_curve, 90 $S/force_velocity_curve, 6 $T/Vmax0, 6 $T/FmaxTendonStrain, 6 $T/FmaxMuscleStrain, 6 $T/KshapeActive, 6 $T/KshapePassive, 6 $T/Af, 6 $T/Flen, 39 Marker"
-check Rajagopal2016.osim "80 $M/ignore_tendon_compliance, 80 $M/ActiveForceLengthCurve, 80 $M/ForceVelocityCurve, 80 $M/FiberForceLengthCurve, 80 $M/TendonForceLengthCurve, 17 CoordinateActuator, 66 Marker"
+check Arnold2010_pelvisFixed.osim "90 $S/tendon_force_length_curve, 90 $S/active_force_length_curve, 90 $S/passive_force_length_curve, 90 $S/force_velocity_curve, 6 $T/Vmax0, 6 $T/FmaxTendonStrain, 6 $T/FmaxMuscleStrain, 6 $T/KshapeActive, 6 $T/KshapePassive, 6 $T/Af, 6 $T/Flen"
+check Rajagopal2016.osim "80 $M/ignore_tendon_compliance, 80 $M/ActiveForceLengthCurve, 80 $M/ForceVelocityCurve, 80 $M/FiberForceLengthCurve, 80 $M/TendonForceLengthCurve, 17 CoordinateActuator"
 check gait2392_thelen2003muscle.osim "92 $T/FmaxTendonStrain, 92 $T/FmaxMuscleStrain, 92 $T/KshapeActive, 92 $T/KshapePassive, 92 $T/Af, 92 $T/Flen"

@@ -37,7 +37,7 @@ awk -F'\t' -v OFS='\t' '/^#/ { sub(/time\[s\]/, "time[ms]"); print; next } { $1 
 simulate -z -t 0.2 s.tsv > a.tsv || die "simulate time[s]"
 simulate -z -t 0.2 ms.tsv > b.tsv || die "simulate time[ms]"
 [ "$(grep -vc '^#' a.tsv)" -gt 10 ] || die "simulate wrote too few rows"
-cmp -s a.tsv b.tsv || die "time[ms] and time[s] simulate differently: $(diff a.tsv b.tsv | head -4)"
+same_data a.tsv b.tsv || die "time[ms] and time[s] simulate differently: $(diff a.tsv b.tsv | head -4)"
 pass "simulate: time[ms] = time[s] x 1000 (same motion, $(grep -vc '^#' a.tsv) rows)"
 printf '# time[m]\tbflh_r.excitation\n0\t0.1\n1\t0.1\n' > m.tsv
 expect_fail 1 "m.tsv:1:1: column 'time\[m\]': unit 'm' is not a time" simulate -z m.tsv

@@ -8,7 +8,7 @@ D="$MSK_SHAREDIR/models/default.msk"
 awk '$1 == "coord" && $2 == "knee_angle_r" { $5 = "-1e308"; $6 = "1e308" } { print }' "$D" > huge.msk
 awk '$1 == "coord" && $2 == "knee_angle_r" { $5 = "-1e5"; $6 = "1e5" } { print }' "$D" > wide.msk
 cmp -s huge.msk "$D" && die "range edit did not apply"
-expect_fail 1 "-A: coordinate knee_angle_r: range -1e+308:1e+308 rad: not a finite range of at most 10000000 points of 1 deg" $T momentarm -m ./huge.msk -A -M bflh_r
+expect_fail 1 "huge.msk:[0-9]*: coordinate knee_angle_r: range -1e+308 rad is not physically meaningful" $T momentarm -m ./huge.msk -A -M bflh_r
 [ -s out.txt ] && die "-A wrote output before refusing the range"
 pass "-A: nothing on stdout"
 expect_fail 1 "-A: coordinate knee_angle_r: range -100000:100000 rad" $T momentarm -m ./wide.msk -A -M bflh_r

@@ -6,7 +6,7 @@
 . "$TESTDIR/../lcmlog.sh"
 C=MSK_EXCITATION
 # the fingerprint of msk_excitation_t, from a message fesgen publishes
-fesgen -g hip-flexion -t 0.001 -l "file://$PWD/fp.lcm?mode=w" || die "fesgen -l"
+fesgen -g hip-flexion -t 0.001 -L "file://$PWD/fp.lcm?mode=w" || die "fesgen -L"
 FP=$(fingerprint fp.lcm)
 [ "$(echo $FP | wc -w)" -eq 8 ] || die "no fingerprint in fp.lcm"
 # msg T_BITS U_BITS: one muscle, bflh_r (t and u as IEEE bits); bytes: fingerprint 0,
