@@ -1,6 +1,5 @@
 /* ik.c -- marker-based inverse kinematics (msk_ik.h). */
 #include "msk.h"
-#include "ik_la.h"
 
 #include <errno.h>
 #include <math.h>
@@ -297,7 +296,7 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 			ik->dz[i] = 0;
 		}
 		if (!free_) break;
-		if (msk_ik_la_spd_solve(n, ik->A, ik->dz)) {
+		if (msk_linalg_ldlt_solve(ik->A, ik->dz, n)) {
 			if (lambda < 1e6) { lambda = lambda < 1e-6 ? 1e-6 : lambda * 100; continue; }
 			rc = MSK_ECONVERGE;
 			break;

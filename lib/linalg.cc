@@ -98,3 +98,19 @@ extern "C" int msk_linalg_lstsq(const double *A, int m, int n, const double *b, 
 	VMap(x, n) = qr.solve(CVMap(b, m));
 	return VMap(x, n).allFinite() ? 0 : MSK_EINVAL;
 }
+
+extern "C" int msk_linalg_ldlt_solve(const double *A, double *b, int n)
+{
+	typedef Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Mat;
+	Eigen::Map<const Mat> a(A, n, n);
+	Eigen::Map<Eigen::VectorXd> x(b, n);
+	Eigen::LDLT<Mat, Eigen::Lower> f(a);
+	if (f.info() != Eigen::Success || !f.isPositive()) return -1;
+	Eigen::VectorXd d = f.vectorD();
+	for (int i = 0; i < n; i++)
+		if (!(d[i] > 1e-300)) return -1;
+	x = f.solve(x);
+	for (int i = 0; i < n; i++)
+		if (!std::isfinite(x[i])) return -1;
+	return 0;
+}

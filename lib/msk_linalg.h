@@ -25,6 +25,12 @@ int msk_linalg_chol_solve_eigen(const double *A, double *b, int n);
  * b (n) is overwritten with x. */
 int msk_linalg_sym_solve(const double *A, double *b, int n);
 
+/* Solve A x = b for symmetric positive (semi)definite A (n x n, row-major,
+ * only the lower triangle read) by Eigen's LDLT (marker IK's Levenberg-
+ * Marquardt steps); b is overwritten by x.  0, or -1 when A is not positive
+ * definite enough (a pivot <= 1e-300) or the result is not finite. */
+int msk_linalg_ldlt_solve(const double *A, double *b, int n);
+
 /* Least squares: x (n) minimising |A x - b| for A m x n (m >= n) of full
  * column rank, Householder QR with column pivoting (no normal equations). */
 int msk_linalg_lstsq(const double *A, int m, int n, const double *b, double *x);
