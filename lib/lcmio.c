@@ -292,6 +292,31 @@ int msk_lcmio_decode_state(const void *buf, size_t n, int maxnq, int maxnm, msk_
 	return 0;
 }
 
+void msk_lcmio_free_torque(msk_torque_t *msg)
+{
+	int i;
+	if (!msg) return;
+	if (msg->coord) for (i = 0; i < msg->n; i++) free(msg->coord[i]);
+	free(msg->coord);
+	free(msg->tau);
+	memset(msg, 0, sizeof *msg);
+}
+
+int msk_lcmio_decode_torque(const void *buf, size_t n, int maxn, msk_torque_t *msg, msk_err *err)
+{
+	rd r;
+	int rc;
+	memset(msg, 0, sizeof *msg);
+	if ((rc = start(&r, buf, n, "msk_torque_t", __msk_torque_t_get_hash(), err))) return rc;
+	if ((rc = get_i64(&r, "utime", &msg->utime)) || (rc = get_f64(&r, "t", -1, -1, &msg->t)) ||
+	    (rc = get_count(&r, "n", maxn, STR_MIN + 8, &msg->n)) || (rc = get_strs(&r, "coord", msg->n, &msg->coord)) ||
+	    (rc = get_f64s(&r, "tau", msg->n, &msg->tau)) || (rc = finish(&r))) {
+		msk_lcmio_free_torque(msg);
+		return rc;
+	}
+	return 0;
+}
+
 /* ---- the msk_state_t publisher ---- */
 int msk_lcmio_publish_state(lcm_t *lc, const char *chan, const msk_model *m, double t,
                             int nq, const int *coord, const double *q, const double *qd,

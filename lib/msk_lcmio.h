@@ -27,6 +27,7 @@
 #include "msk_excitation_t.h"
 #include "msk_imu_t.h"
 #include "msk_state_t.h"
+#include "msk_torque_t.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -40,9 +41,11 @@ extern "C" {
 int msk_lcmio_decode_excitation(const void *buf, size_t n, int maxn, msk_excitation_t *msg, msk_err *err);
 int msk_lcmio_decode_imu(const void *buf, size_t n, int maxn, msk_imu_t *msg, msk_err *err);
 int msk_lcmio_decode_state(const void *buf, size_t n, int maxnq, int maxnm, msk_state_t *msg, msk_err *err);
+int msk_lcmio_decode_torque(const void *buf, size_t n, int maxn, msk_torque_t *msg, msk_err *err);
 void msk_lcmio_free_excitation(msk_excitation_t *msg);
 void msk_lcmio_free_imu(msk_imu_t *msg);
 void msk_lcmio_free_state(msk_state_t *msg);
+void msk_lcmio_free_torque(msk_torque_t *msg);
 
 /* Publish msk_state_t on chan at time t: the coordinates coord[0..nq-1] of m
  * with q[k], qd[k] (SI: rad, m) and the muscles mus[0..nm-1] with act[k],

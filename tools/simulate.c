@@ -417,10 +417,11 @@ typedef struct input {
 	char *tsel;             /* per coordinate: has a torque input (table column or -E) */
 	/* -E: joint torques from LCM */
 	lcm_t *tlcm;
-	msk_torque_t_subscription_t *tsub;
+	lcm_subscription_t *tsub;
 	int tgot, terr;
+	long tn;                /* torque messages received */
 	double tt, *ltau;
-	char tmsg[256];
+	char tmsg[640];
 	double tfirst;          /* time of the first row */
 	double step;            /* integration step: input times more than MSK_SIM_MAX_STEPS steps after the first are refused */
 } input;
@@ -572,23 +573,35 @@ static int lcm_take(input *in, double idle, msk_err *err)
 	return 1;
 }
 
-/* -E: torque commands (t, coord names, tau) */
-static void on_tau(const lcm_recv_buf_t *rb, const char *ch, const msk_torque_t *msg, void *user)
+/* -E: torque commands (t, coord names, tau), raw bytes through the checked
+ * decoder (lcm-gen's trusts the lengths on the wire) */
+static void on_tau(const lcm_recv_buf_t *rb, const char *ch, void *user)
 {
 	input *in = user;
+	msk_torque_t tm, *msg = &tm;
+	msk_err e;
 	int i;
-	(void)rb; (void)ch;
+	(void)ch;
 	if (in->terr) return;
-	if (msg->n < 0 || msg->n > in->m->ncoord) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message: bad count %d", (int)msg->n); return; }
+	in->tn++;
+	memset(&e, 0, sizeof e);
+	if (msk_lcmio_decode_torque(rb->data, rb->data_size, in->m->ncoord, &tm, &e)) {
+		in->terr = 1;
+		snprintf(in->tmsg, sizeof in->tmsg, "LCM MSK_TORQUE message %ld: %s", in->tn, e.msg);
+		return;
+	}
 	for (i = 0; i < msg->n; i++) {
 		int ci = msk_model_coord(in->m, msg->coord[i]);
-		if (ci < 0) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message at t = %g: no coordinate '%s' in model %s", msg->t, msg->coord[i], in->m->name); return; }
-		if (!isfinite(msg->tau[i])) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message at t = %g: %s torque is not finite", msg->t, msg->coord[i]); return; }
+		if (ci < 0) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message at t = %g: no coordinate '%s' in model %s", msg->t, msg->coord[i], in->m->name); break; }
+		if (!isfinite(msg->tau[i])) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message at t = %g: %s torque is not finite", msg->t, msg->coord[i]); break; }
 		in->ltau[ci] = msg->tau[i];
 	}
-	if (!isfinite(msg->t) || (in->tgot && !(msg->t > in->tt))) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message: time %g does not increase", msg->t); return; }
-	in->tt = msg->t;
-	in->tgot++;
+	if (!in->terr && (!isfinite(msg->t) || (in->tgot && !(msg->t > in->tt)))) { in->terr = 1; snprintf(in->tmsg, sizeof in->tmsg, "LCM torque message: time %g does not increase", msg->t); }
+	if (!in->terr) {
+		in->tt = msg->t;
+		in->tgot++;
+	}
+	msk_lcmio_free_torque(&tm);
 }
 
 static double wall(void)
@@ -661,6 +674,7 @@ int main(int argc, char **argv)
 	memset(&in, 0, sizeof in);
 	memset(&st, 0, sizeof st);
 	msk_prov_set(argc, argv);
+	tool_signals();
 	memset(&err, 0, sizeof err);
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if ((rc = msk_model_open(o.model, &m, &err))) {
@@ -757,7 +771,7 @@ int main(int argc, char **argv)
 		int c;
 		for (c = 0; c < m->ncoord; c++) if (msk_sim_torque_ok(s, c)) in.tsel[c] = 1;
 		if (!(in.tlcm = lcm_create(o.lcm_tau))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_tau); goto out; }
-		in.tsub = msk_torque_t_subscribe(in.tlcm, "MSK_TORQUE", on_tau, &in);
+		in.tsub = lcm_subscribe(in.tlcm, "MSK_TORQUE", on_tau, &in);
 	}
 	{
 		int c;
@@ -894,7 +908,7 @@ out:
 	msk_lcmio_rx_free(in.rx);
 	if (lout) lcm_destroy(lout);
 	if (in.tlcm) {
-		if (in.tsub) msk_torque_t_unsubscribe(in.tlcm, in.tsub);
+		if (in.tsub) lcm_unsubscribe(in.tlcm, in.tsub);
 		lcm_destroy(in.tlcm);
 	}
 	free(in.tsel); free(in.ltau); free(tau);

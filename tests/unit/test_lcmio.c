@@ -73,9 +73,23 @@ static unsigned char *enc_state(size_t *n)
 	return b;
 }
 
-/* the three decoders behind one signature (caps: 80 muscles, 16 sensors, 50 coordinates) */
-enum { T_EXC, T_IMU, T_STATE };
-static const char *tname[3] = { "msk_excitation_t", "msk_imu_t", "msk_state_t" };
+static char *tq_coord[2] = { "hip_flexion_r", "knee_angle_r" };
+static double tq_tau[2] = { 12.5, -3.75 };
+
+static unsigned char *enc_torque(size_t *n)
+{
+	msk_torque_t m;
+	unsigned char *b;
+	m.utime = 77; m.t = 0.25; m.n = 2; m.coord = tq_coord; m.tau = tq_tau;
+	*n = (size_t)msk_torque_t_encoded_size(&m);
+	b = malloc(*n);
+	if (msk_torque_t_encode(b, 0, (int)*n, &m) != (int)*n) { free(b); return NULL; }
+	return b;
+}
+
+/* the four decoders behind one signature (caps: 80 muscles, 16 sensors, 50 coordinates) */
+enum { T_EXC, T_IMU, T_STATE, T_TORQUE, NTYPE };
+static const char *tname[NTYPE] = { "msk_excitation_t", "msk_imu_t", "msk_state_t", "msk_torque_t" };
 static int decode(int type, const void *b, size_t n, msk_err *err, int *zeroed)
 {
 	int rc;
@@ -89,13 +103,23 @@ static int decode(int type, const void *b, size_t n, msk_err *err, int *zeroed)
 		rc = msk_lcmio_decode_imu(b, n, 16, &m, err);
 		*zeroed = !m.name && !m.q && !m.gyro && !m.accel && !m.mag && !m.n;
 		if (!rc) msk_lcmio_free_imu(&m);
-	} else {
+	} else if (type == T_STATE) {
 		msk_state_t m;
 		rc = msk_lcmio_decode_state(b, n, 50, 80, &m, err);
 		*zeroed = !m.coord && !m.q && !m.muscle && !m.force && !m.nq && !m.nm;
 		if (!rc) msk_lcmio_free_state(&m);
+	} else {
+		msk_torque_t m;
+		rc = msk_lcmio_decode_torque(b, n, 50, &m, err);
+		*zeroed = !m.coord && !m.tau && !m.n;
+		if (!rc) msk_lcmio_free_torque(&m);
 	}
 	return rc;
+}
+
+static unsigned char *enc_type(int type, size_t *n)
+{
+	return type == T_EXC ? enc_exc(n) : type == T_IMU ? enc_imu(n) : type == T_STATE ? enc_state(n) : enc_torque(n);
 }
 
 static int same_d(double a, double b) { return !memcmp(&a, &b, sizeof a); }   /* bit for bit: NaN, -0 */
@@ -180,9 +204,9 @@ static void truncations(void)
 	 * mallinfo counts as in use; the second must end where it began */
 	for (pass = 0; pass < 2; pass++) {
 		if (pass == 1) before = heap_used();
-		for (type = 0; type < 3; type++) {
+		for (type = 0; type < NTYPE; type++) {
 			size_t n, k, bad = (size_t)-1;
-			unsigned char *b = type == T_EXC ? enc_exc(&n) : type == T_IMU ? enc_imu(&n) : enc_state(&n), *c;
+			unsigned char *b = enc_type(type, &n), *c;
 			msk_err err;
 			int zeroed = 0, rc, good;
 			for (k = 0; k < n; k++) {
@@ -194,7 +218,8 @@ static void truncations(void)
 				/* the end is met inside a field, or a count is seen not to fit */
 				good = rc == MSK_EPARSE && zeroed &&
 				       (k < 8 ? strstr(err.msg, "shorter than its 8-byte fingerprint") != NULL
-				              : strstr(err.msg, "the message ends after") || strstr(err.msg, " needs at least "));
+				              : strstr(err.msg, "the message ends after") || strstr(err.msg, " needs at least ") ||
+				                strstr(err.msg, " bytes left of the message"));
 				if (!good && bad == (size_t)-1) { bad = k; printf("# %s cut at %zu bytes: rc %d: %s\n", tname[type], k, rc, err.msg); }
 			}
 			if (pass == 1) ok(bad == (size_t)-1, "%s cut at each of its %zu byte offsets: MSK_EPARSE, a message naming the end, nothing kept", tname[type], n);
@@ -329,6 +354,49 @@ static void hostile(void)
 		   "3 bytes: %s", err.msg);
 		ok(msk_lcmio_decode_state(NULL, 0, 5, 5, &m, &err) == MSK_EPARSE, "no bytes at all: %s", err.msg);
 	}
+
+	b = enc_torque(&n);
+	/* torque: fp 0, utime 8, t 16, n 24, coord[0] 28 (len 14) 32..45, coord[1] 46 (len 13) 50..62, tau 63, 71; 79 bytes */
+	ok(n == 79, "msk_torque_t of 2 coordinates: %zu bytes (8 + 8 + 8 + 4 + (4 + 14) + (4 + 13) + 2 x 8 = 79)", n);
+	{
+		msk_torque_t m;
+		ok(msk_lcmio_decode_torque(b, n, 50, &m, &err) == 0 && m.utime == 77 && same_d(m.t, 0.25) && m.n == 2 &&
+		   !strcmp(m.coord[0], "hip_flexion_r") && !strcmp(m.coord[1], "knee_angle_r") && same_d(m.tau[0], 12.5) && same_d(m.tau[1], -3.75),
+		   "msk_torque_t round trip: utime, t, coordinates, tau bit for bit: %s", err.msg);
+		msk_lcmio_free_torque(&m);
+		ok(msk_lcmio_decode_torque(b, n, 2, &m, &err) == 0, "msk_torque_t: a count equal to its cap (the model's 2 coordinates) is accepted");
+		msk_lcmio_free_torque(&m);
+		ok(msk_lcmio_decode_torque(b, n, 1, &m, &err) == MSK_ERANGE && !strcmp(err.msg, "msk_torque_t n at byte 24: count 2 exceeds the limit of 1"),
+		   "msk_torque_t count above the model's coordinates: %s", err.msg);
+	}
+	rc = damaged(T_TORQUE, b, n, 24, 4, 0x7fffffffu, &err);
+	ok(rc == MSK_ERANGE && !strcmp(err.msg, "msk_torque_t n at byte 24: count 2147483647 exceeds the limit of 50"), "torque count 2^31-1: %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 24, 4, 0xffffffffu, &err);
+	ok(rc == MSK_EPARSE && strstr(err.msg, "msk_torque_t n at byte 24: count -1 is negative"), "torque count -1: %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 24, 4, 3, &err);
+	ok(rc == MSK_EPARSE && strstr(err.msg, "msk_torque_t coord[2] at byte 63:"), "torque count 3: the third name runs into tau: %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 24, 4, 5, &err);
+	ok(rc == MSK_EPARSE && !strcmp(err.msg, "msk_torque_t n at byte 24: count 5 needs at least 65 bytes; 51 are left of the message (79 bytes)"),
+	   "torque count 5 within its cap but more than the bytes left: %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 28, 4, 0xffffffffu, &err);
+	ok(rc == MSK_EPARSE && !strcmp(err.msg, "msk_torque_t coord[0] at byte 28: string length -1 is not positive (the length counts the NUL)"),
+	   "torque name length -1: %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 46, 4, 0x7fffffffu, &err);
+	ok(rc == MSK_EPARSE && strstr(err.msg, "msk_torque_t coord[1] at byte 46: string length 2147483647 exceeds the 29 bytes left"),
+	   "torque name length 2^31-1 (after coord[0] was allocated): %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 62, 1, 'x', &err);
+	ok(rc == MSK_EPARSE && !strcmp(err.msg, "msk_torque_t coord[1] at byte 46: string of length 13 has no NUL at its end"),
+	   "torque name without its NUL: %s", err.msg);
+	rc = damaged(T_TORQUE, b, n, 0, 1, b[0] ^ 1, &err);
+	ok(rc == MSK_EPARSE && strstr(err.msg, "not an msk_torque_t message: fingerprint 0x"), "torque fingerprint off by one bit: %s", err.msg);
+	free(b);
+	b = enc_exc(&n);
+	{
+		msk_torque_t m;
+		ok(msk_lcmio_decode_torque(b, n, 50, &m, &err) == MSK_EPARSE && strstr(err.msg, "not an msk_torque_t message"),
+		   "an msk_excitation_t message read as msk_torque_t: %s", err.msg);
+	}
+	free(b);
 	ok(heap_used() == before, "no heap left in use after the damaged messages (%zu bytes before, %zu after)", before, heap_used());
 }
 
