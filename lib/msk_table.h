@@ -115,6 +115,9 @@ typedef struct msk_afile { FILE *fp; char path[1024]; char tmp[1040]; int direct
 int msk_afile_open(msk_afile *a, const char *path, msk_err *err);
 int msk_afile_commit(msk_afile *a, msk_err *err);   /* fclose + rename */
 void msk_afile_abort(msk_afile *a);                  /* fclose + unlink */
+/* Remove the temporary files of every msk_afile open now (not committed or
+ * aborted): async-signal-safe (unlink only), for a tool's SIGTERM handler. */
+void msk_afile_remove_temps(void);
 
 /* Marker trajectories from a .trc file (PathFileType 4: the header keys
  * line and its values with DataRate, NumFrames, NumMarkers and Units, a

@@ -17,6 +17,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -1006,6 +1007,39 @@ int msk_wr_close(msk_wr *w)
 /* ------------------------------------------------------------------ */
 /* msk_afile */
 
+/* The temporary names of the files open now, so that a signal handler can
+ * remove them (msk_afile_remove_temps): a name is copied into a free slot
+ * before the slot is marked in use, and the mark is cleared only after the
+ * rename or unlink, so that the handler never sees a half-written name. */
+#define AFILE_SLOTS 32
+static char afile_reg[AFILE_SLOTS][1040];
+static volatile sig_atomic_t afile_used[AFILE_SLOTS];
+
+static void afile_register(const char *tmp)
+{
+	int i;
+	for (i = 0; i < AFILE_SLOTS; i++)
+		if (!afile_used[i]) {
+			memcpy(afile_reg[i], tmp, strlen(tmp) + 1);
+			afile_used[i] = 1;
+			return;
+		}
+}
+
+static void afile_unregister(const char *tmp)
+{
+	int i;
+	for (i = 0; i < AFILE_SLOTS; i++)
+		if (afile_used[i] && !strcmp(afile_reg[i], tmp)) { afile_used[i] = 0; return; }
+}
+
+void msk_afile_remove_temps(void)
+{
+	int i;
+	for (i = 0; i < AFILE_SLOTS; i++)
+		if (afile_used[i]) unlink(afile_reg[i]);
+}
+
 int msk_afile_open(msk_afile *a, const char *path, msk_err *err)
 {
 	int fd;
@@ -1032,7 +1066,17 @@ int msk_afile_open(msk_afile *a, const char *path, msk_err *err)
 		}
 	}
 	snprintf(a->tmp, sizeof a->tmp, "%s.tmpXXXXXX", path);
-	if ((fd = mkstemp(a->tmp)) < 0) {
+	{
+		/* no signal between the file's creation and its registration */
+		sigset_t set, old;
+		sigemptyset(&set);
+		sigaddset(&set, SIGTERM); sigaddset(&set, SIGINT); sigaddset(&set, SIGHUP);
+		sigprocmask(SIG_BLOCK, &set, &old);
+		fd = mkstemp(a->tmp);
+		if (fd >= 0) afile_register(a->tmp);
+		sigprocmask(SIG_SETMASK, &old, NULL);
+	}
+	if (fd < 0) {
 		int e = errno;
 		a->tmp[0] = 0;
 		return msk_err_set(err, MSK_EIO, path, 0, 0, "cannot create temporary file: %s",
@@ -1046,6 +1090,7 @@ int msk_afile_open(msk_afile *a, const char *path, msk_err *err)
 		int e = errno;
 		close(fd);
 		unlink(a->tmp);
+		afile_unregister(a->tmp);
 		a->tmp[0] = 0;
 		return msk_err_set(err, MSK_EIO, path, 0, 0, "cannot open: %s", strerror(e));
 	}
@@ -1077,9 +1122,11 @@ int msk_afile_commit(msk_afile *a, msk_err *err)
 	if (!e && rename(a->tmp, a->path) != 0) e = errno;
 	if (e) {
 		unlink(a->tmp);
+		afile_unregister(a->tmp);
 		a->tmp[0] = 0;
 		return msk_err_set(err, MSK_EIO, a->path, 0, 0, "write error: %s", strerror(e));
 	}
+	afile_unregister(a->tmp);
 	a->tmp[0] = 0;
 	return 0;
 }
@@ -1090,7 +1137,7 @@ void msk_afile_abort(msk_afile *a)
 	if (a->fp && (a->tmp[0] || a->direct)) fclose(a->fp);
 	a->direct = 0;
 	a->fp = NULL;
-	if (a->tmp[0]) unlink(a->tmp);
+	if (a->tmp[0]) { unlink(a->tmp); afile_unregister(a->tmp); }
 	a->tmp[0] = 0;
 }
 

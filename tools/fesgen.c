@@ -549,6 +549,7 @@ int main(int argc, char **argv)
 	int rc, ret = 1, opened = 0;
 
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	memset(&g, 0, sizeof g);

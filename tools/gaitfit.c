@@ -32,6 +32,7 @@
 #include <unistd.h>
 
 #define PROG "gaitfit"
+#include "tool.h"
 #define PI 3.14159265358979323846
 #define NP MSK_GAIT_NPTS
 #define MAXHS 4096
@@ -1055,6 +1056,7 @@ int main(int argc, char **argv)
 
 	memset(&ref, 0, sizeof ref);
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }

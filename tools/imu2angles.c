@@ -780,6 +780,7 @@ int main(int argc, char **argv)
 	memset(&in, 0, sizeof in);
 	memset(&op, 0, sizeof op);
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.win) {
 		char *e1, *e2;

@@ -343,6 +343,7 @@ int main(int argc, char **argv)
 	int rc, ret = 1, c;
 
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (msk_model_open(o.model, &m0, &err)) return report(&err);
 	if (o.weld) { m = m0; m0 = NULL; }

@@ -238,6 +238,7 @@ int main(int argc, char **argv)
 	char buf[1400];
 
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if ((rc = msk_model_open(o.model, &m, &err))) {

@@ -172,6 +172,7 @@ int main(int argc, char **argv)
 
 	memset(&err, 0, sizeof err);
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.gen) return generate(&o);
 	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }

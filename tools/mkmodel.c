@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 
 #define PROG "mkmodel"
+#include "tool.h"
 
 struct opts {
 	const char *out;      /* -o: compiled model file; stdout when absent */
@@ -150,6 +151,7 @@ int main(int argc, char **argv)
 	const char *what;     /* the file or folder named in messages */
 
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
 	if (o.osim) {

@@ -421,6 +421,7 @@ int main(int argc, char **argv)
 	char buf[1400];
 
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (!o.flush) setvbuf(stdout, NULL, _IOFBF, 1 << 16);
 	memset(&err, 0, sizeof err);

@@ -156,6 +156,7 @@ int main(int argc, char **argv)
 
 	memset(&err, 0, sizeof err);
 	msk_prov_set(argc, argv);
+	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	if (o.range && (rc = range("-r", o.range, &t0, &t1))) return rc;
 	if (o.prange && (rc = range("-R", o.prange, &pt0, &pt1))) return rc;

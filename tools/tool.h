@@ -4,6 +4,8 @@
 #ifndef MSK_TOOL_H
 #define MSK_TOOL_H
 
+#include <signal.h>
+
 /* Print each collected warning as "PROG: warning: ..." and clear the list. */
 static inline void tool_warnings(msk_msgs *w)
 {
@@ -48,6 +50,32 @@ static inline void tool_err(const msk_err *e)
 	char buf[1024];
 	msk_err_format(e, buf, sizeof buf);
 	fprintf(stderr, PROG ": %s\n", buf);
+}
+
+/* SIGTERM, SIGINT, SIGHUP: remove the temporary files of the outputs not
+ * yet committed (msk-tables(5): no half-written file), then die of the
+ * signal as before.  Called first thing in main. */
+static inline void tool_on_signal(int sig)
+{
+	msk_afile_remove_temps();
+	signal(sig, SIG_DFL);
+	raise(sig);
+}
+
+static inline void tool_signals(void)
+{
+	static const int sigs[3] = { SIGTERM, SIGINT, SIGHUP };
+	struct sigaction sa;
+	int i;
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = tool_on_signal;
+	sigemptyset(&sa.sa_mask);
+	for (i = 0; i < 3; i++) {
+		struct sigaction old;
+		/* a signal ignored by the caller (nohup) stays ignored */
+		if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+		sigaction(sigs[i], &sa, NULL);
+	}
 }
 
 #endif
