@@ -29,6 +29,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #define PROG "gaitfit"
@@ -137,6 +138,14 @@ static int inum(const char *opt, const char *s, long lo, long hi, int *v)
 	}
 	*v = (int)x;
 	return 0;
+}
+
+/* two output names for one file: the same name, or two names of one existing file */
+static int same_file(const char *a, const char *b)
+{
+	struct stat sa, sb;
+	if (!strcmp(a, b)) return 1;
+	return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
 static int parse(int argc, char **argv, struct opts *o)
@@ -251,6 +260,16 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (!o->fit && (o->ref || o->table10) && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
 		fprintf(stderr, PROG ": -o %s: the report has text columns, TSV only (not OpenSim .mot/.sto)\n", o->out);
 		usage(stderr); return 2;
+	}
+	{
+		const char *outs[3] = { o->out, o->band, o->curves_out }, opt[3] = { 'o', 'b', 'c' };
+		int a, b;
+		for (a = 0; a < 3; a++)
+			for (b = a + 1; b < 3; b++)
+				if (outs[a] && outs[b] && strcmp(outs[a], "-") && same_file(outs[a], outs[b])) {
+					fprintf(stderr, PROG ": -%c and -%c name the same file (%s): one output would overwrite the other\n", opt[a], opt[b], outs[b]);
+					usage(stderr); return 2;
+				}
 	}
 	if (!o->ref && !o->table10 && o->band) {
 		fprintf(stderr, PROG ": -b needs a reference (-r); without one the band goes to stdout or -o\n");
@@ -824,21 +843,20 @@ out:
 	return ret;
 }
 
-/* -F -o FILE: the fitted excitation table with its provenance; rc the fit's
- * status (nonzero: not converged); 0 or 1 (message printed) */
+/* -F -o FILE: the fitted excitation table with its provenance, into af (open
+ * on o->out; the caller commits it once every output is written); rc the
+ * fit's status (nonzero: not converged); 0 or 1 (message printed) */
 static int write_excitation(const struct opts *o, const msk_model *m, const msk_fit *F, char **joint, int nj,
-                            const msk_fit_result *res, int rc, const double *u)
+                            const msk_fit_result *res, int rc, const double *u, msk_afile *afp)
 {
-	msk_afile af;
+	msk_afile af = *afp;
 	msk_wr *wr = NULL;
 	char line[4096], **labels = NULL;
 	double *row = NULL, T = o->fo.cycle;
 	const double *q0, *qd0;
 	const int *use;
-	int i, j, f, nm = m->nmus, ncol = 1, nuse, aopen = 0, ret = 1;
+	int i, j, f, nm = m->nmus, ncol = 1, nuse, ret = 1;
 	size_t len;
-	msk_err err;
-	memset(&err, 0, sizeof err);
 	msk_fit_initial(F, &q0, &qd0, &nuse, &use);
 	for (i = 0; i < nm; i++) if (!m->mus[i].placeholder) ncol++;
 	labels = calloc((size_t)ncol, sizeof(char *));
@@ -852,8 +870,6 @@ static int write_excitation(const struct opts *o, const msk_model *m, const msk_
 			labels[j++] = strdup(b);
 		}
 	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
-	aopen = 1;
 	if (!(wr = msk_wr_new(af.fp, msk_table_format_for_name(o->out), ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
 	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
@@ -892,29 +908,23 @@ static int write_excitation(const struct opts *o, const msk_model *m, const msk_
 	i = msk_wr_close(wr);
 	wr = NULL;
 	if (i) { fprintf(stderr, PROG ": %s: write error\n", o->out); goto out; }
-	aopen = 0;
-	if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
 	ret = 0;
 out:
 	if (wr) msk_wr_close(wr);
-	if (aopen) msk_afile_abort(&af);
 	if (labels) for (j = 0; j < ncol; j++) free(labels[j]);
 	free(labels); free(row);
 	return ret;
 }
 
-/* -F -c FILE: the fitted simulation's angles all[j NP + f] in deg; 0 or 1 */
-static int write_fit_angles(const struct opts *o, char **joint, int nj, const double *all)
+/* -F -c FILE: the fitted simulation's angles all[j NP + f] in deg, into cf
+ * (open on o->curves_out; the caller commits it); 0 or 1 */
+static int write_fit_angles(const struct opts *o, char **joint, int nj, const double *all, msk_afile *cfp)
 {
-	msk_afile cf;
+	msk_afile cf = *cfp;
 	msk_wr *wr = NULL;
-	msk_err err;
 	char line[400], **clab = NULL;
 	double *crow = NULL;
-	int j, f, copen = 0, ret = 1;
-	memset(&err, 0, sizeof err);
-	if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); return 1; }
-	copen = 1;
+	int j, f, ret = 1;
 	if (!(clab = calloc((size_t)nj + 1, sizeof *clab)) || !(crow = malloc(sizeof(double) * ((size_t)nj + 1)))) {
 		fprintf(stderr, PROG ": out of memory\n");
 		goto out;
@@ -939,12 +949,9 @@ static int write_fit_angles(const struct opts *o, char **joint, int nj, const do
 	j = msk_wr_close(wr);
 	wr = NULL;
 	if (j) { fprintf(stderr, PROG ": %s: write error\n", o->curves_out); goto out; }
-	copen = 0;
-	if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
 	ret = 0;
 out:
 	if (wr) msk_wr_close(wr);
-	if (copen) msk_afile_abort(&cf);
 	if (clab) for (j = 0; j <= nj; j++) free(clab[j]);
 	free(clab); free(crow);
 	return ret;
@@ -959,7 +966,8 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	msk_fit_result res;
 	char path[1100], what[2048];
 	double *refr = NULL, *qfix = NULL, *x = NULL, *sim = NULL, *all = NULL, *u = NULL, phase[NP], T;
-	int ret = 1, rc, j, f, np, nm;
+	int ret = 1, rc, j, f, np, nm, aopen = 0, copen = 0;
+	msk_afile af, cf;
 
 	memset(&ref, 0, sizeof ref);
 	memset(&err, 0, sizeof err);
@@ -1020,8 +1028,21 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 			for (f = 0; f < NP; f++) all[(size_t)j * NP + f] = failed ? 0 : sim[f * nj + j] * DEG_PER_RAD;
 	}
 	msk_fit_excitation(F, x, u);
-	if (write_excitation(o, m, F, joint, nj, &res, rc, u)) goto out;
-	if (o->curves_out && write_fit_angles(o, joint, nj, all)) goto out;
+	/* all outputs or none: both written (and flushed) before either is committed */
+	if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
+	aopen = 1;
+	if (o->curves_out) {
+		if (msk_afile_open(&cf, o->curves_out, &err)) { err_out(&err); goto out; }
+		copen = 1;
+	}
+	if (write_excitation(o, m, F, joint, nj, &res, rc, u, &af)) goto out;
+	if (o->curves_out && write_fit_angles(o, joint, nj, all, &cf)) goto out;
+	aopen = 0;
+	if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
+	if (copen) {
+		copen = 0;
+		if (msk_afile_commit(&cf, &err)) { err_out(&err); goto out; }
+	}
 	/* report */
 	for (f = 0; f < NP; f++) phase[f] = 100.0 * f / (NP - 1);
 	snprintf(what, sizeof what, "## gaitfit -F -r %s: the fitted simulation (msk forward dynamics, pelvis fixed, %s) "
@@ -1034,6 +1055,8 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	ret = 0;
 out:
+	if (aopen) msk_afile_abort(&af);
+	if (copen) msk_afile_abort(&cf);
 	msk_fit_free(F);
 	msk_model_free(m);
 	free(ref.y); free(refr); free(qfix); free(x); free(sim); free(all); free(u);
@@ -1131,13 +1154,18 @@ int main(int argc, char **argv)
 			if (msk_afile_open(&bf, o.band, &err)) { err_out(&err); goto out; }
 			bopened = 1;
 			if (write_band(bf.fp, o.band, &o, joint, nj, all, ncyc, o.nsim)) goto out;
-			bopened = 0;
-			if (msk_afile_commit(&bf, &err)) { err_out(&err); goto out; }
 		}
 	}
+	/* all outputs or none: every one written before any is committed */
+	if (opened && out == af.fp && (fflush(out) || ferror(out))) { fprintf(stderr, PROG ": %s: write error: %s\n", o.out, strerror(errno ? errno : EIO)); goto out; }
+	if (bopened && (fflush(bf.fp) || ferror(bf.fp))) { fprintf(stderr, PROG ": %s: write error: %s\n", o.band, strerror(errno ? errno : EIO)); goto out; }
 	if (opened) {
 		opened = 0;
 		if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
+	}
+	if (bopened) {
+		bopened = 0;
+		if (msk_afile_commit(&bf, &err)) { err_out(&err); goto out; }
 	}
 	ret = 0;
 out:
