@@ -171,6 +171,11 @@ static int parse(int argc, char **argv, struct opts *o)
 		usage(stderr);
 		return 2;
 	}
+	if (o->profile && (!isnan(o->cur_ma) || o->sparse || o->curves)) {
+		fprintf(stderr, PROG ": -G (profile) takes no %s: -i and -S are for trains, -K prints curves\n",
+		        !isnan(o->cur_ma) ? "-i" : o->sparse ? "-S" : "-K");
+		usage(stderr); return 2;
+	}
 	if (o->profile && (o->anta || o->delay || o->ramp)) {
 		fprintf(stderr, PROG ": -a, -D and -r are for trains, not with -G\n"); usage(stderr); return 2;
 	}

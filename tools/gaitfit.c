@@ -1088,6 +1088,11 @@ int main(int argc, char **argv)
 	if (o.table10 && t10_load(&o)) goto out;
 	if (o.fit) { ret = fit_main(&o, joint, nj, hs_ref, nhs_ref); goto out; }
 	if (o.flip && split(o.flip, &flip, &nflip)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	for (i = 0; i < nflip; i++)
+		if (!in_list(joint, nj, flip[i])) {
+			fprintf(stderr, PROG ": -X %s: '%s' is not one of the compared joints (-j %s)\n", o.flip, flip[i], o.joints);
+			usage(stderr); ret = 2; goto out;
+		}
 	if (o.nsim == 0) { stdin_only[0] = defsim; o.sim = stdin_only; o.nsim = 1; }
 	refarg = o.ref ? o.ref : o.table10;
 	if (refarg) {

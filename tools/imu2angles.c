@@ -89,6 +89,9 @@ static void help(void)
 	      "  imu2angles -s 0:2 -l file://walk.lcmlog > angles.tsv\n", stdout);
 }
 
+struct src;
+static int heading_sensor(const char *h, const struct src *in, double fwd[3]);
+
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
@@ -183,6 +186,14 @@ static int parse(int argc, char **argv, struct opts *o)
 	}
 	if (!*o->chan || !*o->chan_out) { fprintf(stderr, PROG ": -c/-C: empty channel name\n"); usage(stderr); return 2; }
 	if (o->calfile && o->win) { fprintf(stderr, PROG ": give either -s T0:T1 or -S FILE\n"); usage(stderr); return 2; }
+	if (o->heading) {
+		double fwd[3];
+		if (heading_sensor(o->heading, NULL, fwd) < 0) {
+			fprintf(stderr, PROG ": -H %s: expected SENSOR:AXIS with AXIS one of x, y, z, -x, -y, -z\n", o->heading);
+			usage(stderr);
+			return 2;
+		}
+	}
 	o->in = optind < argc ? argv[optind] : "-";
 	return 0;
 }
@@ -605,6 +616,21 @@ done:
 	return rc;
 }
 
+/* -H SENSOR:AXIS: the sensor's index in in (-1 for none, or when in is
+ * NULL: 0 if the form and the axis are right) and the axis into fwd */
+static int heading_sensor(const char *h, const struct src *in, double fwd[3])
+{
+	char nm[MSK_NAME];
+	const char *c = strrchr(h, ':');
+	size_t l = c ? (size_t)(c - h) : 0;
+	int i, hs = -1;
+	if (!c || l == 0 || l >= sizeof nm || axis_vec(c + 1, fwd)) return -1;
+	if (!in) return 0;
+	memcpy(nm, h, l); nm[l] = 0;
+	for (i = 0; i < in->ns; i++) if (!strcmp(in->name[i], nm)) hs = i;
+	return hs;
+}
+
 /* calibration on the buffered window: gyro bias (raw), the filter over the
  * buffer, mean orientations, heading, offsets */
 static int calibrate(const struct opts *o, struct src *in, msk_imu *im, const msk_model *m, msk_ahrs *f,
@@ -673,15 +699,7 @@ heading:
 	axis_vec(o->up, up);
 	for (i = 0; i < ns; i++) if (msk_imu_body(im, i) == msk_model_body(m, "pelvis")) hs = i;
 	if (o->heading) {
-		char nm[MSK_NAME];
-		const char *c = strrchr(o->heading, ':');
-		size_t l = c ? (size_t)(c - o->heading) : 0;
-		hs = -1;
-		if (c && l < sizeof nm) {
-			memcpy(nm, o->heading, l); nm[l] = 0;
-			for (i = 0; i < ns; i++) if (!strcmp(in->name[i], nm)) hs = i;
-		}
-		if (hs < 0 || axis_vec(c + 1, fwd)) {
+		if ((hs = heading_sensor(o->heading, in, fwd)) < 0) {
 			fprintf(stderr, PROG ": -H %s: expected SENSOR:AXIS with a sensor of %s\n", o->heading, in->file);
 			*ret = 2;
 			return 1;
@@ -822,6 +840,15 @@ int main(int argc, char **argv)
 	op.cname = calloc((size_t)op.nc, sizeof *op.cname);
 	if (!op.coord || !op.row || !op.qprev || !op.cname) goto out;
 	for (k = 0; k < op.nc; k++) { op.coord[k] = msk_imu_coord(im, (int)k); op.cname[k] = m->coord[op.coord[k]].name; }
+	if (o.heading) {
+		/* -H names one of the input's sensors: checked before any output */
+		double fwd[3];
+		if (heading_sensor(o.heading, &in, fwd) < 0) {
+			fprintf(stderr, PROG ": -H %s: expected SENSOR:AXIS with a sensor of %s\n", o.heading, in.file);
+			ret = 2;
+			goto out;
+		}
+	}
 	if (o.out) {
 		if (msk_afile_open(&af, o.out, &err)) goto fail;
 		out = af.fp;

@@ -85,6 +85,10 @@ static int parse(int argc, char **argv, struct opts *o)
 	}
 	if (optind != argc) { usage(stderr); return 2; }
 	if (!o->all && !o->coord) { fprintf(stderr, PROG ": -c COORD (or -A) is required\n"); usage(stderr); return 2; }
+	if (o->all && (o->lengths || o->dl)) {
+		fprintf(stderr, PROG ": -A takes no %s (-L and -D are for one coordinate's sweep, -c)\n", o->lengths ? "-L" : "-D");
+		usage(stderr); return 2;
+	}
 	if (o->all && (o->coord || o->range)) { fprintf(stderr, PROG ": -A takes no -c or -r\n"); usage(stderr); return 2; }
 	if (o->all && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
 		fprintf(stderr, PROG ": -o %s: -A writes a long table with names, TSV only (not OpenSim .mot/.sto)\n", o->out);
