@@ -546,6 +546,28 @@ static void test_write_errors(void)
 	fclose(fp);
 }
 
+/* msk_afile_remove_temps (a tool's signal handler): the temporary files of
+ * the open afiles go, a committed file stays, an afile aborted afterwards is
+ * quiet about its missing temp */
+static void test_afile_signal(void)
+{
+	msk_afile a, b, c;
+	msk_err err = {0};
+	int ra = msk_afile_open(&a, "sa.tsv", &err), rb = msk_afile_open(&b, "sb.tsv", &err), rc = msk_afile_open(&c, "sc.tsv", &err);
+	ok(ra == 0 && rb == 0 && rc == 0 && exists(a.tmp) && exists(b.tmp) && exists(c.tmp), "three afiles open, their temps exist");
+	fputs("1\n", c.fp);
+	ok(msk_afile_commit(&c, &err) == 0 && exists("sc.tsv"), "sc.tsv committed");
+	msk_afile_remove_temps();
+	ok(!exists(a.tmp) && !exists(b.tmp) && any_with_prefix("sa.tsv.tmp") == 0 && any_with_prefix("sb.tsv.tmp") == 0,
+	   "remove_temps: the two open temps are gone");
+	ok(exists("sc.tsv") && !exists("sa.tsv") && !exists("sb.tsv"), "remove_temps: the committed file stays, no target made");
+	msk_afile_abort(&a);
+	msk_afile_abort(&b);
+	msk_afile_remove_temps();
+	ok(exists("sc.tsv"), "remove_temps after every afile is closed removes nothing");
+	unlink("sc.tsv");
+}
+
 static void test_afile(void)
 {
 	msk_afile a;
@@ -689,6 +711,7 @@ int main(void)
 	test_stream();
 	test_write_errors();
 	test_afile();
+	test_afile_signal();
 	test_units();
 	return tap_done();
 }
