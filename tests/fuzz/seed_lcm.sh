@@ -1,6 +1,7 @@
 #!/bin/sh
 # seed_lcm.sh OUTDIR -- seed corpus of fuzz_lcm: valid messages of the three
-# types (byte 0 picks the type: 0 msk_imu_t, 1 msk_excitation_t, 2 msk_state_t;
+# types (byte 0 picks the type: 0 msk_imu_t, 1 msk_excitation_t, 2 msk_state_t,
+# 3 msk_torque_t;
 # then the message after its fingerprint), with the names of the default
 # model in share/models/default (muscles, coordinates) and the sensor names
 # imu2angles reads.
@@ -38,4 +39,10 @@ for k in 0 2 3; do
 	  be32 $k
 	  for m in $(echo $mus | tr ' ' '\n' | head -n $k); do str "$m"; done
 	  i=0; while [ $i -lt $((2 * k)) ]; do dbl $ONE; i=$((i + 1)); done; } > "$out/state_$k"
+done
+# msk_torque_t: torques on the first k coordinates
+for k in 0 1 3; do
+	{ oct 3; be64 0; dbl $HALF; be32 $k
+	  for c in $(echo $crd | tr ' ' '\n' | head -n $k); do str "$c"; done
+	  i=0; while [ $i -lt $k ]; do dbl $ONE; i=$((i + 1)); done; } > "$out/torque_$k"
 done
