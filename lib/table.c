@@ -1196,7 +1196,10 @@ static int trc_keys(msk_trc *t, char **k, int nk, char **v, int nv, long line, m
 		if (parse_num(val, &x) || !isfinite(x) || x < 0)
 			return msk_err_set(err, MSK_EPARSE, t->file, line, i + 1, "%s: bad number '%s'", k[i], val);
 		if (!strcmp(k[i], "DataRate")) { t->rate = x; got |= 2; }
-		else if (!strcmp(k[i], "NumFrames")) t->nframe_hdr = (long)x;
+		else if (!strcmp(k[i], "NumFrames")) {
+			if (x != floor(x) || x > 1e9) return msk_err_set(err, MSK_EPARSE, t->file, line, i + 1, "NumFrames: bad count '%s'", val);
+			t->nframe_hdr = (long)x;
+		}
 		else { if (x != floor(x) || x > 100000) return msk_err_set(err, MSK_EPARSE, t->file, line, i + 1, "NumMarkers: bad count '%s'", val);
 		       t->nmark_hdr = (int)x; got |= 4; }
 	}

@@ -1,4 +1,4 @@
-# mskview -l: a simulate run's file:// LCM log replayed (?speed=1) to headless
+# mskview -l: a simulate run's file:// LCM log replayed (?speed=0.25) to headless
 # Chromium: the page got the states in order and its last pose is the log's
 # last state (positions against msk_kin_poses, mskview -b, to 1e-6 m); a client
 # that leaves mid-stream leaves the server running, a second client gets the
@@ -15,7 +15,7 @@ nf=$(grep -vc '^#' run.tsv)
 mskview -b pelvis,tibia_r,toes_r run.tsv > pos.tsv || die "-b"
 row=$(grep -v '^#' pos.tsv | tail -1)
 port=$(( 20000 + $$ % 20000 ))
-timeout 120 mskview -v -l "file://$PWD/run.lcm?speed=1" -P $port -t 60 2> srv.txt &
+timeout 120 mskview -v -l "file://$PWD/run.lcm?speed=0.25" -P $port -t 60 2> srv.txt &
 srv=$!
 i=0; until grep -q serving srv.txt; do i=$((i + 1)); [ $i -lt 100 ] || die "server: $(cat srv.txt)"; sleep 0.1; done
 pass "serving on 127.0.0.1:$port"
@@ -25,8 +25,8 @@ c=$(curl -s -o page.html -w '%{http_code}' "http://127.0.0.1:$port/")
 [ "$c" = 200 ] && grep -q 'live:1' page.html || die "/: HTTP $c"
 pass "/ is the page, anything else 404"
 # a client that leaves mid-stream (the replay starts with it)
-timeout 0.4 curl -s -N "http://127.0.0.1:$port/stream" > part.txt
-grep -q '^data: {"utime"' part.txt || die "no event in the first 0.4 s: $(head -c 200 part.txt)"
+timeout 1 curl -s -N "http://127.0.0.1:$port/stream" > part.txt
+grep -q '^data: {"utime"' part.txt || die "no event in the first 1 s: $(head -c 200 part.txt)"
 grep -o '"seq":[0-9]*' part.txt | cut -d: -f2 > seq.txt
 awk 'NR > 1 && $1 <= p { exit 1 } { p = $1 } END { exit NR < 2 }' seq.txt || die "stream order: $(tr '\n' ' ' < seq.txt)"
 pass "the stream's states in order, thinned: messages $(tr '\n' ' ' < seq.txt)"

@@ -72,6 +72,18 @@ int main(void)
 	ok(rc == 0 && t && fabs(X(t, 0, 1, 2) - 0.06) < 1e-15, "Units cm");
 	msk_trc_free(t); t = NULL;
 
+	{
+		/* a libFuzzer finding: NumFrames beyond a long was converted anyway */
+		static const char big[] = "PathFileType\t4\t(X/Y/Z)\twalk.trc\n"
+			"DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t5.5e119\t2\tmm\n";
+		FILE *fp = fmemopen((void *)big, strlen(big), "r");
+		memset(&err, 0, sizeof err);
+		rc = fp ? msk_trc_read_fp(fp, "walk.trc", &t, &err) : MSK_EIO;
+		ok(rc == MSK_EPARSE && !t && err.line == 3 && err.col == 3 && strstr(err.msg, "NumFrames: bad count"),
+		   "NumFrames 5.5e119 refused (walk.trc:%ld:%d: %s)", err.line, err.col, err.msg);
+		if (fp) fclose(fp);
+		msk_trc_free(t); t = NULL;
+	}
 	bad("inch", "1\t0\t1\t2\t3\t4\t5\t6\n", 3, 5, "Units 'inch': unknown");
 	bad("mm", "1\t0\t1\t2\tx3\t4\t5\t6\n", 7, 5, "marker R.ASIS Z: bad number 'x3'");
 	bad("mm", "1\t0\t1\t2\t3\t4\t5\t6\n2\t0\t1\t2\t3\t4\t5\t6\n", 8, 2, "does not increase");
