@@ -122,6 +122,37 @@ typedef struct msk_pathwrap {
 /* ---- muscle-tendon units ---- */
 enum { MSK_RECRUIT_NATURAL = 0, MSK_RECRUIT_FES = 1 };
 
+/* ---- a muscle's own force curves (imported muscle classes; lib/muscle.c) ----
+ * family MSK_CURVES_PAPER (0, what a zeroed muscle has): the paper's eq. 1-3
+ * curves of lib/muscle.c.  The others are the OpenSim muscle classes:
+ *   THELEN   Thelen2003Muscle: par[] = KshapeActive, KshapePassive,
+ *            FmaxMuscleStrain, FmaxTendonStrain, Af, Flen
+ *   SCHUTTE  Schutte1993Muscle(_Deprecated): the file's splines in fl, fpe,
+ *            ft (x: tendon strain) and fv (n = 0: the paper's F^V)
+ *   MILLARD  Millard2012EquilibriumMuscle: par[] = the 22 curve parameters
+ *            (msk_mtu_curves_par names them); fl, fpe, ft, fv hold the
+ *            quintic Bezier control points built from them
+ *   DEGROOTE DeGrooteFregly2016Muscle: par[] =
+ *            passive_fiber_strain_at_one_norm_force,
+ *            tendon_strain_at_one_norm_force, active_force_width_scale
+ * The arrays of fl/fpe/ft/fv other than the Schutte knots (x, y) are derived
+ * by msk_mtu_curves_prepare. */
+enum { MSK_CURVES_PAPER = 0, MSK_CURVES_THELEN, MSK_CURVES_SCHUTTE, MSK_CURVES_MILLARD,
+       MSK_CURVES_DEGROOTE, MSK_CURVES_N };
+#define MSK_CURVE_MAXPT 48
+#define MSK_CURVES_NPAR 24
+typedef struct msk_curve {
+	int n;                  /* spline knots, or Bezier segments (6 points each); 0: none */
+	double x[MSK_CURVE_MAXPT], y[MSK_CURVE_MAXPT];
+	double b[MSK_CURVE_MAXPT], c[MSK_CURVE_MAXPT], d[MSK_CURVE_MAXPT]; /* spline coefficients */
+	double x0, x1, y0, y1, dy0, dy1; /* Bezier: domain, end values and end slopes */
+} msk_curve;
+typedef struct msk_mcurves {
+	int family;             /* MSK_CURVES_* */
+	double par[MSK_CURVES_NPAR];
+	msk_curve fl, fpe, ft, fv;
+} msk_mcurves;
+
 typedef struct msk_muscle {
 	char name[MSK_NAME];    /* e.g. bflh_r */
 	char base[MSK_NAME];    /* side-free name, e.g. bflh */
@@ -144,6 +175,7 @@ typedef struct msk_muscle {
 	double u_rec;           /* excitation at which all motor units are recruited */
 	int p0, np;             /* path points model->pt[p0 .. p0+np-1] */
 	int w0, nw;             /* wraps model->pw[w0 .. w0+nw-1] */
+	msk_mcurves cv;         /* its own force curves (family 0: the paper's) */
 } msk_muscle;
 
 /* ---- ligaments (Blankevoort 1991, eq. 4-5) ---- */

@@ -32,6 +32,49 @@ double msk_mtu_fv_inv(double fv, double *d);
 /* Tendon force-strain; 0 for strain <= 0, 1 at strain 0.033 exactly, C1. */
 double msk_mtu_ft(double strain, double *d);
 
+/* ---- a muscle's own curves (mu->cv, msk_model.h; lib/muscle.c says how
+ * each family is evaluated): the same arguments and units as the paper's
+ * curves above, which family MSK_CURVES_PAPER (0) returns ---- */
+double msk_mtu_curve_fl(const msk_muscle *mu, double lm_n, double *d);
+double msk_mtu_curve_fpe(const msk_muscle *mu, double lm_n, double *d);
+double msk_mtu_curve_ft(const msk_muscle *mu, double strain, double *d);
+double msk_mtu_curve_fv(const msk_muscle *mu, double vm_n, double *d);
+/* vm_n with msk_mtu_curve_fv = fv (NaN where the curve is flat and never
+ * reaches fv); d receives dvm_n/dfv */
+double msk_mtu_curve_fv_inv(const msk_muscle *mu, double fv, double *d);
+/* Family names ("paper", "thelen", "schutte", "millard", "degroote") and
+ * back (-1 when unknown). */
+const char *msk_mtu_curves_name(int family);
+int msk_mtu_curves_family(const char *name);
+/* Number of parameters of a family, and parameter i's name (OpenSim's
+ * property name), the OpenSim element that holds it (*elem, NULL: the
+ * muscle itself) and OpenSim's default (*def; NaN: derived from the others
+ * as OpenSim does).  NULL when i is out of range. */
+int msk_mtu_curves_npar(int family);
+const char *msk_mtu_curves_par(int family, int i, const char **elem, double *def);
+/* cv set to the family with OpenSim's defaults (no Schutte knots). */
+void msk_mtu_curves_init(msk_mcurves *cv, int family);
+/* The rules a curve set obeys (parameters inside the ranges OpenSim's
+ * curve factory accepts, Schutte knots finite and strictly increasing):
+ * 0, or MSK_ERANGE with the reason in msg (n bytes, may be NULL). */
+int msk_mtu_curves_check(const msk_mcurves *cv, char *msg, size_t n);
+/* Check cv, fill derived Millard parameters, build the Bezier points and
+ * the spline coefficients.  0 or MSK_ERANGE / MSK_ENOMEM.  Call after
+ * setting par[] or knots. */
+int msk_mtu_curves_prepare(msk_mcurves *cv);
+
+/* The fibre-tendon force balance (eq. 1-3 with the muscle's own curves),
+ * normalised by f0, at MTU length lmt (m), activation a, fibre length lm
+ * (m) and normalised fibre velocity vn:
+ *   R = F^T(e) / cos(alpha) - F^PE(L^N) - a F^L(L^N) F^V(vn) - d vn,
+ * zero at equilibrium; h2 = (lopt sin(alpha0))^2, the squared fibre
+ * thickness.  Optional outputs: dR/dlm at fixed vn (1/m), dR/dvn, *ft the
+ * normalised tendon force, *dft its derivative in lm (1/m), *ca cos(alpha).
+ * The one place the balance is written: the static equilibrium and the
+ * simulation's implicit fibre step both solve it. */
+double msk_mtu_balance(const msk_muscle *mu, double h2, double lmt, double a, double lm, double vn,
+                       double *dr_dlm, double *dr_dvn, double *ft, double *dft, double *ca);
+
 /* ---- the state of one MTU, as computed by the functions below ---- */
 typedef struct msk_mtu_out {
 	double ft;      /* tendon force (= force the MTU applies), N, >= 0 */

@@ -43,17 +43,10 @@ static int fibre_step(const msk_muscle *mu, double lmt, double vmt, double a, do
  * normalised fibre velocity per metre of x, 1 / (h vmax lopt) */
 static double fibre_R(const msk_muscle *mu, double thick_sq, double lmt, double a, double lm0, double dvn_dx, double x, double *dR, double *t, double *dt)
 {
-	double il = 1 / mu->lopt;
-	double p = sqrt(x * x - thick_sq), ca = p / x, e = (lmt - p - mu->lts) / mu->lts;
-	double dft, dfl, dfp, dfv, fl, fp, fv, v = (x - lm0) * dvn_dx, dca;
-	*t = msk_mtu_ft(e, &dft);
-	fl = msk_mtu_fl(x * il, &dfl);
-	fp = msk_mtu_fpe(x * il, &dfp);
-	fv = msk_mtu_fv(v, &dfv);
-	dca = thick_sq / (x * x * p);
-	*dt = -dft * (x / p) / mu->lts;
-	*dR = -dft * (x / p) / (mu->lts * ca) - *t * dca / (ca * ca) - (dfp + a * dfl * fv) * il - (a * fl * dfv + mu->damping) * dvn_dx;
-	return *t / ca - fp - a * fl * fv - mu->damping * v;
+	double dr_dx, dr_dv, v = (x - lm0) * dvn_dx;
+	double R = msk_mtu_balance(mu, thick_sq, lmt, a, x, v, &dr_dx, &dr_dv, t, dt, NULL);
+	*dR = dr_dx + dr_dv * dvn_dx;
+	return R;
 }
 
 /* The same implicit Euler step by Newton on the force balance itself, with
