@@ -62,6 +62,26 @@ static const char *nm(const msk_model *m, int kind, int i)
 	return "-";
 }
 
+/* a muscle's own curves (msk_mcurves): a "curves" record with the family's
+ * parameters, then one "curve" record per Schutte spline */
+static void wcurves(FILE *fp, const msk_muscle *u)
+{
+	static const char *kind[] = { "fl", "fpe", "ft", "fv" };
+	const msk_curve *k[4] = { &u->cv.fl, &u->cv.fpe, &u->cv.ft, &u->cv.fv };
+	int i, j, n = msk_mtu_curves_npar(u->cv.family);
+	if (u->cv.family <= 0) return;
+	fprintf(fp, "curves %s %s %d", u->name, msk_mtu_curves_name(u->cv.family), n);
+	for (i = 0; i < n; i++) wnum(fp, u->cv.par[i]);
+	fputc('\n', fp);
+	if (u->cv.family != MSK_CURVES_SCHUTTE) return;
+	for (j = 0; j < 4; j++) {
+		if (!k[j]->n) continue;
+		fprintf(fp, "curve %s %s %d", u->name, kind[j], k[j]->n);
+		for (i = 0; i < k[j]->n; i++) { wnum(fp, k[j]->x[i]); wnum(fp, k[j]->y[i]); }
+		fputc('\n', fp);
+	}
+}
+
 int msk_model_write(const msk_model *m, FILE *fp)
 {
 	int i, k, j;
@@ -143,6 +163,7 @@ int msk_model_write(const msk_model *m, FILE *fp)
 		wnum(fp, u->u_rec);
 		fprintf(fp, " %d %d\n", u->np, u->nw);
 		WPATH(u->p0, u->np, u->w0, u->nw);
+		wcurves(fp, u);
 	}
 	for (i = 0; i < m->nlig; i++) {
 		const msk_ligament *l = &m->lig[i];
@@ -474,6 +495,8 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 	size_t cap = 0;
 	long *bline = NULL;     /* line of each body record */
 	long *cline = NULL, *crec = NULL, *jline = NULL; /* coordname, coord and joint record lines */
+	long *uline = NULL;     /* line of each muscle's curves record */
+	int nul = 0;
 	int rc = 0, k, got_end = 0, nbl = 0, ncl = 0, ncr = 0, njl = 0;
 	msk_why w;
 	char *vend;
@@ -628,6 +651,37 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			if (u.np < 2) { rc = bad(&r, "a muscle path needs at least 2 points"); break; }
 			if ((rc = rpath(&r, m, fp, &buf, &cap, u.np, u.nw, &u.p0, &u.w0))) break;
 			if (msk_model_add_muscle(m, &u) < 0) rc = MSK_ENOMEM;
+		} else if (!strcmp(rec, "curves")) {
+			char fam[32];
+			int mi, f, n;
+			msk_muscle *u;
+			if ((rc = ref(&r, m, 4, "curves", &mi)) || (rc = name(&r, fam, sizeof fam)) || (rc = inum(&r, &n))) break;
+			u = &m->mus[mi];
+			if ((f = msk_mtu_curves_family(fam)) <= 0) { rc = bad(&r, "unknown curve family (thelen, schutte, millard, degroote)"); break; }
+			if (u->cv.family) { rc = bad(&r, "duplicate 'curves' record"); break; }
+			if (n != msk_mtu_curves_npar(f)) {
+				rc = msk_err_set(err, MSK_EPARSE, fname, r.line, 0, "%s curves take %d parameters, not %d", fam, msk_mtu_curves_npar(f), n);
+				break;
+			}
+			msk_mtu_curves_init(&u->cv, f);
+			if ((rc = nums(&r, u->cv.par, n))) break;
+			if (grow_lines(&uline, &nul, mi)) { rc = MSK_ENOMEM; break; }
+			uline[mi] = r.line;
+		} else if (!strcmp(rec, "curve")) {
+			static const char *kind[] = { "fl", "fpe", "ft", "fv" };
+			char kn[16];
+			int mi, n, j, i;
+			msk_curve *k;
+			if ((rc = ref(&r, m, 4, "curve", &mi)) || (rc = name(&r, kn, sizeof kn)) || (rc = inum(&r, &n))) break;
+			if (m->mus[mi].cv.family != MSK_CURVES_SCHUTTE) { rc = bad(&r, "a 'curve' record needs the muscle's 'schutte' curves record before it"); break; }
+			for (j = 0; j < 4 && strcmp(kn, kind[j]); j++) ;
+			if (j == 4) { rc = bad(&r, "curve kind must be fl, fpe, ft or fv"); break; }
+			k = j == 0 ? &m->mus[mi].cv.fl : j == 1 ? &m->mus[mi].cv.fpe : j == 2 ? &m->mus[mi].cv.ft : &m->mus[mi].cv.fv;
+			if (k->n) { rc = bad(&r, "duplicate 'curve' record"); break; }
+			if (n < 2 || n > MSK_CURVE_MAXPT) { rc = bad(&r, "a curve needs 2 to 48 knots"); break; }
+			for (i = 0; i < n && !rc; i++) if (!(rc = num(&r, &k->x[i]))) rc = num(&r, &k->y[i]);
+			if (rc) break;
+			k->n = n;
 		} else if (!strcmp(rec, "ligament")) {
 			msk_ligament l;
 			memset(&l, 0, sizeof l);
@@ -689,6 +743,14 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			rc = msk_err_set(err, MSK_EPARSE, fname, cline[k], 0, "coordinate %s has no 'coord' record", m->coord[k].name);
 	for (k = 0; rc == 0 && k < m->njoint; k++)
 		if (msk_model_valid_joint(m, &m->joint[k], &w)) rc = msk_err_set(err, MSK_ERANGE, fname, jline[k], 0, "%s", w.msg);
+	for (k = 0; rc == 0 && k < m->nmus; k++) {
+		char why_[300];
+		if (!m->mus[k].cv.family) continue;
+		if (msk_mtu_curves_check(&m->mus[k].cv, why_, sizeof why_))
+			rc = msk_err_set(err, MSK_ERANGE, fname, uline[k], 0, "muscle %s: %s", m->mus[k].name, why_);
+		else if ((rc = msk_mtu_curves_prepare(&m->mus[k].cv)))
+			rc = msk_err_set(err, rc, fname, uline[k], 0, "muscle %s: curves: %s", m->mus[k].name, msk_strerror(rc));
+	}
 	if (rc == 0) rc = structure(m, fname, bline, err);
 	if (rc == 0) rc = model_rules(m, fname, err);
 out:
@@ -698,6 +760,7 @@ out:
 	free(cline);
 	free(crec);
 	free(jline);
+	free(uline);
 	if (rc < 0) { msk_model_free(m); return rc; }
 	*out = m;
 	return 0;

@@ -1434,7 +1434,7 @@ static int is_muscle_tag(const char *t)
  * (its own force curves and the parameters of its class's force law: the
  * model's muscles use msk's Hill law), counted by class and element, e.g.
  * "Schutte1993Muscle/tendon_force_length_curve". */
-static void muscle_unmapped(ctx *c, xmlNode *n)
+static void muscle_unmapped(ctx *c, xmlNode *n, const char *const *also)
 {
 	static const char *used[] = { "max_isometric_force", "optimal_fiber_length",
 		"tendon_slack_length", "pennation_angle", "pennation_angle_at_optimal", "Vmax",
@@ -1448,10 +1448,79 @@ static void muscle_unmapped(ctx *c, xmlNode *n)
 	for (k = first_el(n); k; k = next_el(k)) {
 		for (known = 0, i = 0; used[i]; i++)
 			if (tag_is(k, used[i])) known = 1;
+		for (i = 0; also && also[i]; i++)
+			if (tag_is(k, also[i])) known = 1;
 		if (known) continue;
 		snprintf(what, sizeof what, "%s/%s", tag(n), tag(k));
 		unmapped(c, what);
 	}
+}
+
+/* The muscle class's own curves (msk_mcurves, lib/muscle.c) into cv; *used
+ * receives the element names so mapped (NULL-terminated).  A class msk
+ * does not know keeps family 0 (the paper's law).  A curve msk cannot hold
+ * (a Schutte spline with more than MSK_CURVE_MAXPT knots, or missing) is
+ * reported and the muscle keeps the paper's law. */
+static int read_curves(ctx *c, xmlNode *n, const char *who, msk_mcurves *cv, const char *const **used)
+{
+	static const char *thelen[] = { "KshapeActive", "KshapePassive", "FmaxMuscleStrain",
+		"FmaxTendonStrain", "Af", "Flen", NULL };
+	static const char *schutte[] = { "active_force_length_curve", "passive_force_length_curve",
+		"tendon_force_length_curve", "force_velocity_curve", NULL };
+	static const char *millard[] = { "ActiveForceLengthCurve", "ForceVelocityCurve",
+		"FiberForceLengthCurve", "TendonForceLengthCurve", NULL };
+	static const char *degroote[] = { "passive_fiber_strain_at_one_norm_force",
+		"tendon_strain_at_one_norm_force", "active_force_width_scale", NULL };
+	const char *t = tag(n);
+	int fam, i, rc, np;
+	char msg[300];
+	*used = NULL;
+	if (!strncmp(t, "Thelen2003Muscle", 16)) fam = MSK_CURVES_THELEN, *used = thelen;
+	else if (!strncmp(t, "Schutte1993Muscle", 17)) fam = MSK_CURVES_SCHUTTE, *used = schutte;
+	else if (!strncmp(t, "Millard2012", 11)) fam = MSK_CURVES_MILLARD, *used = millard;
+	else if (!strcmp(t, "DeGrooteFregly2016Muscle")) fam = MSK_CURVES_DEGROOTE, *used = degroote;
+	else return 0;
+	msk_mtu_curves_init(cv, fam);
+	np = msk_mtu_curves_npar(fam);
+	for (i = 0; i < np; i++) {
+		const char *el, *nm = msk_mtu_curves_par(fam, i, &el, NULL);
+		xmlNode *h = el ? kid(n, el) : n;
+		if (h && (rc = kid_num(c, h, nm, &cv->par[i])) < 0) return rc;
+	}
+	if (fam == MSK_CURVES_SCHUTTE) {
+		msk_curve *k[4] = { &cv->fl, &cv->fpe, &cv->ft, &cv->fv };
+		for (i = 0; i < 4; i++) {
+			msk_fn f;
+			int found, j;
+			xmlNode *e = kid(n, schutte[i]);
+			memset(&f, 0, sizeof f);
+			if ((rc = fn_of(c, e, &f, who, &found))) { msk_fn_clear(&f); return rc; }
+			if (!found) {
+				msk_fn_clear(&f);
+				if (i == 3) continue;  /* no force-velocity curve: the paper's */
+				note(c, n, "%s '%s' has no %s: its curves are not imported (msk's Hill law)", t, who, schutte[i]);
+				memset(cv, 0, sizeof *cv);
+				*used = NULL;
+				return 0;
+			}
+			if (!f.x || f.n < 2 || f.n > MSK_CURVE_MAXPT || f.scale != 1.0) {
+				note(c, e, "%s of '%s': %d knots (msk holds 2 to %d knots of an unscaled spline): its curves are not imported (msk's Hill law)",
+				     schutte[i], who, f.n, MSK_CURVE_MAXPT);
+				msk_fn_clear(&f);
+				memset(cv, 0, sizeof *cv);
+				*used = NULL;
+				return 0;
+			}
+			k[i]->n = f.n;
+			for (j = 0; j < f.n; j++) { k[i]->x[j] = f.x[j]; k[i]->y[j] = f.y[j]; }
+			msk_fn_clear(&f);
+		}
+	}
+	if (msk_mtu_curves_check(cv, msg, sizeof msg))
+		return fail(c, n, MSK_EPARSE, "muscle '%s': %s", who, msg);
+	if ((rc = msk_mtu_curves_prepare(cv)))
+		return fail(c, n, rc, "muscle '%s': curves: %s", who, msk_strerror(rc));
+	return 0;
 }
 
 static int read_muscle(ctx *c, xmlNode *n)
@@ -1459,6 +1528,7 @@ static int read_muscle(ctx *c, xmlNode *n)
 	msk_muscle mu;
 	char nm[256];
 	double a1 = -1, a2 = -1, ts = -1;
+	const char *const *also = NULL;
 	int rc;
 	memset(&mu, 0, sizeof mu);
 	msk_muscle_defaults(&mu);
@@ -1490,9 +1560,10 @@ static int read_muscle(ctx *c, xmlNode *n)
 	if (!(mu.f0 >= 0) || !(mu.lopt >= 0) || !(mu.lts >= 0))
 		return fail(c, n, MSK_EPARSE, "muscle '%s': negative force or length", mu.name);
 	if (!strcmp(mu.base, "patlig") || mu.f0 <= 1) mu.placeholder = 1;
+	if ((rc = read_curves(c, n, mu.name, &mu.cv, &also))) return rc;
 	if ((rc = read_path(c, n, mu.name, &mu.p0, &mu.np, &mu.w0, &mu.nw))) return rc;
 	if ((rc = msk_model_add_muscle(c->m, &mu)) < 0) return fail(c, n, rc, "out of memory");
-	muscle_unmapped(c, n);
+	muscle_unmapped(c, n, also);
 	return 0;
 }
 

@@ -244,6 +244,11 @@ int msk_model_valid_muscle(const msk_muscle *u, msk_why *w)
 		return no(w, "recruit", "muscle %s: bad recruitment order %d", n, u->recruit);
 	if (!(u->u_rec > 0 && u->u_rec <= 1))
 		return no(w, "u_rec", "muscle %s: u_rec %s must be in (0, 1]", n, N(u->u_rec).s);
+	if (u->cv.family) {
+		char why_[300];
+		if (msk_mtu_curves_check(&u->cv, why_, sizeof why_))
+			return no(w, "curves", "muscle %s: %s", n, why_);
+	}
 	return 0;
 }
 
