@@ -1025,9 +1025,11 @@ int msk_mtu_equilibrium(const msk_muscle *mu, double lmt, double a, msk_mtu_out 
 	double lm, r;
 	if (isnan(rlo) || isnan(rhi)) /* -inf (passive overflow at absurd lengths) still brackets */
 		return MSK_ECONVERGE;
-	if (rhi >= 0.0) { /* tendon exactly slack, fibre slack too (a = 0) */
+	if (rhi >= 0.0) { /* tendon exactly slack, fibre slack too (a = 0); an
+		           * imported spline's ripple may leave the fibre pushing
+		           * (F^PE slightly negative): still slack, no root */
 		lm = hi;
-		r = rhi;
+		r = 0.0;
 	} else {
 		if (rlo <= 0.0) {
 			/* the fibre pulls harder than the tendon even at its shortest;

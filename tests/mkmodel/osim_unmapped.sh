@@ -2,9 +2,11 @@
 # (a silent drop is a defect): a small .osim generated from
 # tests/data/osim/leg4x.osim with one element of each kind the importer
 # leaves out (marker, actuator, controller, probe, contact geometry, a
-# constraint class it ignores, a force class it does not know, a muscle's own
-# curve and force-law parameter), then each shipped reference model in
-# ../shared/reference/opensim (skipped without ../shared).
+# constraint class it ignores, a force class it does not know, a muscle
+# element it does not know; the muscle's own ActiveForceLengthCurve is
+# mapped now and so not listed), then each shipped reference model in
+# ../shared/reference/opensim (skipped without ../shared): their muscle
+# classes' curves are imported (lib/muscle.c), what is left is listed.
 . "$TESTDIR/../lib.sh"
 src="$TESTDIR/../data/osim/leg4x.osim"
 [ -f "$src" ] || die "no $src"
@@ -25,7 +27,7 @@ grep -q '<ProbeSet' kinds.osim && grep -q WeldConstraint kinds.osim && grep -q C
 mkmodel -i kinds.osim -o kinds.msk 2> err.txt || die "kinds.osim: $(cat err.txt)"
 [ -s kinds.msk ] || die "no model written"
 got=$(list kinds.osim)
-want="1 WeldConstraint, 1 Millard2012EquilibriumMuscle/ActiveForceLengthCurve, 1 Millard2012EquilibriumMuscle/fiber_force_length_curve_x, 1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 ContactSphere, 1 ContactHalfSpace, 1 PrescribedController, 1 Umberger2010MuscleMetabolicsProbe, 1 JointInternalPowerProbe"
+want="1 WeldConstraint, 1 Millard2012EquilibriumMuscle/fiber_force_length_curve_x, 1 CoordinateActuator, 1 ExpressionBasedCoordinateForce, 1 ContactSphere, 1 ContactHalfSpace, 1 PrescribedController, 1 Umberger2010MuscleMetabolicsProbe, 1 JointInternalPowerProbe"
 [ "$got" = "$want" ] || die "kinds.osim not-mapped list:
 got:  $got
 want: $want"
@@ -44,9 +46,15 @@ check() {  # file, expected list
 	[ "$got" = "$2" ] || die "$1 not-mapped list:
 got:  $got
 want: $2"
-	pass "$1: $(echo "$2" | tr ',' '\n' | wc -l) kinds listed"
+	pass "$1: $(echo "$2" | tr ',' '\n' | grep -c .) kinds listed"
 }
 S=Schutte1993Muscle T=Thelen2003Muscle M=Millard2012EquilibriumMuscle
-check Arnold2010_pelvisFixed.osim "90 $S/tendon_force_length_curve, 90 $S/active_force_length_curve, 90 $S/passive_force_length_curve, 90 $S/force_velocity_curve, 6 $T/Vmax0, 6 $T/FmaxTendonStrain, 6 $T/FmaxMuscleStrain, 6 $T/KshapeActive, 6 $T/KshapePassive, 6 $T/Af, 6 $T/Flen"
-check Rajagopal2016.osim "80 $M/ignore_tendon_compliance, 80 $M/ActiveForceLengthCurve, 80 $M/ForceVelocityCurve, 80 $M/FiberForceLengthCurve, 80 $M/TendonForceLengthCurve, 17 CoordinateActuator"
-check gait2392_thelen2003muscle.osim "92 $T/FmaxTendonStrain, 92 $T/FmaxMuscleStrain, 92 $T/KshapeActive, 92 $T/KshapePassive, 92 $T/Af, 92 $T/Flen"
+check Arnold2010_pelvisFixed.osim "6 $T/Vmax0"
+check Rajagopal2016.osim "80 $M/ignore_tendon_compliance, 17 CoordinateActuator"
+check gait2392_thelen2003muscle.osim ""
+# and each muscle carries its class's curves in the model written
+mkmodel -i "$ref/Arnold2010_pelvisFixed.osim" -o arnold.msk 2> err.txt || die "arnold: $(cat err.txt)"
+n=$(grep -c '^curves [^ ]* schutte ' arnold.msk); [ "$n" = 90 ] || die "arnold: $n Schutte curve sets, want 90"
+n=$(grep -c '^curve [^ ]* f[lpt]e* ' arnold.msk); [ "$n" = 270 ] || die "arnold: $n Schutte splines, want 270 (fl, fpe, ft)"
+n=$(grep -c '^curves [^ ]* thelen ' arnold.msk); [ "$n" = 6 ] || die "arnold: $n Thelen sets, want 6"
+pass "Arnold: 90 Schutte muscles x 3 splines, 6 Thelen muscles in the .msk"
