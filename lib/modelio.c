@@ -681,6 +681,8 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			if (n < 2 || n > MSK_CURVE_MAXPT) { rc = bad(&r, "a curve needs 2 to 48 knots"); break; }
 			for (i = 0; i < n && !rc; i++) if (!(rc = num(&r, &k->x[i]))) rc = num(&r, &k->y[i]);
 			if (rc) break;
+			for (i = 1; i < n && k->x[i] > k->x[i - 1]; i++) ;
+			if (i < n) { rc = bad(&r, "curve knots not strictly increasing"); break; }
 			k->n = n;
 		} else if (!strcmp(rec, "ligament")) {
 			msk_ligament l;
