@@ -11,6 +11,14 @@ static int fn_identity(const msk_fn *f)
 	return fabs(msk_fn_eval(f, 0, NULL, NULL)) < 1e-14 && fabs(msk_fn_eval(f, 1, NULL, NULL) - 1) < 1e-14 &&
 	       fabs(msk_fn_eval(f, -0.7, NULL, NULL) + 0.7) < 1e-14;
 }
+/* +1: f(x) = x; -1: f(x) = -x (a rotation about -axis, as OpenSim's
+ * mirrored left hips write it); 0: neither */
+static int fn_sign(const msk_fn *f)
+{
+	if (fn_identity(f)) return 1;
+	return fabs(msk_fn_eval(f, 0, NULL, NULL)) < 1e-14 && fabs(msk_fn_eval(f, 1, NULL, NULL) + 1) < 1e-14 &&
+	       fabs(msk_fn_eval(f, -0.7, NULL, NULL) - 0.7) < 1e-14 ? -1 : 0;
+}
 static int root_coord(const msk_model *m, int c) { return m->coord[c].indep >= 0 ? m->coord[c].indep : c; }
 
 static int classify(msk_sim *s, msk_err *err)
@@ -71,11 +79,11 @@ static int classify(msk_sim *s, msk_err *err)
 			for (k = 0; k < 3 && ok; k++) {
 				const msk_taxis *ax = &jt->ax[k];
 				double n = msk_v3_norm(ax->axis);
-				int i;
-				if (ax->coord < 0 || m->coord[ax->coord].indep >= 0 || !fn_identity(&ax->fn) || n == 0) ok = 0;
+				int i, sg = ax->coord < 0 ? 0 : fn_sign(&ax->fn);
+				if (ax->coord < 0 || m->coord[ax->coord].indep >= 0 || !sg || n == 0) ok = 0;
 				else {
 					J->c[k] = ax->coord;
-					for (i = 0; i < 3; i++) a[k][i] = ax->axis[i] / n;
+					for (i = 0; i < 3; i++) a[k][i] = sg * ax->axis[i] / n;
 				}
 			}
 			for (k = 3; k < 6 && ok; k++) {
@@ -93,7 +101,7 @@ static int classify(msk_sim *s, msk_err *err)
 				J->kind = J_BALL;
 				continue;
 			}
-			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: three rotations are supported only as identity functions of independent coordinates about orthonormal axes with no translation", jt->name);
+			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: three rotations are supported only as identity (or negated) functions of independent coordinates about orthonormal axes with no translation", jt->name);
 		}
 		return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: %d free coordinates: not supported", jt->name, nr);
 	}
