@@ -309,6 +309,26 @@ static int kid_bool(ctx *c, xmlNode *n, const char *name, int *v)
 	return 0;
 }
 
+/* msk's own values, which OpenSim has no property for, carried by msk's
+ * exporter (lib/osim_export.c) as attributes in the MSK_OSIM_NS namespace
+ * (OpenSim reads only the name attribute): 1 when absent, 0 when read. */
+static int msk_attr(ctx *c, xmlNode *n, const char *name, double *v)
+{
+	xmlChar *a = xmlGetNsProp(n, (const xmlChar *)name, (const xmlChar *)MSK_OSIM_NS);
+	char *e;
+	double x;
+	if (!a) return 1;
+	x = strtod((const char *)a, &e);
+	if (e == (char *)a || *e || !isfinite(x)) {
+		fail(c, n, MSK_EPARSE, "<%s>: bad number '%.40s' in attribute msk:%s", tag(n), (const char *)a, name);
+		xmlFree(a);
+		return c->rc;
+	}
+	xmlFree(a);
+	*v = x;
+	return 0;
+}
+
 /* ---------------------------------------------------------------- rotations */
 
 /* R = Rx(a0) Ry(a1) Rz(a2), row-major (xyz body-fixed, OpenSim's orientation). */
@@ -1404,6 +1424,11 @@ static int read_path(ctx *c, xmlNode *force, const char *who, int *p0, int *np, 
 		if ((rc = kid_nums(c, n, "range", rg, 2)) < 0) return rc;
 		pw.range[0] = (int)rg[0];
 		pw.range[1] = (int)rg[1];
+		{
+			double all = 0;
+			if ((rc = msk_attr(c, n, "all_segments", &all)) < 0) return rc;
+			pw.allseg = all != 0;
+		}
 		if ((rc = msk_model_add_pathwrap(c->m, &pw)) < 0) return fail(c, n, rc, "out of memory");
 		(*nw)++;
 	}
@@ -1490,6 +1515,20 @@ static int read_muscle(ctx *c, xmlNode *n)
 	if (!(mu.f0 >= 0) || !(mu.lopt >= 0) || !(mu.lts >= 0))
 		return fail(c, n, MSK_EPARSE, "muscle '%s': negative force or length", mu.name);
 	if (!strcmp(mu.base, "patlig") || mu.f0 <= 1) mu.placeholder = 1;
+	{
+		/* msk's values (attributes of msk's exporter) */
+		double v;
+		if ((rc = msk_attr(c, n, "damping", &mu.damping)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "slow_frac", &mu.slow_frac)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "u_rec", &mu.u_rec)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "lmt_max", &mu.lmt_max)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "mass", &mu.mass)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "pcsa", &mu.pcsa)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "recruit", &v)) < 0) return rc;
+		if (!rc) mu.recruit = v != 0 ? MSK_RECRUIT_FES : MSK_RECRUIT_NATURAL;
+		if ((rc = msk_attr(c, n, "placeholder", &v)) < 0) return rc;
+		if (!rc) mu.placeholder = v != 0;
+	}
 	if ((rc = read_path(c, n, mu.name, &mu.p0, &mu.np, &mu.w0, &mu.nw))) return rc;
 	if ((rc = msk_model_add_muscle(c->m, &mu)) < 0) return fail(c, n, rc, "out of memory");
 	muscle_unmapped(c, n);
@@ -1517,6 +1556,10 @@ static int read_ligament(ctx *c, xmlNode *n)
 		if ((rc = kid_num(c, n, "transition_strain", &et)) < 0) return rc;
 		if ((rc = kid_num(c, n, "damping_coefficient", &l.damping)) < 0) return rc;
 		l.el = et / 2;
+		/* OpenSim's damping force is damping_coefficient x strain rate
+		 * (Blankevoort1991Ligament::calcDampingForce), msk's damping x
+		 * lengthening speed: N s per unit strain -> N s/m */
+		if (l.l0 > 0) l.damping /= l.l0;
 	} else {
 		/* OpenSim Ligament: F = pcsa_force * curve(l / resting_length); k is
 		 * the slope of the curve at its last knot times pcsa_force. */
@@ -1540,6 +1583,10 @@ static int read_ligament(ctx *c, xmlNode *n)
 	if (!(l.l0 > 0)) return fail(c, n, MSK_EPARSE, "ligament '%s': slack length must be positive", l.name);
 	l.er = 0;
 	l.lr = l.l0 * (1 + l.er);
+	/* msk's reference length and strain, damping (msk's exporter) */
+	if ((rc = msk_attr(c, n, "lr", &l.lr)) < 0 || (rc = msk_attr(c, n, "er", &l.er)) < 0 ||
+	    (rc = msk_attr(c, n, "damping", &l.damping)) < 0)
+		return rc;
 	if ((rc = read_path(c, n, l.name, &l.p0, &l.np, &l.w0, &l.nw))) return rc;
 	if ((rc = msk_model_add_ligament(c->m, &l)) < 0) return fail(c, n, rc, "out of memory");
 	return 0;
@@ -1578,6 +1625,88 @@ static int read_groups(ctx *c, xmlNode *fs)
 	return rc;
 }
 
+/* A SmoothSphereHalfSpaceForce between a ContactSphere and a
+ * ContactHalfSpace of the ContactGeometrySet: a contact sphere of the model
+ * (msk_csphere) against msk's level floor (lib/contact.c). */
+static xmlNode *contact_geom(ctx *c, const char *ref)
+{
+	xmlNode *g;
+	for (g = objects(kid(c->model, "ContactGeometrySet")); g; g = next_el(g)) {
+		char nm[256];
+		attr_name(g, nm, sizeof nm);
+		if (!strcmp(nm, last_comp(ref))) return g;
+	}
+	return NULL;
+}
+
+static int read_contact(ctx *c, xmlNode *n)
+{
+	msk_csphere sp;
+	char nm[256], sref[256], href[256], fr[256];
+	xmlNode *gs, *gh;
+	double p[3], R[9], v[3], ho[3] = { 0, 0, 0 }, hl[3] = { 0, 0, 0 };
+	int b, rc, k, off = 0;
+	msk_err e2;
+	memset(&sp, 0, sizeof sp);
+	attr_name(n, nm, sizeof nm);
+	kid_str(n, "socket_sphere", sref, sizeof sref);
+	kid_str(n, "socket_half_space", href, sizeof href);
+	gs = contact_geom(c, sref);
+	gh = contact_geom(c, href);
+	if (!gs || !gh || !tag_is(gs, "ContactSphere") || !tag_is(gh, "ContactHalfSpace")) {
+		note(c, n, "SmoothSphereHalfSpaceForce '%s': needs a ContactSphere and a ContactHalfSpace of the "
+		     "ContactGeometrySet: not mapped", nm);
+		unmapped(c, tag(n));
+		return 0;
+	}
+	if ((rc = kid_bool(c, n, "appliesForce", &k)) < 0) return rc;
+	if (rc == 0 && !k) { note(c, n, "SmoothSphereHalfSpaceForce '%s' is off: not mapped", nm); return 0; }
+	if (kid_bool(c, n, "isDisabled", &off) < 0) return c->rc;
+	if (off) { note(c, n, "SmoothSphereHalfSpaceForce '%s' is off: not mapped", nm); return 0; }
+	attr_name(gs, nm, sizeof nm);
+	if (copy_name(c, gs, sp.name, nm)) return c->rc;
+	for (k = 0; k < c->m->nsphere; k++)
+		if (!strcmp(c->m->sphere[k].name, sp.name)) {
+			note(c, n, "contact sphere '%s' has a second force: left out", sp.name);
+			return 0;
+		}
+	if (!kid_str(gs, "socket_frame", fr, sizeof fr)) kid_str(gs, "body_name", fr, sizeof fr);
+	if (!fr[0] || resolve(c, fr, NULL, &b, p, R, NULL, 0)) {
+		if (c->rc) return c->rc;
+		return fail(c, gs, MSK_EPARSE, "contact sphere '%s': frame '%s' not found", sp.name, fr);
+	}
+	sp.body = c->b[b].idx;
+	if (sp.body <= 0) return fail(c, gs, MSK_EPARSE, "contact sphere '%s' is on ground", sp.name);
+	if ((rc = kid_nums(c, gs, "location", sp.loc, 3)) < 0) return rc;
+	if ((rc = kid_num(c, gs, "radius", &sp.r)) < 0) return rc;
+	if (rc == 1 || !(sp.r > 0)) return fail(c, gs, MSK_EPARSE, "contact sphere '%s': missing or non-positive radius", sp.name);
+	mat_vec(R, sp.loc, v);
+	for (k = 0; k < 3; k++) sp.loc[k] = p[k] + v[k];
+	/* the half space: msk's floor is y = 0 with its normal up, OpenSim's
+	 * x > 0 turned -90 deg about z on ground */
+	kid_str(gh, "socket_frame", fr, sizeof fr);
+	if (kid_nums(c, gh, "location", hl, 3) < 0 || kid_nums(c, gh, "orientation", ho, 3) < 0) return c->rc;
+	{
+		double Rh[9], nx[3] = { -1, 0, 0 }, nn[3];
+		rot_xyz(ho, Rh);
+		mat_vec(Rh, nx, nn);
+		if (strcmp(last_comp(fr), "ground") || fabs(hl[1]) > 1e-12 || fabs(nn[1] - 1) > 1e-9)
+			note(c, gh, "ContactHalfSpace '%s' is not the level floor y = 0 on ground: contact of '%s' "
+			     "mapped to msk's floor", last_comp(href), sp.name);
+	}
+	msk_contact_par_default(&sp.par);
+	if (kid_num(c, n, "stiffness", &sp.par.stiffness) < 0 || kid_num(c, n, "dissipation", &sp.par.dissipation) < 0 ||
+	    kid_num(c, n, "static_friction", &sp.par.mu_s) < 0 || kid_num(c, n, "dynamic_friction", &sp.par.mu_d) < 0 ||
+	    kid_num(c, n, "viscous_friction", &sp.par.mu_v) < 0 || kid_num(c, n, "transition_velocity", &sp.par.vt) < 0 ||
+	    kid_num(c, n, "constant_contact_force", &sp.par.cf) < 0 || kid_num(c, n, "hertz_smoothing", &sp.par.bd) < 0 ||
+	    kid_num(c, n, "hunt_crossley_smoothing", &sp.par.bv) < 0)
+		return c->rc;
+	if (msk_contact_par_check(&sp.par, &e2))
+		return fail(c, n, MSK_EPARSE, "SmoothSphereHalfSpaceForce of '%s': %s", sp.name, e2.msg);
+	if (msk_model_add_sphere(c->m, &sp) < 0) return fail(c, n, MSK_ENOMEM, "out of memory");
+	return 0;
+}
+
 static int read_forces(ctx *c)
 {
 	xmlNode *fs = kid(c->model, "ForceSet"), *n;
@@ -1586,6 +1715,7 @@ static int read_forces(ctx *c)
 		const char *t = tag(n);
 		if (is_muscle_tag(t)) rc = read_muscle(c, n);
 		else if (!strcmp(t, "Ligament") || !strcmp(t, "Blankevoort1991Ligament")) rc = read_ligament(c, n);
+		else if (!strcmp(t, "SmoothSphereHalfSpaceForce")) rc = read_contact(c, n);
 		else { unmapped(c, t); rc = 0; }
 		if (rc) return rc;
 	}
@@ -1668,7 +1798,7 @@ static int read_model(ctx *c)
 {
 	static const char *done[] = { "defaults", "credits", "publications", "force_units",
 		"gravity", "Ground", "BodySet", "JointSet", "ConstraintSet", "ForceSet",
-		"assembly_accuracy", "ModelVisualPreferences", "MarkerSet", NULL };
+		"assembly_accuracy", "ModelVisualPreferences", "MarkerSet", "ContactGeometrySet", NULL };
 	xmlNode *n;
 	char nm[256], u[64];
 	int rc, i;
@@ -1691,6 +1821,19 @@ static int read_model(ctx *c)
 	if ((rc = read_constraints(c))) return rc;
 	if ((rc = read_forces(c))) return rc;
 	if (kid(c->model, "MarkerSet") && (rc = read_markerset(c, kid(c->model, "MarkerSet"), 0))) return rc;
+	for (n = objects(kid(c->model, "ContactGeometrySet")); n; n = next_el(n)) {
+		/* geometry that no mapped SmoothSphereHalfSpaceForce used */
+		char gn[256];
+		attr_name(n, gn, sizeof gn);
+		if (tag_is(n, "ContactSphere")) {
+			for (i = 0; i < c->m->nsphere; i++)
+				if (!strcmp(c->m->sphere[i].name, gn)) break;
+			if (i < c->m->nsphere) continue;
+		} else if (tag_is(n, "ContactHalfSpace") && c->m->nsphere) {
+			continue;
+		}
+		unmapped(c, tag(n));
+	}
 
 	for (n = first_el(c->model); n; n = next_el(n)) {
 		int known = 0;

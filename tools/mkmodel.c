@@ -4,6 +4,7 @@
  *
  *   mkmodel [-qsc] [-o out.msk] [DIR | NAME]
  *   mkmodel -i model.osim [-qsc] [-o out.msk]
+ *   mkmodel -x out.osim [DIR | NAME | FILE.msk | -i model.osim]
  */
 #include "msk.h"
 
@@ -20,6 +21,7 @@
 struct opts {
 	const char *out;      /* -o: compiled model file; stdout when absent */
 	const char *osim;     /* -i: import this OpenSim file */
+	const char *xosim;    /* -x: export to this OpenSim 4 file */
 	int summary;          /* -s */
 	int check_only;       /* -c */
 	int quiet;            /* -q */
@@ -29,8 +31,8 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: mkmodel [-cqsv] [-o out.msk] [DIR|NAME|FILE.msk]\n"
-	      "       mkmodel -i model.osim [-cqsv] [-o out.msk]\n", fp);
+	fputs("usage: mkmodel [-cqsv] [-o out.msk] [-x out.osim] [DIR|NAME|FILE.msk]\n"
+	      "       mkmodel -i model.osim [-cqsv] [-o out.msk] [-x out.osim]\n", fp);
 }
 
 static void help(void)
@@ -40,6 +42,8 @@ static void help(void)
 	      "check it, and write the compiled model file.\n\n"
 	      "  -o FILE   write the compiled model to FILE (atomically) [stdout]\n"
 	      "  -i FILE   import an OpenSim .osim model (2.x or 4.x format) instead of tables\n"
+	      "  -x FILE   export the model as an OpenSim 4 model file (.osim, atomically);\n"
+	      "            what OpenSim cannot hold is listed on stderr [no export]\n"
 	      "  -s        print the model summary (TSV, one row per muscle) to stdout\n"
 	      "  -c        check only: write no model\n"
 	      "  -q        do not print warnings\n"
@@ -52,10 +56,11 @@ static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
 	memset(o, 0, sizeof *o);
-	while ((ch = getopt(argc, argv, "o:i:scqvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "o:i:x:scqvhV")) != -1) {
 		switch (ch) {
 		case 'o': o->out = optarg; break;
 		case 'i': o->osim = optarg; break;
+		case 'x': o->xosim = optarg; break;
 		case 's': o->summary = 1; break;
 		case 'c': o->check_only = 1; break;
 		case 'q': o->quiet = 1; break;
@@ -169,7 +174,10 @@ int main(int argc, char **argv)
 			/* the paper's Table 7 groups (the default model's groups.tsv)
 			 * on a model that has every muscle they name (Arnold's names) */
 			snprintf(dir, sizeof dir, "%s/models/default/groups.tsv", msk_sharedir());
-			if (is_file(dir)) {
+			if (m->ngroup) {
+				if (!o.quiet)
+					fprintf(stderr, PROG ": %s: %d groups of the file's ForceSet kept\n", o.osim, m->ngroup);
+			} else if (is_file(dir)) {
 				rc = msk_model_read_groups(m, dir, 1, &err);
 				if (rc == 1 && !o.quiet)
 					fprintf(stderr, PROG ": %s: Table 7 groups not mapped (the model lacks muscles of %s)\n", o.osim, dir);
@@ -212,6 +220,18 @@ int main(int argc, char **argv)
 		fprintf(stderr, PROG ": %s: %d bodies, %d joints, %d coordinates, %d muscles, %d ligaments, %d wrap surfaces\n",
 		        what, m->nbody - 1, m->njoint, m->ncoord, m->nmus, m->nlig, m->nwrap);
 	if (o.summary) summary(m);
+	if (o.xosim && !o.check_only) {
+		msk_msgs xr = { 0 };
+		rc = msk_osim_export(m, o.xosim, &xr, &err);
+		if (!rc && !o.quiet)
+			for (i = 0; i < xr.n; i++) fprintf(stderr, PROG ": %s: not in OpenSim: %s\n", o.xosim, xr.line[i]);
+		msk_msgs_clear(&xr);
+		if (rc) {
+			msk_err_format(&err, buf, sizeof buf);
+			fprintf(stderr, PROG ": %s\n", buf[0] ? buf : msk_strerror(rc));
+			goto out;
+		}
+	}
 	if (!o.check_only) {
 		if (o.out) {
 			if ((rc = msk_model_save(m, o.out, &err))) {
@@ -219,7 +239,7 @@ int main(int argc, char **argv)
 				fprintf(stderr, PROG ": %s\n", buf);
 				goto out;
 			}
-		} else if (!o.summary) {
+		} else if (!o.summary && !o.xosim) {
 			msk_model_write(m, stdout);
 		}
 	}

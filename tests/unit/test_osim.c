@@ -350,7 +350,7 @@ static void test_4x(void)
 		near(l->l0, 0.1, 1e-12, "4.x: slack_length");
 		near(l->lr, 0.1, 1e-12, "4.x: reference length = l0 (er 0)");
 		near(l->el, 0.04, 1e-12, "4.x: el = transition_strain / 2");
-		near(l->damping, 0.005, 1e-12, "4.x: damping_coefficient");
+		near(l->damping, 0.005 / 0.1, 1e-12, "4.x: damping_coefficient 0.005 N s per unit strain rate = 0.05 N s/m over slack 0.1 m");
 		ok(l->np == 2 && l->side == 'r' && !strcmp(l->base, "MCL"), "4.x: 2 points, side r, base MCL");
 		if (l->np == 2) near(m->pt[l->p0 + 1].loc[1], -0.06, 1e-12, "4.x: ligament point on tibia");
 	}
