@@ -231,7 +231,9 @@ static void fn_el(wctx *c, const msk_fn *f, const char *name, int with_scale)
 	if (c->rc) return;
 	if (with_scale && f->scale != 1) {
 		open_el(c, "MultiplierFunction", name);
-		fn_el(c, f, "function", 0);
+		open_el(c, "function", NULL);
+		fn_el(c, f, NULL, 0);
+		close_el(c);
 		num_el(c, "scale", f->scale);
 		close_el(c);
 		return;
@@ -529,7 +531,7 @@ static void constraints(wctx *c)
 		open_el(c, "CoordinateCouplerConstraint", nm);
 		bool_el(c, "isEnforced", 1);
 		open_el(c, "coupled_coordinates_function", NULL);
-		fn_el(c, &co->couple, "function", 0);
+		fn_el(c, &co->couple, NULL, 0);
 		close_el(c);
 		str_el(c, "independent_coordinate_names", m->coord[co->indep].name);
 		str_el(c, "dependent_coordinate_name", co->name);
@@ -568,8 +570,9 @@ static void path(wctx *c, const char *who, int p0, int np, int w0, int nw)
 			str_el(c, "socket_parent_frame", bp);
 			for (k = 0; k < 3; k++) {
 				int q = p->mcoord[k] >= 0 && p->mcoord[k] < m->ncoord ? p->mcoord[k] : -1;
+				open_el(c, loc[k], NULL);
 				if (q >= 0) {
-					fn_el(c, &p->mfn[k], loc[k], 1);
+					fn_el(c, &p->mfn[k], NULL, 1);
 				} else {
 					/* fixed along this axis: a constant (of any coordinate:
 					 * OpenSim wants each socket connected) */
@@ -578,9 +581,10 @@ static void path(wctx *c, const char *who, int p0, int np, int w0, int nw)
 					memset(&f, 0, sizeof f);
 					msk_fn_clear(&f);
 					if (msk_fn_set(&f, MSK_FN_CONST, 1, NULL, &v)) xfail(c, MSK_ENOMEM, "out of memory");
-					fn_el(c, &f, loc[k], 1);
+					fn_el(c, &f, NULL, 1);
 					msk_fn_clear(&f);
 				}
+				close_el(c);
 			}
 			for (k = 0; k < 3; k++) {
 				int q = p->mcoord[k] >= 0 && p->mcoord[k] < m->ncoord ? p->mcoord[k] : any;

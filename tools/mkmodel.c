@@ -92,6 +92,25 @@ static int is_file(const char *p)
 	return stat(p, &st) == 0 && S_ISREG(st.st_mode);
 }
 
+/* Does m have a group of the groups table file already (NAME_r or NAME_l)? */
+static int groups_present(const msk_model *m, const char *file)
+{
+	msk_tab *t = NULL;
+	msk_err e;
+	long r;
+	int k, found = 0;
+	char nm[MSK_NAME + 4];
+	if (msk_tab_read(file, &t, &e) || (k = msk_tab_col(t, "group")) < 0) { msk_tab_free(t); return 0; }
+	for (r = 0; r < t->nrow && !found; r++) {
+		snprintf(nm, sizeof nm, "%s_r", msk_tab_str(t, r, k));
+		found = msk_model_group(m, nm) >= 0;
+		snprintf(nm, sizeof nm, "%s_l", msk_tab_str(t, r, k));
+		found |= msk_model_group(m, nm) >= 0;
+	}
+	msk_tab_free(t);
+	return found;
+}
+
 static int ndof(const msk_model *m, int *coupled, int *locked)
 {
 	int i, n = 0;
@@ -174,9 +193,10 @@ int main(int argc, char **argv)
 			/* the paper's Table 7 groups (the default model's groups.tsv)
 			 * on a model that has every muscle they name (Arnold's names) */
 			snprintf(dir, sizeof dir, "%s/models/default/groups.tsv", msk_sharedir());
-			if (m->ngroup) {
+			if (is_file(dir) && groups_present(m, dir)) {
+				/* a file msk exported (mkmodel -x) carries them already */
 				if (!o.quiet)
-					fprintf(stderr, PROG ": %s: %d groups of the file's ForceSet kept\n", o.osim, m->ngroup);
+					fprintf(stderr, PROG ": %s: Table 7 groups already in the file's ForceSet\n", o.osim);
 			} else if (is_file(dir)) {
 				rc = msk_model_read_groups(m, dir, 1, &err);
 				if (rc == 1 && !o.quiet)
