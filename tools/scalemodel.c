@@ -32,7 +32,7 @@ static void usage(FILE *fp)
 {
 	fputs("usage: scalemodel [-m MODEL] [-s SETUP.xml] [-k MARKERS.xml] [-M MASS] [-d]\n"
 	      "                  [-S BODY=F[:FY:FZ],...] [-r T0:T1] [-R T0:T1] [-n] [-f FACTORS.tsv]\n"
-	      "                  [-a] [-o OUT.msk] [-q] [-v] [STATIC.trc]\n", fp);
+	      "                  [-a] [-o OUT.msk|OUT.osim] [-q] [-v] [STATIC.trc]\n", fp);
 }
 
 static void help(void)
@@ -57,7 +57,7 @@ static void help(void)
 	      "  -n         no marker placement\n"
 	      "  -f FILE    write the scale factors and masses (TSV)\n"
 	      "  -a         allow placement tasks on markers the model lacks (listed, ignored)\n"
-	      "  -o FILE    the scaled model (.msk, atomically) [stdout]\n"
+	      "  -o FILE    the scaled model, atomically: .msk, or OpenSim 4 when FILE ends in .osim [stdout]\n"
 	      "  -q  quiet;  -v  verbose;  -h  help;  -V  version\n\n"
 	      "example:\n"
 	      "  scalemodel -m generic.osim -s Setup_Scale.xml -o subject.msk static.trc\n", stdout);
@@ -247,10 +247,14 @@ int main(int argc, char **argv)
 	if (o.out && strcmp(o.out, "-")) {
 		size_t n = strlen(o.out);
 		if (n > 5 && !strcmp(o.out + n - 5, ".osim")) {
-			fprintf(stderr, PROG ": %s: writing .osim is not supported yet (no OpenSim exporter in msk): write .msk\n", o.out);
-			goto done;
-		}
-		if (msk_model_save(m, o.out, &err)) { tool_err(&err); goto done; }
+			/* OpenSim 4 (lib/osim_export.c); what it cannot hold is listed */
+			msk_msgs xr = { 0 };
+			rc = msk_osim_export(m, o.out, &xr, &err);
+			if (!rc && !o.quiet)
+				for (i = 0; i < xr.n; i++) fprintf(stderr, PROG ": %s: not in OpenSim: %s\n", o.out, xr.line[i]);
+			msk_msgs_clear(&xr);
+			if (rc) { tool_err(&err); goto done; }
+		} else if (msk_model_save(m, o.out, &err)) { tool_err(&err); goto done; }
 	} else {
 		if (msk_model_write(m, stdout) || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
 	}

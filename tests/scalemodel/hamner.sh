@@ -26,6 +26,17 @@ near "$(cut -d' ' -f2 fw.txt)" 0 0.005 "scale factors of $(cut -d' ' -f1 fw.txt)
 w=$(awk '$1 == "joint" { k = $2; if (FILENAME == ARGV[1]) { for (i = 6; i <= 17; i++) a[k, i] = $i } else { for (i = 6; i <= 8; i++) { d = $i - a[k, i]; if (d < 0) d = -d; if (d > w) w = d }; for (i = 12; i <= 14; i++) { d = $i - a[k, i]; if (d < 0) d = -d; if (d > w) w = d }; n++ } }
 	END { printf "%.6f\n", w }' os_scaled.msk subj.msk)
 near "$w" 0 0.000001 "joint locations (parent and child side) within 1 um of OpenSim's scaled model"
+# the same scaled model written as OpenSim 4 (-o .osim) and imported back: joint frames and masses
+# against OpenSim's scaled model as above
+scalemodel -q -m "$H/FullBodyModel_Hamner2010_v2_0.osim" -s "$H/Setup_Scale.xml" -o subj.osim 2>err.txt \
+	|| die "scalemodel -o subj.osim: $(cat err.txt)"
+mkmodel -q -i subj.osim -o subj_osim.msk || die "subj.osim does not import"
+w=$(awk '$1 == "joint" { k = $2; if (FILENAME == ARGV[1]) { for (i = 6; i <= 17; i++) a[k, i] = $i } else { for (i = 6; i <= 8; i++) { d = $i - a[k, i]; if (d < 0) d = -d; if (d > w) w = d }; for (i = 12; i <= 14; i++) { d = $i - a[k, i]; if (d < 0) d = -d; if (d > w) w = d }; n++ } }
+	END { printf "%.6f\n", w }' os_scaled.msk subj_osim.msk)
+near "$w" 0 0.000001 "-o subj.osim imported back: joint locations within 1 um of OpenSim's scaled model"
+worst=$(awk '$1 == "body" { if (FILENAME == ARGV[1]) a[$2] = $3; else { n++; d = ($3 - a[$2]) / a[$2]; if (d < 0) d = -d; if (d > w) w = d } }
+	END { if (n < 20) print "none"; else printf "%.6f\n", w }' os_scaled.msk subj_osim.msk)
+near "$worst" 0 0.005 "-o subj.osim imported back: body masses within 0.5 % of OpenSim's scaled model"
 # 2. marker placement: the placed markers within 2 cm of OpenSim's registered ones (mean under 1 cm)
 awk '$1 == "marker" { if (FILENAME == ARGV[1]) { x[$2] = $4; y[$2] = $5; z[$2] = $6 } else if ($2 in x) { d = sqrt(($4 - x[$2])^2 + ($5 - y[$2])^2 + ($6 - z[$2])^2); s += d; n++; if (d > w) w = d } }
 	END { printf "%d %.5f %.5f\n", n, s / n, w }' os_reg.msk subj.msk > mk.txt
