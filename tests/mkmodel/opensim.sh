@@ -9,7 +9,11 @@
 #    (Muscle::computeMomentArm) of every right-leg muscle about the knee,
 #    ankle and hip flexion on the exported file against msk's (momentarm)
 #    on the same model;
-# 3. Arnold 2010 (../shared; skipped without it): OpenSim's knee moment arms
+# 3. contact: the default model lowered 5 cm (ground_pelvis), so the foot
+#    spheres sink into the floor: OpenSim's SmoothSphereHalfSpaceForce on
+#    each sphere is msk's closed form (msk_contact.h) at the indentation
+#    OpenSim reports, upward, with no friction (no slip);
+# 4. Arnold 2010 (../shared; skipped without it): OpenSim's knee moment arms
 #    on msk's import-then-export against OpenSim's on the original file.
 . "$TESTDIR/../lib.sh"
 [ "${MSK_SAN:-0}" = 1 ] && skip "OpenSim runs in Python: tested in the plain build's pass"
@@ -51,6 +55,22 @@ near "$2" 0 0.001 "$1 moment arms (43 right-leg muscles x knee, ankle, hip flexi
 near "$3" 0 0.05 "... and all within 0.05 cm (largest: $5 $6 at $7 deg) [cm]"
 
 # 3
+cp -r "$MSK_SHAREDIR/models/default" low
+awk -F'\t' -v OFS='\t' '$1 == "ground_pelvis" { $6 = $6 - 0.05 } { print }' "$MSK_SHAREDIR/models/default/joints.tsv" > low/joints.tsv
+mkmodel -q -x low.osim ./low || die "low: export"
+"$PY" "$TESTDIR/osim_contact.py" low.osim > c.tsv 2> err.txt || die "OpenSim contact: $(tail -3 err.txt)"
+par=$(awk -F'\t' '!/^#/ && $1 == "s1_r" { print $7, $8 }' "$MSK_SHAREDIR/models/default/contact.tsv")
+set -- $(awk -F'\t' -v E="${par% *}" -v c="${par#* }" '!/^#/ { d = $3 - $4; k = E ^ (2 / 3) / 2
+	fh = 4 / 3 * k * sqrt($3 * k) * (d * d + 1e-5) ^ 0.75 * (0.5 + 0.5 * (1 - 2 / (exp(2 * 300 * d) + 1)))
+	fhc = fh * (0.5 + 0.5 * (1 - 2 / (exp(2 * 50 * 2 / (3 * c)) + 1)))
+	r = ($6 - fhc) / fhc; if (r < 0) r = -r; if (r > w) w = r; n++; if (d > dm) dm = d
+	t = $5 < 0 ? -$5 : $5; if ($7 > t) t = $7; if (-$7 > t) t = -$7; if (t > ft) ft = t }
+	END { printf "%d %.3g %.4f %.3g\n", n, w, dm, ft }' c.tsv)
+[ "$1" -eq 12 ] || die "OpenSim sees $1 contact forces, want 12"
+near "$2" 0 1e-6 "12 foot spheres $3 m deep: OpenSim's normal force = msk's closed form (relative difference)"
+near "$4" 0 1e-6 "... and no friction force without slip [N]"
+
+# 4
 osim="$SHARED/reference/opensim/Arnold2010_pelvisFixed.osim"
 [ -f "$osim" ] || { echo "skipped: Arnold 2010 part (no ../shared/reference)"; exit 0; }
 mkmodel -q -i "$osim" -x arnold4.osim || die "Arnold: import and export"
