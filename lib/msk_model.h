@@ -307,6 +307,25 @@ int msk_side_mirror(const char *name, char *out, size_t n);
  * defaults in range, left/right mirror symmetry (strict: errors, else
  * warnings).  Returns the number of errors; every finding goes to msgs. */
 int msk_model_check(const msk_model *m, int strict_mirror, msk_msgs *msgs);
+
+/* ---- seeded perturbation of the muscle parameters (lib/perturb.c) ----
+ * Monte Carlo studies of Table 4's uncertainty: every muscle's F0, lopt and
+ * lts multiplied by 1 + sd * z, z a standard normal truncated to |z| <= 3
+ * (redrawn beyond), from msk_rng seeded with seed.  One draw per muscle
+ * name without side (bflh_r and bflh_l get the same factors: Table 4 has one
+ * value for both legs, and the model stays mirror-symmetric), in the model's
+ * muscle order, three normals per muscle (F0, lopt, lts) whatever the SDs, so
+ * a zero SD changes no other parameter's draw; placeholders are not drawn.
+ * The same seed gives the same model bit for bit.  An MT length maximum
+ * (lmt_max) below the perturbed lts + lopt cos(pennation) is raised to it,
+ * with a warning in warn.  Each sd in [0, MSK_PERTURB_SD_MAX]; returns 0 or
+ * MSK_ERANGE (err says which). */
+#define MSK_PERTURB_SD_MAX 0.3      /* so a factor stays >= 0.1 */
+typedef struct msk_perturb {
+	unsigned long long seed;
+	double sd_f0, sd_lopt, sd_lts;  /* relative standard deviations (0.1 = 10 %) */
+} msk_perturb;
+int msk_model_perturb(msk_model *m, const msk_perturb *p, msk_msgs *warn, msk_err *err);
 /* Specific tension used to check F0 against PCSA, N/m^2 (31.8 N/cm^2: the
  * value Table 4 of the paper uses). */
 #define MSK_SPECIFIC_TENSION 318000.0

@@ -44,4 +44,15 @@ static inline void msk_v3_unit(double v[3])
 	if (l > 0) { v[0] /= l; v[1] /= l; v[2] /= l; }
 }
 
+/* A seeded pseudo-random stream, the same numbers for a seed on every run
+ * (splitmix64, Steele, Lea & Flood 2014: 64-bit state, period 2^64).
+ * msk_rng_uniform: (0, 1), never 0 or 1, 53-bit resolution;
+ * msk_rng_normal: standard normal by the Box-Muller transform (one value per
+ * two uniforms: sqrt(-2 ln u1) cos(2 pi u2)). */
+typedef struct msk_rng { unsigned long long s; } msk_rng;
+void msk_rng_seed(msk_rng *r, unsigned long long seed);
+unsigned long long msk_rng_next(msk_rng *r);
+double msk_rng_uniform(msk_rng *r);
+double msk_rng_normal(msk_rng *r);
+
 #endif

@@ -270,3 +270,27 @@ int msk_step_count(double span, double step, double slack, long max, long *n)
 	*n = (long)c;
 	return MSK_OK;
 }
+
+void msk_rng_seed(msk_rng *r, unsigned long long seed)
+{
+	r->s = seed;
+}
+
+unsigned long long msk_rng_next(msk_rng *r)
+{
+	uint64_t z = (uint64_t)(r->s += 0x9e3779b97f4a7c15ULL);
+	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+	z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+	return z ^ (z >> 31);
+}
+
+double msk_rng_uniform(msk_rng *r)
+{
+	return ((double)(msk_rng_next(r) >> 11) + 0.5) * 0x1p-53;
+}
+
+double msk_rng_normal(msk_rng *r)
+{
+	double u1 = msk_rng_uniform(r), u2 = msk_rng_uniform(r);
+	return sqrt(-2 * log(u1)) * cos(2 * MSK_PI * u2);
+}

@@ -4,6 +4,7 @@
  *
  *   mkmodel [-qsc] [-o out.msk] [DIR | NAME]
  *   mkmodel -i model.osim [-qsc] [-o out.msk]
+ *   mkmodel -P SD[:SD:SD] [-R SEED] ... (Monte Carlo: perturbed F0, lopt, lts)
  */
 #include "msk.h"
 
@@ -24,13 +25,16 @@ struct opts {
 	int check_only;       /* -c */
 	int quiet;            /* -q */
 	int verbose;          /* -v */
+	int perturb;          /* -P given */
+	msk_perturb pert;     /* -P SDs, -R seed [1] */
+	int seed_given;       /* -R given */
 	const char *dir;      /* operand */
 };
 
 static void usage(FILE *fp)
 {
-	fputs("usage: mkmodel [-cqsv] [-o out.msk] [DIR|NAME|FILE.msk]\n"
-	      "       mkmodel -i model.osim [-cqsv] [-o out.msk]\n", fp);
+	fputs("usage: mkmodel [-cqsv] [-P SD[:SD:SD] [-R SEED]] [-o out.msk] [DIR|NAME|FILE.msk]\n"
+	      "       mkmodel -i model.osim [-cqsv] [-P SD[:SD:SD] [-R SEED]] [-o out.msk]\n", fp);
 }
 
 static void help(void)
@@ -42,18 +46,69 @@ static void help(void)
 	      "  -i FILE   import an OpenSim .osim model (2.x or 4.x format) instead of tables\n"
 	      "  -s        print the model summary (TSV, one row per muscle) to stdout\n"
 	      "  -c        check only: write no model\n"
+	      "  -P F:L:T  perturb every muscle's F0, lopt and lts by these relative SDs, each in\n"
+	      "            [0, 0.3] (one value: all three): factor 1 + SD z, z normal truncated to\n"
+	      "            |z| <= 3, one draw per muscle for both legs (mkmodel(1)) [no perturbation]\n"
+	      "  -R SEED   random seed of -P, 0..4294967295; the same seed, the same model [1]\n"
 	      "  -q        do not print warnings\n"
 	      "  -v        verbose: print what was read\n"
 	      "  -h        this help;  -V  version\n\n"
 	      "example:\n  mkmodel -o share/models/default.msk share/models/default && mkmodel -s -c default\n", stdout);
 }
 
+/* -P SD or SD:SD:SD (F0, lopt, lts); the range is the library's to check */
+static int parse_sds(const char *s, msk_perturb *p)
+{
+	double v[3];
+	int n = 0;
+	char *e;
+	for (;;) {
+		v[n] = strtod(s, &e);
+		if (e == s || !isfinite(v[n])) return -1;
+		n++;
+		if (!*e) break;
+		if (*e != ':' || n == 3) return -1;
+		s = e + 1;
+	}
+	if (n == 2) return -1;
+	if (n == 1) v[1] = v[2] = v[0];
+	p->sd_f0 = v[0]; p->sd_lopt = v[1]; p->sd_lts = v[2];
+	return 0;
+}
+
+/* -R SEED: decimal digits only, 0..4294967295 (as gaitfit -R) */
+static int parse_seed(const char *s, unsigned long long *seed)
+{
+	unsigned long long v = 0;
+	if (!*s) return -1;
+	for (; *s; s++) {
+		if (*s < '0' || *s > '9') return -1;
+		v = 10 * v + (unsigned)(*s - '0');
+		if (v > 4294967295ULL) return -1;
+	}
+	*seed = v;
+	return 0;
+}
+
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
 	memset(o, 0, sizeof *o);
-	while ((ch = getopt(argc, argv, "o:i:scqvhV")) != -1) {
+	o->pert.seed = 1;
+	while ((ch = getopt(argc, argv, "o:i:scqvP:R:hV")) != -1) {
 		switch (ch) {
+		case 'P':
+			if (parse_sds(optarg, &o->pert)) {
+				fprintf(stderr, PROG ": -P: '%s' is not SD or SD:SD:SD (relative SDs of F0, lopt, lts)\n", optarg);
+				usage(stderr); return 2;
+			}
+			o->perturb = 1; break;
+		case 'R':
+			if (parse_seed(optarg, &o->pert.seed)) {
+				fprintf(stderr, PROG ": -R: '%s' is not a seed (an integer 0..4294967295)\n", optarg);
+				usage(stderr); return 2;
+			}
+			o->seed_given = 1; break;
 		case 'o': o->out = optarg; break;
 		case 'i': o->osim = optarg; break;
 		case 's': o->summary = 1; break;
@@ -67,6 +122,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		default: usage(stderr); return 2;
 		}
 	}
+	if (o->seed_given && !o->perturb) { fprintf(stderr, PROG ": -R needs -P (the SDs to draw with)\n"); usage(stderr); return 2; }
 	if (o->osim && optind < argc) { fprintf(stderr, PROG ": -i takes no table folder\n"); usage(stderr); return 2; }
 	if (!o->osim) {
 		if (optind + 1 != argc) { usage(stderr); return 2; }
@@ -103,7 +159,6 @@ static void summary(const msk_model *m)
 {
 	int i, nr = 0, nl = 0, nph = 0, coupled, locked, dof = ndof(m, &coupled, &locked);
 	int ligr = 0, ligl = 0;
-	double pi = 3.14159265358979323846;
 	for (i = 0; i < m->nmus; i++) {
 		if (m->mus[i].placeholder) { nph++; continue; }
 		if (m->mus[i].side == 'r') nr++;
@@ -134,7 +189,7 @@ static void summary(const msk_model *m)
 		msk_print_num(stdout, u->f0); putchar('\t');
 		msk_print_num(stdout, 100 * u->lopt); putchar('\t');
 		msk_print_num(stdout, 100 * u->lts); putchar('\t');
-		msk_print_num(stdout, u->alpha0 * 180 / pi); putchar('\t');
+		msk_print_num(stdout, u->alpha0 * MSK_DEG_PER_RAD); putchar('\t');
 		msk_print_num(stdout, 100 * u->lmt_max); putchar('\t');
 		printf("%d\t%d\t%d\n", u->np, u->nw, u->placeholder);
 	}
@@ -192,9 +247,17 @@ int main(int argc, char **argv)
 	/* the element rules every reader applies (the .msk reader and
 	 * msk_model_open already did) */
 	if (!rc && (o.osim || from_tables)) rc = msk_model_validate(m, what, &err);
+	if (!rc && o.perturb) {
+		size_t k = strlen(m->source);
+		rc = msk_model_perturb(m, &o.pert, &warn, &err);
+		if (!rc && k < sizeof m->source)
+			snprintf(m->source + k, sizeof m->source - k, " (perturbed: -P %s:%s:%s -R %llu)",
+			         msk_num(o.pert.sd_f0).s, msk_num(o.pert.sd_lopt).s, msk_num(o.pert.sd_lts).s, o.pert.seed);
+	}
 	if (rc) {
 		msk_err_format(&err, buf, sizeof buf);
 		fprintf(stderr, PROG ": %s\n", buf[0] ? buf : msk_strerror(rc));
+		if (rc == MSK_ERANGE && o.perturb && strstr(buf, "perturbation SDs")) ret = 2;   /* -P out of range */
 		goto out;
 	}
 	if (!o.quiet)
