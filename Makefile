@@ -115,6 +115,16 @@ check: deps
 	@echo "== fuzz harnesses: seed corpora replayed, then $(FUZZ_CHECK_TIME) s of fuzzing each =="
 	@$(MAKE) --no-print-directory fuzz-check
 
+# The FES sweep as a Slurm job array on a real single-node Slurm that the
+# script starts on 127.0.0.1 and stops (mk/check-slurm.sh); not part of make
+# check (it needs root and takes about 15 s); skips with a message where
+# Slurm cannot start.
+.PHONY: check-slurm
+check-slurm:
+	@MSK_DEPS_MORE="munge slurmctld slurmd slurm-client" sh mk/deps.sh
+	@$(MAKE) --no-print-directory build
+	@MSK_BIN=$(CURDIR)/$(BUILD)/bin sh mk/check-slurm.sh
+
 .PHONY: build-san-only
 build-san-only: $(LIB_A) $(BINS) $(UNIT)
 

@@ -17,6 +17,10 @@ PKGS="$PKGS libjs-three libmicrohttpd-dev chromium-headless-shell"
 # python3-venv: the FMU tests' FMPy venv (mk/fmpy.sh); curl: the viewer's live
 # test; psmisc (fuser): the wait for another apt's dpkg lock
 PKGS="$PKGS python3 python3-venv curl psmisc"
+# GNU parallel: the many-core recipe of examples/experiments (tests/examples)
+PKGS="$PKGS parallel"
+# what one target needs beyond these (make check-slurm: the Slurm daemons)
+PKGS="$PKGS ${MSK_DEPS_MORE:-}"
 OPTIONAL="gnuplot-nox"
 WAIT=${MSK_DEPS_WAIT:-300}
 missing() {

@@ -35,3 +35,19 @@ expect_fail 2 "-R: '4294967296' is not a seed" mkmodel -c -P 0.1 -R 4294967296 d
 expect_fail 2 "-R needs -P" mkmodel -c -R 3 default
 expect_fail 2 "-P: .nan. is not SD" mkmodel -o bad.msk -P nan default
 [ ! -e bad.msk ] || die "a model file written after a bad -P"; pass "no model file after a bad -P"
+# F0 alone (-P 0.1:0:0): every muscle's equilibrium force scales with its F0,
+# so the knee flexion moment at every angle is the sum of the unperturbed
+# muscles' moments times their F0 factors (from the summaries)
+mkmodel -q -P 0.1:0:0 -R 11 -o f.msk default || die "mkmodel -P 0.1:0:0"
+mkmodel -s -c ./f.msk | grep -v '^##' > f.sum
+isometric -m ./d.msk -g knee-flexion -r 0:120:10 -p hip_flexion_r=70 > d.iso || die "isometric (nominal)"
+isometric -m ./f.msk -g knee-flexion -r 0:120:10 -p hip_flexion_r=70 > f.iso || die "isometric (perturbed)"
+err=$(awk -F'\t' 'FILENAME == ARGV[1] { if (!/^#/) f0[$1] = $3; next }
+	FILENAME == ARGV[2] { if (!/^#/) g[$1] = $3 / f0[$1]; next }
+	FILENAME == ARGV[3] && /^# / { sub(/^# /, ""); for (i = 1; i <= NF; i++) { h[i] = $i; sub(/\[.*/, "", h[i]) }; nf = NF; next }
+	FILENAME == ARGV[3] && !/^#/ { s = 0; for (i = 5; i <= nf; i++) s += g[h[i]] * $i; want[$1] = s; next }
+	FILENAME == ARGV[4] && !/^#/ { d = $2 - want[$1]; if (d < 0) d = -d; r = d / (want[$1] > 1 ? want[$1] : 1); if (r > m) m = r; n++ }
+	END { if (n != 13) m = 1; printf "%.3g\n", m }' d.sum f.sum d.iso f.iso)
+near "$err" 0 1e-6 "-P 0.1:0:0: knee flexion moment = sum of F0 factor x nominal muscle moment (13 angles, relative)"
+moved=$(awk -F'\t' 'NR == FNR { if (!/^#/) a[$1] = $2; next } !/^#/ && a[$1] != $2 { n++ } END { print n + 0 }' d.iso f.iso)
+[ "$moved" -eq 13 ] || die "the perturbed moments equal the nominal at $((13 - moved)) angles"; pass "the perturbed moments differ at all 13 angles"
