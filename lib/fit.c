@@ -180,7 +180,7 @@ static double wall(void)
 void msk_fit_opts_default(msk_fit_opts *o)
 {
 	memset(o, 0, sizeof *o);
-	o->cycle = 1.234;
+	o->cycle = MSK_GAIT_CYCLE;
 	o->step = 0.002;
 	o->nodes = 8;
 	o->bound = 0.3;

@@ -73,7 +73,7 @@ typedef struct msk_fit msk_fit;
 typedef void (*msk_fit_progress)(void *ctx, const char *line);
 
 typedef struct msk_fit_opts {
-	double cycle;       /* cycle duration T, s [1.234] */
+	double cycle;       /* cycle duration T, s [MSK_GAIT_CYCLE, 1.234] */
 	double step;        /* integration step of the fit, s [0.002] */
 	const char *groups; /* parameter channels: comma list of G or G+/G- (muscle
 	                       groups, or muscles): a channel's value v adds v to

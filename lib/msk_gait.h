@@ -19,10 +19,17 @@
  *   peak          max |s - r|, at phase peak_phase (first occurrence)
  * A zero denominator gives NaN.
  */
+
 #ifndef MSK_GAIT_H
 #define MSK_GAIT_H
 
 #define MSK_GAIT_NPTS 101
+
+/* The gait-cycle time of the shipped normal gait, s: the right leg's cycle
+ * of OpenSim's subject01_walk1 trial, heel strikes at 0.6182 and 1.8522 s
+ * (vertical ground reaction rising through 20 N; share/data/README).  The
+ * default cycle of fesgen -G and of gaitfit -F (msk_fit_opts_default). */
+#define MSK_GAIT_CYCLE 1.234
 
 enum { MSK_NMSE_VAR = 0, MSK_NMSE_ENERGY, MSK_NMSE_RANGE, MSK_NMSE_NRMSE, MSK_NMSE_N };
 

@@ -30,21 +30,21 @@ struct opts {
 	const char *model, *ago, *mus, *anta, *delay, *amp, *ramp, *profile;
 	const char *tdelay, *widen, *charge, *f05, *url, *out, *gfile;
 	double period, duty, dur, step, ctime, freq, pw_us, cur_ma;
-	int cycles, recruit, apportion, curves, sparse, realtime, flush, verbose;
+	int cycles, recruit, apportion, curves, sparse, realtime, flush, verbose, quiet;
 };
 
 static void usage(FILE *fp)
 {
-	fputs("usage: fesgen [-m MODEL] -g LIST [-M LIST] [-a LIST] [-D DELAY] [-p PERIOD] [-w DUTY] [-A AMP]\n"
-	      "              [-r RISE[:FALL]] [-i mA [-f Hz] [-q us]] [-t DUR] [-d STEP] [-S] [-o FILE | -L URL]\n"
-	      "       fesgen [-m MODEL] -G PROFILE [-M LIST] [-c N] [-C CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]\n"
+	fputs("usage: fesgen [-m MODEL] -g LIST [-M LIST] [-a LIST] [-D DELAY] [-P PERIOD] [-w DUTY] [-A AMP]\n"
+	      "              [-r RISE[:FALL]] [-i mA [-f Hz] [-b us]] [-t DUR] [-d STEP] [-S] [-o FILE | -L URL]\n"
+	      "       fesgen [-m MODEL] -G PROFILE [-M LIST] [-n N] [-C CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]\n"
 	      "       fesgen [-m MODEL] -K -M LIST [-k TYPE] [-e APPORTION] [-i mA]\n", fp);
 }
 
 static void help(void)
 {
 	usage(stdout);
-	fputs("\nMuscle excitations [0..1] over time, for simulate: FES pulse trains on muscles or\n"
+	printf("\nMuscle excitations [0..1] over time, for simulate: FES pulse trains on muscles or\n"
 	      "Table 7 groups (a bare group name is the right leg: hip-flexion = hip-flexion_r),\n"
 	      "or a gait-cycle profile, optionally through the recruitment model.\n\n"
 	      "trains\n"
@@ -52,24 +52,24 @@ static void help(void)
 	      "  -M LIST    more muscles (or groups); with -G/-K: the muscles to output\n"
 	      "  -a LIST    antagonist groups or muscles: the same train, delayed by -D\n"
 	      "  -D DELAY   antagonist delay: fraction of the period, or seconds with 's' (0.3s) [0.5]\n"
-	      "  -p PERIOD  train period, s [2]\n"
+	      "  -P PERIOD  train period, s [2] (was -p, which is posture in msk's tools)\n"
 	      "  -w DUTY    pulse width, fraction of the period, (0,1] [0.5]\n"
 	      "  -A AMP     amplitude = fraction of activation, [0,1]: V, or NAME=V,... in order [1]\n"
 	      "             (with -G: scale of the profile, >= 0, result clipped to 1)\n"
 	      "  -r R[:F]   rise and fall ramp times, s [0:0; F defaults to R]\n"
-	      "  -t DUR     duration, s [1; one period with -a; -c cycles with -G]\n"
+	      "  -t DUR     duration, s [1; one period with -a; -n cycles with -G]\n"
 	      "  -d STEP    sample step, s [0.001]\n"
 	      "  -S         output only the stimulated muscles (for simulate -z) [all 88]\n"
 	      "stimulation (real parameters, mapped through FES recruitment)\n"
 	      "  -i mA      peak current; the train scales it [off]\n"
-	      "  -f Hz      pulse frequency [30];  -q us  pulse width [300]\n"
+	      "  -f Hz      pulse frequency [30];  -b us  pulse width [300] (was -q: quiet in msk's tools)\n"
 	      "  -Q TH:SAT  charge per pulse at threshold and at full recruitment, uC [3:30]\n"
 	      "  -F S:F     frequency for half force of slow and fast units, Hz [8.5:17]\n"
 	      "profiles\n"
 	      "  -G PROF    'normal' ($MSK_SHAREDIR/data/gait_excitation_normal.tsv) or a table file\n"
-	      "  -c N       number of gait cycles [1];  -C CYCLE  cycle time, s [1.235]\n"
-	      "  -T DELAY   activation delay, % of the cycle: V or NAME=V,... [0]\n"
-	      "  -W WIDEN   prolonged activity, % of the cycle: V or NAME=V,... [0]\n"
+	      "  -n N       number of gait cycles [1] (was -c);  -C CYCLE  cycle time, s [%g]\n"
+	      "  -T DELAY   activation delay, %% of the cycle: V or NAME=V,... [0]\n"
+	      "  -W WIDEN   prolonged activity, %% of the cycle: V or NAME=V,... [0]\n"
 	      "recruitment\n"
 	      "  -k TYPE    pass excitations through recruitment: none, model, natural, fes [none]\n"
 	      "  -e APP     apportion for natural recruitment: pcsa, equal [pcsa]\n"
@@ -79,8 +79,9 @@ static void help(void)
 	      "  -x FILE    more muscle groups: a table of group, muscle (the format of groups.tsv)\n"
 	      "  -L URL     publish msk_excitation_t on LCM channel MSK_EXCITATION instead\n"
 	      "  -R         pace rows to the wall clock;  -u  flush every row\n"
-	      "  -v         verbose;  -h  help;  -V  version\n\n"
-	      "example:\n  fesgen -g hip-flexion | simulate -m default\n", stdout);
+	      "  -q         quiet: no notes on stderr (deprecated options);  -v  verbose\n"
+	      "  -h         help;  -V  version\n\n"
+	      "example:\n  fesgen -g hip-flexion | simulate -m default\n", MSK_GAIT_CYCLE);
 }
 
 static int num(const char *s, double *v)
@@ -100,14 +101,14 @@ static int bad(const char *opt, const char *arg)
 
 static int parse(int argc, char **argv, struct opts *o)
 {
-	int ch;
+	int ch, old_p = 0, old_q = 0, old_c = 0;
 	double v;
 	memset(o, 0, sizeof *o);
 	o->model = "default";
 	o->period = 2; o->duty = 0.5; o->dur = NAN; o->step = 0.001;
-	o->cycles = 1; o->ctime = 1.235; o->freq = 30; o->pw_us = 300; o->cur_ma = NAN;
+	o->cycles = 1; o->ctime = MSK_GAIT_CYCLE; o->freq = 30; o->pw_us = 300; o->cur_ma = NAN;
 	o->recruit = RC_NONE; o->apportion = MSK_APPORTION_PCSA;
-	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:w:A:r:t:d:Si:f:q:Q:F:G:c:C:T:W:k:e:KL:l:Ro:uvhVx:")) != -1) {
+	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:P:w:A:r:t:d:Si:f:b:qQ:F:G:c:n:C:T:W:k:e:KL:l:Ro:uvhVx:")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'x': o->gfile = optarg; break;
@@ -115,7 +116,9 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'M': o->mus = optarg; break;
 		case 'a': o->anta = optarg; break;
 		case 'D': o->delay = optarg; break;
-		case 'p': if (num(optarg, &o->period)) return bad("-p", optarg); break;
+		case 'p': old_p = 1;   /* -p PERIOD, deprecated */
+			/* fall through */
+		case 'P': if (num(optarg, &o->period)) return bad(ch == 'p' ? "-p" : "-P", optarg); break;
 		case 'w': if (num(optarg, &o->duty)) return bad("-w", optarg); break;
 		case 'A': o->amp = optarg; break;
 		case 'r': o->ramp = optarg; break;
@@ -124,13 +127,16 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'S': o->sparse = 1; break;
 		case 'i': if (num(optarg, &o->cur_ma)) return bad("-i", optarg); break;
 		case 'f': if (num(optarg, &o->freq)) return bad("-f", optarg); break;
-		case 'q': if (num(optarg, &o->pw_us)) return bad("-q", optarg); break;
+		case 'b': if (num(optarg, &o->pw_us)) return bad("-b", optarg); break;
+		case 'q': o->quiet = 1; break;
 		case 'Q': o->charge = optarg; break;
 		case 'F': o->f05 = optarg; break;
 		case 'G': o->profile = optarg; break;
-		case 'c':
+		case 'c': old_c = 1;   /* -c N, deprecated (-c is an LCM channel) */
+			/* fall through */
+		case 'n':
 			if (num(optarg, &v) || v != floor(v) || v < 1 || v > 1e6) {
-				fprintf(stderr, PROG ": -c: need a whole number of cycles >= 1, found '%s'\n", optarg);
+				fprintf(stderr, PROG ": -%c: need a whole number of cycles >= 1, found '%s'\n", ch, optarg);
 				return 2;
 			}
 			o->cycles = (int)v;
@@ -164,7 +170,17 @@ static int parse(int argc, char **argv, struct opts *o)
 		default: usage(stderr); return 2;
 		}
 	}
+	/* the old -q US (pulse width): -q is now quiet, so its number is left
+	 * as the one operand */
+	if (o->quiet && optind == argc - 1 && !num(argv[optind], &v)) {
+		o->pw_us = v; o->quiet = 0; old_q = 1; optind++;
+	}
 	if (optind != argc) { usage(stderr); return 2; }
+	if (!o->quiet) {
+		if (old_p) fprintf(stderr, PROG ": note: -p PERIOD is deprecated (-p is posture in msk's tools); use -P PERIOD\n");
+		if (old_q) fprintf(stderr, PROG ": note: -q US is deprecated (-q is quiet in msk's tools); use -b US for the pulse width\n");
+		if (old_c) fprintf(stderr, PROG ": note: -c N is deprecated (-c is an LCM channel in msk's tools); use -n N for the cycles\n");
+	}
 	if (o->curves && !o->mus && !o->ago) { fprintf(stderr, PROG ": -K needs the muscles: -M LIST\n"); usage(stderr); return 2; }
 	if (!o->curves && !o->profile && !o->ago && !o->mus && !o->anta) {
 		fprintf(stderr, PROG ": nothing to generate: give -g/-M (trains), -G (profile) or -K (curves)\n");
@@ -502,7 +518,7 @@ static int series_main(struct gen *g)
 		}
 		msk_wr_flush_each(w, o->flush);
 		if (o->profile)
-			snprintf(path, sizeof path, "fesgen -G %s -c %d -C %g -d %g%s%s%s%s%s%s%s%s", o->profile, o->cycles, o->ctime, o->step,
+			snprintf(path, sizeof path, "fesgen -G %s -n %d -C %g -d %g%s%s%s%s%s%s%s%s", o->profile, o->cycles, o->ctime, o->step,
 			         o->amp ? " -A " : "", o->amp ? o->amp : "", o->tdelay ? " -T " : "", o->tdelay ? o->tdelay : "",
 			         o->widen ? " -W " : "", o->widen ? o->widen : "", g->stim ? " (stimulation: current envelope)" : "",
 			         o->recruit != RC_NONE ? " (through recruitment)" : "");

@@ -5,12 +5,13 @@ expect_fail 1 "unknown muscle or group 'hip-flex'" fesgen -g hip-flex
 expect_fail 1 "-a: unknown muscle or group 'soleuss'" fesgen -g hip-flexion -a soleuss
 expect_fail 1 "-A: unknown muscle or group 'nosuch'" fesgen -g hip-flexion -A nosuch=0.5
 expect_fail 1 "addbrev_r is both agonist and antagonist" fesgen -g hip-flexion -a hip-adduction
-expect_fail 2 "period must be positive, found -1" fesgen -g hip-flexion -p -1
+expect_fail 2 "period must be positive, found -1" fesgen -g hip-flexion -P -1
 expect_fail 2 "duty (pulse width) must be in (0, 1\], found 0" fesgen -g hip-flexion -w 0
 expect_fail 2 "duty (pulse width) must be in (0, 1\], found 1.5" fesgen -g hip-flexion -w 1.5
 expect_fail 2 "-A: 1.5 outside \[0, 1\]" fesgen -g hip-flexion -A 1.5
 expect_fail 2 "-A: -0.2 outside \[0, 1\]" fesgen -g hip-flexion -A soleus=-0.2
 expect_fail 2 "rise + fall" fesgen -g hip-flexion -r 0.8:0.5
+expect_fail 2 "-P: bad number 'x'" fesgen -g hip-flexion -P x
 expect_fail 2 "-p: bad number 'x'" fesgen -g hip-flexion -p x
 expect_fail 2 "nothing to generate" fesgen
 expect_fail 2 "-T and -W modify a profile" fesgen -g hip-flexion -T 10

@@ -18,23 +18,23 @@ for mu in bflh_r glmax1_r soleus_r iliacus_l; do
 done
 pass "other muscles (and the left leg) at 0"
 # agonist / antagonist: period 1 s, antagonist delayed by half a period, and by 0.2 s
-fesgen -g hip-flexion -a hip-extension -p 1 -t 2 -d 0.05 -S > aa.tsv || die "trains -a failed"
+fesgen -g hip-flexion -a hip-extension -P 1 -t 2 -d 0.05 -S > aa.tsv || die "trains -a failed"
 at() { awk -F'\t' -v t="$2" -v c="$3" '/^#/{ if ($0 ~ /^# /) { for (i=1;i<=NF;i++) { h=$i; sub(/^# /,"",h); sub(/\[.*/,"",h); if (h==c) k=i } } next } ($1-t)^2 < 1e-12 { print $k }' "$1"; }
 [ "$(at aa.tsv 0.25 psoas_r.excitation) $(at aa.tsv 0.25 glmax1_r.excitation)" = "1 0" ] || die "t=0.25"
 [ "$(at aa.tsv 0.75 psoas_r.excitation) $(at aa.tsv 0.75 glmax1_r.excitation)" = "0 1" ] || die "t=0.75"
 [ "$(at aa.tsv 1.25 psoas_r.excitation) $(at aa.tsv 1.5 glmax1_r.excitation)" = "1 1" ] || die "second period"
 pass "-D default 0.5: antagonist on while the agonist is off"
-fesgen -g hip-flexion -a hip-extension -p 1 -t 1 -d 0.05 -S -D 0.2s > ab.tsv || die "-D 0.2s failed"
+fesgen -g hip-flexion -a hip-extension -P 1 -t 1 -d 0.05 -S -D 0.2s > ab.tsv || die "-D 0.2s failed"
 v=$(for t in 0.15 0.2 0.65 0.7; do at ab.tsv $t bflh_r.excitation; done | tr '\n' ' ')
 [ "$v" = "0 1 1 0 " ] || die "-D 0.2s: bflh_r at 0.15 0.2 0.65 0.7 = $v"; pass "-D 0.2s: antagonist on [0.2, 0.7) s"
 # ramps: soleus, period 1, duty 0.6, amplitude 0.8, rise 0.1, fall 0.2
-fesgen -M soleus -p 1 -w 0.6 -A 0.8 -r 0.1:0.2 -t 1 -d 0.05 -S > r.tsv || die "ramps failed"
+fesgen -M soleus -P 1 -w 0.6 -A 0.8 -r 0.1:0.2 -t 1 -d 0.05 -S > r.tsv || die "ramps failed"
 near "$(at r.tsv 0.05 soleus_r.excitation)" 0.4 1e-12 "rise half way: 0.4"
 near "$(at r.tsv 0.3 soleus_r.excitation)" 0.8 1e-12 "plateau: 0.8"
 near "$(at r.tsv 0.5 soleus_r.excitation)" 0.4 1e-12 "fall half way: 0.4"
 near "$(at r.tsv 0.6 soleus_r.excitation)" 0 1e-12 "off at 0.6 s"
 # streamed run checked row by row: every row's time and value against the formula
-fesgen -M tibant -a soleus -p 0.3 -w 0.4 -A 0.7 -r 0.02:0.03 -D 0.1s -t 1.5 -d 0.001 -S -u > s.tsv || die "stream failed"
+fesgen -M tibant -a soleus -P 0.3 -w 0.4 -A 0.7 -r 0.02:0.03 -D 0.1s -t 1.5 -d 0.001 -S -u > s.tsv || die "stream failed"
 awk -F'\t' '
 	function tr(t, d,   P, W, tau) { P = 0.3; W = 0.12; if (t < d - 1e-12) return 0
 		tau = (t - d) - P * int((t - d) / P + 1e-9); if (tau < 1e-9) tau = 0
