@@ -2,6 +2,7 @@
  * -r range), so that every tool reads them the same way. */
 #include "msk.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,6 +114,17 @@ int msk_cli_grid(const msk_coord *c, const char *spec, double *lo, double *step,
 		*nk = (int)n + 1;
 	}
 	return 0;
+}
+
+int msk_cli_num(const char *s, double lo, double hi, double *v)
+{
+	char *e;
+	double x;
+	errno = 0;
+	x = strtod(s, &e);
+	if (e == s || *e || errno == ERANGE || !isfinite(x)) return MSK_EPARSE;
+	*v = x;
+	return x >= lo && x <= hi ? 0 : MSK_ERANGE;
 }
 
 int msk_cli_stdout_status(void)

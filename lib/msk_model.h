@@ -376,6 +376,12 @@ int msk_cli_pose(const msk_model *m, const char *spec, double *q, msk_msgs *warn
 enum { MSK_CLI_STRICT = 1, MSK_CLI_SPEED = 2 };
 int msk_cli_pose_ex(const msk_model *m, const char *spec, double *q, int flags, int opt,
                     msk_msgs *warn, msk_err *err);
+/* One number of an option: the whole of s a finite number (strtod, the C
+ * locale's syntax) in [lo, hi].  0, MSK_EPARSE (not a finite number, or
+ * trailing text) or MSK_ERANGE (outside [lo, hi]; *v is set).  Every tool's
+ * numeric options go through it, so "1e3", " 5", "5x", "nan" and "inf" mean
+ * the same everywhere. */
+int msk_cli_num(const char *s, double lo, double hi, double *v);
 /* Parse "LO:HI[:STEP]" (STEP 1 when absent).  0 or MSK_EPARSE. */
 int msk_cli_range(const char *s, double *lo, double *hi, double *step);
 /* The sweep grid of coordinate c from a -r spec (NULL: its whole range, step

@@ -84,12 +84,10 @@ static void help(void)
 	      "example:\n  fesgen -g hip-flexion | simulate -m default\n", MSK_GAIT_CYCLE);
 }
 
+/* a finite number (msk_cli_num); the callers check the ranges */
 static int num(const char *s, double *v)
 {
-	char *e;
-	errno = 0;
-	*v = strtod(s, &e);
-	return e == s || *e || errno || !isfinite(*v) ? -1 : 0;
+	return msk_cli_num(s, -HUGE_VAL, HUGE_VAL, v);
 }
 
 static int bad(const char *opt, const char *arg)

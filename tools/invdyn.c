@@ -67,18 +67,6 @@ static void help(void)
 	      "         subject01_walk1_ik.mot > moments.tsv\n", stdout);
 }
 
-static int fnum(const char *opt, const char *s, double lo, double hi, double *v)
-{
-	char *end;
-	errno = 0;
-	*v = strtod(s, &end);
-	if (end == s || *end || errno || !(*v >= lo && *v <= hi)) {
-		fprintf(stderr, PROG ": %s: a number in [%g, %g] expected, found '%s'\n", opt, lo, hi, s);
-		return 2;
-	}
-	return 0;
-}
-
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
@@ -94,7 +82,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'd': o->data = optarg; break;
 		case 'g': o->grf = optarg; break;
 		case 'G': o->gmap = optarg; break;
-		case 'f': if (fnum("-f", optarg, -1e300, 1e300, &o->fc)) { usage(stderr); return 2; }
+		case 'f': if (tool_num("-f", optarg, -1e300, 1e300, &o->fc)) { usage(stderr); return 2; }
 			if (o->fc == 0) { fprintf(stderr, PROG ": -f: a cut-off > 0 Hz, or -1 for none\n"); usage(stderr); return 2; }
 			break;
 		case 't': {
@@ -111,8 +99,8 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'W': o->weld = 1; break;
 		case 'n': o->per_kg = 1; break;
 		case 'S': o->size = 1; break;
-		case 'a': if (fnum("-a", optarg, 0, 1, &o->frac)) { usage(stderr); return 2; } break;
-		case 'B': if (fnum("-B", optarg, 1e-3, 1e4, &o->bmass)) { usage(stderr); return 2; } break;
+		case 'a': if (tool_num("-a", optarg, 0, 1, &o->frac)) { usage(stderr); return 2; } break;
+		case 'B': if (tool_num("-B", optarg, 1e-3, 1e4, &o->bmass)) { usage(stderr); return 2; } break;
 		case 'O': o->opfile = optarg; break;
 		case 'o': o->out = optarg; break;
 		case 'q': o->quiet = 1; break;

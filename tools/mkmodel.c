@@ -61,15 +61,14 @@ static int parse_sds(const char *s, msk_perturb *p)
 {
 	double v[3];
 	int n = 0;
-	char *e;
-	for (;;) {
-		v[n] = strtod(s, &e);
-		if (e == s || !isfinite(v[n])) return -1;
+	char buf[64], *c;
+	if (strlen(s) >= sizeof buf) return -1;
+	strcpy(buf, s);
+	for (c = strtok(buf, ":"); c; c = strtok(NULL, ":")) {
+		if (n == 3 || msk_cli_num(c, -HUGE_VAL, HUGE_VAL, &v[n])) return -1;
 		n++;
-		if (!*e) break;
-		if (*e != ':' || n == 3) return -1;
-		s = e + 1;
 	}
+	if (n == 0 || s[0] == ':' || s[strlen(s) - 1] == ':' || strstr(s, "::")) return -1;
 	if (n == 2) return -1;
 	if (n == 1) v[1] = v[2] = v[0];
 	p->sd_f0 = v[0]; p->sd_lopt = v[1]; p->sd_lts = v[2];

@@ -84,18 +84,6 @@ static int report(const msk_err *e)
 	return e->msg[0] && strstr(e->msg, "out of memory") ? 1 : 1;
 }
 
-static int fnum(const char *opt, const char *s, double lo, double hi, double *v)
-{
-	char *end;
-	errno = 0;
-	*v = strtod(s, &end);
-	if (end == s || *end || errno || !(*v >= lo && *v <= hi)) {
-		fprintf(stderr, PROG ": %s: a number in [%g, %g] expected, found '%s'\n", opt, lo, hi, s);
-		return 2;
-	}
-	return 0;
-}
-
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
@@ -113,7 +101,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'o': o->out = optarg; break;
-		case 'i': if (fnum("-i", optarg, -1, 1e9, &v) || v != floor(v)) { usage(stderr); return 2; }
+		case 'i': if (tool_num("-i", optarg, -1, 1e9, &v) || v != floor(v)) { usage(stderr); return 2; }
 			o->frame = (long)v; break;
 		case 'W': if (sscanf(optarg, "%dx%d", &o->width, &o->height) != 2 || o->width < 16 || o->height < 16
 			      || o->width > 8000 || o->height > 8000) {
@@ -127,10 +115,10 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'l': o->url = optarg; break;
 		case 'c': o->chan = optarg; break;
 		case 'a': o->addr = optarg; break;
-		case 'P': if (fnum("-P", optarg, 1, 65535, &v) || v != floor(v)) { usage(stderr); return 2; }
+		case 'P': if (tool_num("-P", optarg, 1, 65535, &v) || v != floor(v)) { usage(stderr); return 2; }
 			o->port = (int)v; break;
-		case 'r': if (fnum("-r", optarg, 0.1, 1000, &o->rate)) { usage(stderr); return 2; } break;
-		case 't': if (fnum("-t", optarg, -1, 1e6, &o->linger)) { usage(stderr); return 2; } break;
+		case 'r': if (tool_num("-r", optarg, 0.1, 1000, &o->rate)) { usage(stderr); return 2; } break;
+		case 't': if (tool_num("-t", optarg, -1, 1e6, &o->linger)) { usage(stderr); return 2; } break;
 		case 'q': o->quiet = 1; break;
 		case 'v': o->verbose = 1; break;
 		case 'h': help(); exit(0);

@@ -101,12 +101,10 @@ static void help(void)
 	      "example:\n  fesgen -g hip-flexion_r -t 1 | simulate -s time,hip_flexion_r > run.tsv\n", stdout);
 }
 
+/* a finite number (msk_cli_num); the callers check the ranges */
 static int num_arg(const char *s, double *v)
 {
-	char *e;
-	errno = 0;
-	*v = strtod(s, &e);
-	return e == s || *e || errno || !isfinite(*v) ? -1 : 0;
+	return msk_cli_num(s, -HUGE_VAL, HUGE_VAL, v);
 }
 
 /* the output interval: given (a multiple of the step) or the default */

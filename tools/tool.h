@@ -26,6 +26,15 @@ static inline int tool_pose(const msk_model *m, const char *s, double *q, int fl
 	return rc == 0 ? 0 : rc == MSK_EPARSE ? 2 : 1;
 }
 
+/* A numeric option in [lo, hi] (msk_cli_num); 0, or 2 after
+ * "PROG: -X: a number in [lo, hi] expected, found 'S'". */
+static inline int tool_num(const char *opt, const char *s, double lo, double hi, double *v)
+{
+	if (!msk_cli_num(s, lo, hi, v)) return 0;
+	fprintf(stderr, PROG ": %s: a number in [%g, %g] expected, found '%s'\n", opt, lo, hi, s);
+	return 2;
+}
+
 /* Finish an output table (msk_wr_close); 0, or 1 after "PROG: write error". */
 static inline int tool_close_table(msk_wr *w)
 {
