@@ -30,8 +30,6 @@
 
 #define PROG "imu2angles"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
 #define MAXS 16
 #define NDT 50        /* sample intervals for the median dt */
 
@@ -299,7 +297,7 @@ static int src_open(struct src *s, const char *path, msk_err *err)
 		s->col[i][kk] = c;
 		if (kk < 3 && s->mode == MODE_RAW) {
 			const char *u = msk_rd_unit(s->rd, c);
-			if (u && strcmp(u, "deg/s") == 0) s->gscale[i] = DEG;
+			if (u && strcmp(u, "deg/s") == 0) s->gscale[i] = MSK_RAD_PER_DEG;
 		}
 	}
 	if (s->ns == 0)
@@ -531,7 +529,7 @@ static int emit(struct outp *o, double t, const double *q)
 {
 	int k;
 	o->row[0] = t;
-	for (k = 0; k < o->nc; k++) o->row[1 + k] = q[o->coord[k]] / DEG;
+	for (k = 0; k < o->nc; k++) o->row[1 + k] = q[o->coord[k]] / MSK_RAD_PER_DEG;
 	if (msk_wr_row(o->w, o->row)) return MSK_EIO;
 	if (o->lcm) {
 		double *qq = malloc(sizeof *qq * (size_t)o->nc), *qd = malloc(sizeof *qd * (size_t)o->nc);
@@ -608,7 +606,7 @@ static int cycles(struct outp *o, int verbose)
 			row[0] = (double)(j + 1);
 			row[1] = p;
 			row[2] = tau[k];
-			for (c = 0; c < o->nc; c++) row[3 + c] = y[k * (size_t)o->nc + (size_t)c] / DEG;
+			for (c = 0; c < o->nc; c++) row[3 + c] = y[k * (size_t)o->nc + (size_t)c] / MSK_RAD_PER_DEG;
 			if (msk_wr_row(o->w, row)) { rc = MSK_EIO; goto done; }
 		}
 done:

@@ -20,8 +20,6 @@
 
 #define PROG "invdyn"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
 
 struct opts {
 	const char *model, *xml, *data, *grf, *gmap, *neg, *pose, *out, *opfile, *motion;
@@ -235,7 +233,7 @@ static int write_sizing(const struct opts *o, const msk_model *m, const msk_invd
 		if (!sized(m, c)) continue;
 		msk_invdyn_size(r, c, o->frac, scale, &z);
 		v[0] = z.tpk; v[1] = z.trms; v[2] = z.ppos; v[3] = z.pneg;
-		v[4] = z.wpk / (m->coord[c].type == MSK_COORD_ROT ? DEG : 1);
+		v[4] = z.wpk / (m->coord[c].type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1);
 		v[5] = z.work_pos; v[6] = z.work_neg;
 		L = (size_t)snprintf(line, sizeof line, "%s", m->coord[c].name);
 		for (k = 0; k < 7; k++) { msk_fmt_num(num, sizeof num, v[k]); L += (size_t)snprintf(line + L, sizeof line - L, "\t%s", num); }
@@ -270,7 +268,7 @@ static int write_sizing(const struct opts *o, const msk_model *m, const msk_invd
 				row[0] = r->t[i];
 				for (c = 0, k = 1; c < nc; c++) {
 					if (!sized(m, c)) continue;
-					row[k++] = r->qd[(size_t)i * nc + c] / (m->coord[c].type == MSK_COORD_ROT ? DEG : 1);
+					row[k++] = r->qd[(size_t)i * nc + c] / (m->coord[c].type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1);
 					row[k++] = o->frac * scale * r->tau[(size_t)i * nc + c];
 				}
 				if (msk_wr_row(w, row)) ret = 1;

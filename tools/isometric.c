@@ -21,8 +21,6 @@
 
 #define PROG "isometric"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
 
 struct opts {
 	const char *model;
@@ -308,7 +306,7 @@ int main(int argc, char **argv)
 	msk_wr_comment(w, "active/passive: the parts of F^T from a F^L and F^PE at the equilibrium fibre length");
 	for (k = 0; k < nk; k++) {
 		double x = lo + k * st, ta = 0, tp = 0;
-		q[c] = x * DEG;
+		q[c] = x * MSK_RAD_PER_DEG;
 		if ((rc = msk_iso_eval(m, c, q, o.act, 0, nm, mus, NULL, NULL, mact, mpas, stat))) {
 			fprintf(stderr, PROG ": path evaluation failed at %s = %g deg: %s\n", cc->name, x, msk_strerror(rc));
 			goto out;

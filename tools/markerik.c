@@ -21,8 +21,6 @@
 
 #define PROG "markerik"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
 
 struct opts {
 	const char *model, *setup, *tasks, *range, *out, *errfile, *trc, *gen, *init;
@@ -298,7 +296,7 @@ int main(int argc, char **argv)
 			if (rc == MSK_ECONVERGE && ++nfail <= 3) {
 				fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): too few markers for the free coordinates (singular)\n", tpath, trc->line[f], trc->frame[f], trc->time[f]);
 			}
-			for (i = 0; i < m->ncoord; i++) row[i + 1] = m->coord[i].type == MSK_COORD_TRANS ? q[i] : q[i] / DEG;
+			for (i = 0; i < m->ncoord; i++) row[i + 1] = m->coord[i].type == MSK_COORD_TRANS ? q[i] : q[i] / MSK_RAD_PER_DEG;
 			if (fr.nsparse) {
 				nsparse++;
 				if (o.verbose || nsparse <= 3)

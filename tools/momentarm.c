@@ -17,9 +17,7 @@
 
 #define PROG "momentarm"
 #include "tool.h"
-#define PI MSK_PI
-#define DEG MSK_RAD_PER_DEG
-#define H (0.5 * DEG)
+#define H (0.5 * MSK_RAD_PER_DEG)
 
 struct opts {
 	const char *model;
@@ -139,7 +137,7 @@ static int parse_list(const msk_model *m, const char *list, elem **v, int *n)
 	return rc;
 }
 
-static double unit_of(const msk_coord *c) { return c->type == MSK_COORD_ROT ? DEG : 1; }
+static double unit_of(const msk_coord *c) { return c->type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1; }
 
 /* -D: moment arms r = -dL/dq and lengths of elements e[0..ne) about
  * coordinate c at the angles lo + k*step (k = 0..nk-1); r[k*ne + i],
@@ -243,7 +241,7 @@ static size_t cat(char *row, size_t n, const char *s, char c)
 static int a_grid(const msk_coord *cc, int *nk)
 {
 	long n;
-	if (!isfinite(cc->lo) || !isfinite(cc->hi) || msk_step_count(cc->hi - cc->lo, DEG, 1e-9, MSK_CLI_MAXGRID - 1, &n)) {
+	if (!isfinite(cc->lo) || !isfinite(cc->hi) || msk_step_count(cc->hi - cc->lo, MSK_RAD_PER_DEG, 1e-9, MSK_CLI_MAXGRID - 1, &n)) {
 		fprintf(stderr, PROG ": -A: coordinate %s: range %g:%g rad: not a finite range of at most %d points of 1 deg\n",
 		        cc->name, cc->lo, cc->hi, MSK_CLI_MAXGRID);
 		return 1;
@@ -385,13 +383,13 @@ static int all_main(struct run *x)
 		r = malloc(sizeof(double) * (size_t)nk * (size_t)na);
 		L = malloc(sizeof(double) * (size_t)nk * (size_t)na);
 		if (!r || !L) goto out;
-		if ((rc = sweep(m, o->dl, c, cc->lo, DEG, nk, all, na, x->q, r, L))) {
+		if ((rc = sweep(m, o->dl, c, cc->lo, MSK_RAD_PER_DEG, nk, all, na, x->q, r, L))) {
 			fprintf(stderr, PROG ": path evaluation failed: %s\n", msk_strerror(rc));
 			goto out;
 		}
 		for (k = 0; k < nk; k++) {
 			char ang[40];
-			msk_fmt_num(ang, sizeof ang, cc->lo / DEG + k);
+			msk_fmt_num(ang, sizeof ang, cc->lo / MSK_RAD_PER_DEG + k);
 			for (i = 0; i < na; i++) {
 				char row[400];
 				size_t n = 0;

@@ -27,8 +27,6 @@
 
 #define PROG "simulate"
 #include "tool.h"
-#define PI MSK_PI
-#define DEG MSK_RAD_PER_DEG
 #define STR(x) #x
 #define XSTR(x) STR(x)
 #define DT_OUT 0.01     /* output interval the default -d is nearest to, s */
@@ -171,7 +169,7 @@ static int parse(int argc, char **argv, struct opts *o)
 				if (k >= 3 || num_arg(t, &v[k]) || !(v[k] >= 0)) bad = 1;
 			free(dup);
 			if (bad || k == 0) { fprintf(stderr, PROG ": -U: want TMAX[:WMAX[:PMAX]], numbers >= 0 (N m, deg/s, W; 0: none), found '%s'\n", optarg); return 2; }
-			o->act = optarg; o->act_t = v[0]; o->act_w = v[1] * DEG; o->act_p = v[2];
+			o->act = optarg; o->act_t = v[0]; o->act_w = v[1] * MSK_RAD_PER_DEG; o->act_p = v[2];
 			break;
 		}
 		case 'F': o->free_pelvis = 1; break;
@@ -200,7 +198,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	return check_dt(o);
 }
 
-static double unit_of(const msk_coord *c) { return c->type == MSK_COORD_ROT ? DEG : 1; }
+static double unit_of(const msk_coord *c) { return c->type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1; }
 
 /* -K C,...: lock the coordinates at their initial values q[] (the model's
  * own mechanism, as gaitfit locks the coordinates it does not fit: locked
@@ -377,7 +375,7 @@ static void fill_row(const msk_model *m, const msk_sim *s, double t, const ocol 
 			double a[3];
 			msk_sim_body_pose(s, c->idx, &X);
 			msk_sim_angles_zxy(X.R, a);
-			v = c->k < 3 ? a[c->k] / DEG : X.p[c->k - 3];
+			v = c->k < 3 ? a[c->k] / MSK_RAD_PER_DEG : X.p[c->k - 3];
 			break;
 		}
 		case C_JF: msk_sim_reaction(s, c->idx, f, mo); v = f[c->k]; break;
