@@ -773,188 +773,267 @@ static int median_dt(const struct src *in, const struct sample *buf, long nbuf, 
 	return 0;
 }
 
-int main(int argc, char **argv)
-{
+/* ---- the run: its state, set-up, loop and clean-up ---- */
+struct run {
 	struct opts o;
 	struct src in;
 	struct outp op;
-	msk_model *m = NULL;
-	msk_imu *im = NULL;
+	msk_model *m;
+	msk_imu *im;
 	msk_err err;
 	msk_afile af;
 	msk_ahrs f[MAXS];
-	FILE *out = stdout;
-	lcm_t *pub = NULL;
-	struct sample *buf = NULL, x;
-	long nbuf = 0, cap = 0, k, nout = 0;
-	int rc, ret = 1, i, opened = 0, calibrated = 0, ns = 0, evs = -1, stop = 0;
-	double *q = NULL, *qcal = NULL, t0 = NAN, t1 = NAN, mdt = NAN, tlast = NAN;
-	const char *names[MAXS];
-	char msg[1400];
-	/* whole-record arrays for -n */
+	FILE *out;
+	lcm_t *pub;
+	struct sample *buf;
+	long nbuf, cap, nout;
+	int ret, opened, calibrated, ns, evs, stop;
+	double *q, *qcal, t0, t1, mdt, tlast;
+};
 
-	memset(&in, 0, sizeof in);
-	memset(&op, 0, sizeof op);
-	msk_prov_set(argc, argv);
-	tool_signals();
-	if ((rc = parse(argc, argv, &o))) return rc;
-	if (o.win) {
+/* how a step ended: on, or to the exit with the message printed (R_OUT),
+ * the message in err (R_FAIL), or the code rc of a row (R_HFAIL) */
+enum { R_ON = 0, R_OUT, R_FAIL, R_HFAIL };
+
+/* -s and -w, checked before anything is read; 0 or 2 */
+static int check_window(struct run *r)
+{
+	double v[3];
+	r->t0 = r->t1 = NAN;
+	if (r->o.win) {
 		char *e1, *e2;
-		t0 = strtod(o.win, &e1);
-		if (e1 == o.win || *e1 != ':' || (t1 = strtod(e1 + 1, &e2), e2 == e1 + 1 || *e2) || !(t1 > t0)) {
-			fprintf(stderr, PROG ": -s: expected T0:T1 with T1 > T0, found '%s'\n", o.win);
+		r->t0 = strtod(r->o.win, &e1);
+		if (e1 == r->o.win || *e1 != ':' || (r->t1 = strtod(e1 + 1, &e2), e2 == e1 + 1 || *e2) || !(r->t1 > r->t0)) {
+			fprintf(stderr, PROG ": -s: expected T0:T1 with T1 > T0, found '%s'\n", r->o.win);
 			usage(stderr);
 			return 2;
 		}
 	}
-	{
-		double v[3];
-		if (axis_vec(o.up, v)) { fprintf(stderr, PROG ": -w: expected x, y, z, -x, -y or -z\n"); usage(stderr); return 2; }
+	if (axis_vec(r->o.up, v)) { fprintf(stderr, PROG ": -w: expected x, y, z, -x, -y or -z\n"); usage(stderr); return 2; }
+	return 0;
+}
+
+/* the model, the input, the solver, the calibration pose, the output table
+ * and the LCM publishers */
+static int setup(struct run *r)
+{
+	const struct opts *o = &r->o;
+	struct outp *op = &r->op;
+	const char *names[MAXS];
+	char msg[1400];
+	int rc, i;
+	long k;
+	if ((rc = msk_model_open(o->model, &r->m, &r->err))) return R_FAIL;
+	if ((rc = o->lcm_in ? src_open_lcm(&r->in, o, &r->err) : src_open(&r->in, o->in, &r->err))) return R_FAIL;
+	r->ns = r->in.ns;
+	for (i = 0; i < r->ns; i++) names[i] = r->in.name[i];
+	if ((rc = msk_imu_new(r->m, r->ns, names, o->side, &r->im, &r->err))) {
+		msk_err_format(&r->err, msg, sizeof msg);
+		fprintf(stderr, PROG ": %s: %s\n", r->in.file, msg);
+		return R_OUT;
 	}
-	memset(&err, 0, sizeof err);
-	if ((rc = msk_model_open(o.model, &m, &err))) goto fail;
-	if ((rc = o.lcm_in ? src_open_lcm(&in, &o, &err) : src_open(&in, o.in, &err))) goto fail;
-	ns = in.ns;
-	for (i = 0; i < ns; i++) names[i] = in.name[i];
-	if ((rc = msk_imu_new(m, ns, names, o.side, &im, &err))) {
-		msk_err_format(&err, msg, sizeof msg);
-		fprintf(stderr, PROG ": %s: %s\n", in.file, msg);
-		goto out;
-	}
-	msk_imu_set_bounded(im, !o.unbounded);
-	q = calloc((size_t)m->ncoord, sizeof *q);
-	qcal = calloc((size_t)m->ncoord, sizeof *qcal);
-	if (!q || !qcal) goto out;
-	msk_model_default_q(m, qcal);
-	if (o.pose && (rc = tool_pose(m, o.pose, qcal, 0, 'p'))) { ret = rc; goto out; }
-	if ((evs = event_sensor(&o, m, im, ns)) == -2) goto out;
-	for (i = 0; i < ns; i++) msk_ahrs_init(&f[i], o.beta, o.zeta);
-	/* output */
-	op.m = m;
-	op.nc = msk_imu_ncoord(im);
-	op.coord = calloc((size_t)op.nc, sizeof *op.coord);
-	op.row = calloc((size_t)op.nc + 3, sizeof *op.row);
-	op.qprev = calloc((size_t)op.nc, sizeof *op.qprev);
-	op.cname = calloc((size_t)op.nc, sizeof *op.cname);
-	if (!op.coord || !op.row || !op.qprev || !op.cname) goto out;
-	for (k = 0; k < op.nc; k++) { op.coord[k] = msk_imu_coord(im, (int)k); op.cname[k] = m->coord[op.coord[k]].name; }
-	if (o.heading) {
+	msk_imu_set_bounded(r->im, !o->unbounded);
+	r->q = calloc((size_t)r->m->ncoord, sizeof *r->q);
+	r->qcal = calloc((size_t)r->m->ncoord, sizeof *r->qcal);
+	if (!r->q || !r->qcal) return R_OUT;
+	msk_model_default_q(r->m, r->qcal);
+	if (o->pose && (rc = tool_pose(r->m, o->pose, r->qcal, 0, 'p'))) { r->ret = rc; return R_OUT; }
+	if ((r->evs = event_sensor(o, r->m, r->im, r->ns)) == -2) return R_OUT;
+	for (i = 0; i < r->ns; i++) msk_ahrs_init(&r->f[i], o->beta, o->zeta);
+	op->m = r->m;
+	op->nc = msk_imu_ncoord(r->im);
+	op->coord = calloc((size_t)op->nc, sizeof *op->coord);
+	op->row = calloc((size_t)op->nc + 3, sizeof *op->row);
+	op->qprev = calloc((size_t)op->nc, sizeof *op->qprev);
+	op->cname = calloc((size_t)op->nc, sizeof *op->cname);
+	if (!op->coord || !op->row || !op->qprev || !op->cname) return R_OUT;
+	for (k = 0; k < op->nc; k++) { op->coord[k] = msk_imu_coord(r->im, (int)k); op->cname[k] = r->m->coord[op->coord[k]].name; }
+	if (o->heading) {
 		/* -H names one of the input's sensors: checked before any output */
 		double fwd[3];
-		if (heading_sensor(o.heading, &in, fwd) < 0) {
-			fprintf(stderr, PROG ": -H %s: expected SENSOR:AXIS with a sensor of %s\n", o.heading, in.file);
-			ret = 2;
-			goto out;
+		if (heading_sensor(o->heading, &r->in, fwd) < 0) {
+			fprintf(stderr, PROG ": -H %s: expected SENSOR:AXIS with a sensor of %s\n", o->heading, r->in.file);
+			r->ret = 2;
+			return R_OUT;
 		}
 	}
-	if (o.out) {
-		if (msk_afile_open(&af, o.out, &err)) goto fail;
-		out = af.fp;
-		opened = 1;
+	if (o->out) {
+		if (msk_afile_open(&r->af, o->out, &r->err)) return R_FAIL;
+		r->out = r->af.fp;
+		r->opened = 1;
 	}
-	op.chan = o.chan_out;
-	if (o.lcm_out && !(op.lcm = lcm_create(o.lcm_out))) {
-		fprintf(stderr, PROG ": -L %s: cannot open LCM\n", o.lcm_out);
-		goto out;
+	op->chan = o->chan_out;
+	if (o->lcm_out && !(op->lcm = lcm_create(o->lcm_out))) {
+		fprintf(stderr, PROG ": -L %s: cannot open LCM\n", o->lcm_out);
+		return R_OUT;
 	}
-	if (o.lcm_pub && !(pub = lcm_create(o.lcm_pub))) {
-		fprintf(stderr, PROG ": -P %s: cannot open LCM\n", o.lcm_pub);
-		goto out;
+	if (o->lcm_pub && !(r->pub = lcm_create(o->lcm_pub))) {
+		fprintf(stderr, PROG ": -P %s: cannot open LCM\n", o->lcm_pub);
+		return R_OUT;
 	}
-	if (out_table(&o, &op, &in, out)) goto out;
+	return out_table(o, op, &r->in, r->out) ? R_OUT : R_ON;
+}
 
-	/* ---- the loop: buffer the calibration window, then stream ---- */
-	for (;;) {
-		rc = stop ? 0 : src_next(&in, &x, &err);
-		if (rc < 0) goto fail;
-		if (rc == 1 && x.t > o.tend) rc = 0;        /* -t: a sample past END ends the input */
-		if (rc == 1 && x.t >= o.tend) stop = 1;     /* -t: END reached, read no further */
-		if (rc == 1) {
-			if (nbuf + nout > 0 && !(x.t > tlast)) {
-				msk_err_set(&err, MSK_EPARSE, in.file, x.line, in.tcol + 1,
-				            "time %.10g is not after the previous %.10g", x.t, tlast);
-				goto fail;
-			}
-			if (calibrated && x.t - tlast > 5 * mdt) {
-				msk_err_set(&err, MSK_ERANGE, in.file, x.line, in.tcol + 1,
-				            "time gap of %.6g s after %.10g (more than 5 x the median interval %.6g s)",
-				            x.t - tlast, tlast, mdt);
-				goto fail;
-			}
-			if (isnan(t0)) { t0 = x.t; t1 = x.t + 1.0; }
-			if (pub && publish_sample(pub, o.chan, &in, &x)) {
-				fprintf(stderr, PROG ": -P %s: LCM publish failed at t = %.10g s\n", o.lcm_pub, x.t);
-				goto out;
-			}
+/* a new sample: its time after the last, no gap once calibrated, the
+ * default window from the first one; published with -P */
+static int take(struct run *r, const struct sample *x)
+{
+	if (r->nbuf + r->nout > 0 && !(x->t > r->tlast)) {
+		msk_err_set(&r->err, MSK_EPARSE, r->in.file, x->line, r->in.tcol + 1,
+		            "time %.10g is not after the previous %.10g", x->t, r->tlast);
+		return R_FAIL;
+	}
+	if (r->calibrated && x->t - r->tlast > 5 * r->mdt) {
+		msk_err_set(&r->err, MSK_ERANGE, r->in.file, x->line, r->in.tcol + 1,
+		            "time gap of %.6g s after %.10g (more than 5 x the median interval %.6g s)",
+		            x->t - r->tlast, r->tlast, r->mdt);
+		return R_FAIL;
+	}
+	if (isnan(r->t0)) { r->t0 = x->t; r->t1 = x->t + 1.0; }
+	if (r->pub && publish_sample(r->pub, r->o.chan, &r->in, x)) {
+		fprintf(stderr, PROG ": -P %s: LCM publish failed at t = %.10g s\n", r->o.lcm_pub, x->t);
+		return R_OUT;
+	}
+	return R_ON;
+}
+
+/* after calibration: filter (raw input), solve and emit one sample */
+static int stream(struct run *r, struct sample *x, int *rc)
+{
+	int i, hr;
+	if (r->in.mode == MODE_RAW)
+		for (i = 0; i < r->ns; i++) {
+			msk_ahrs_update(&r->f[i], x->v[i], x->v[i] + 3, x->v[i] + 6, x->t - r->tlast);
+			memcpy(x->v[i], r->f[i].q, sizeof r->f[i].q);
 		}
-		if (calibrated) {
-			if (rc == 0) break;
-			if (in.mode == MODE_RAW)
-				for (i = 0; i < ns; i++) {
-					msk_ahrs_update(&f[i], x.v[i], x.v[i] + 3, x.v[i] + 6, x.t - tlast);
-					memcpy(x.v[i], f[i].q, sizeof f[i].q);
-				}
-			tlast = x.t;
-			if ((rc = handle(&op, im, &x, ns, q, o.norm, evs))) goto hfail;
-			nout++;
+	r->tlast = x->t;
+	if ((hr = handle(&r->op, r->im, x, r->ns, r->q, r->o.norm, r->evs))) { *rc = hr; return R_HFAIL; }
+	r->nout++;
+	return R_ON;
+}
+
+/* before calibration: keep the sample; 1 when the window is complete */
+static int keep(struct run *r, const struct sample *x, int *full)
+{
+	r->tlast = x->t;
+	if (r->nbuf == r->cap) {
+		long nc2 = r->cap ? 2 * r->cap : 256;
+		struct sample *nb = realloc(r->buf, sizeof *nb * (size_t)nc2);
+		if (!nb) return R_OUT;
+		r->buf = nb; r->cap = nc2;
+	}
+	r->buf[r->nbuf++] = *x;
+	*full = x->t > r->t1 && r->nbuf > NDT;
+	return R_ON;
+}
+
+/* the window is in: median interval and gaps, calibration, then the
+ * buffered samples solved and emitted */
+static int calibrate_buffer(struct run *r, int *rc)
+{
+	long k;
+	if (r->nbuf < 2) { fprintf(stderr, PROG ": %s: fewer than 2 samples\n", r->in.file); return R_OUT; }
+	if (median_dt(&r->in, r->buf, r->nbuf, &r->mdt, &r->err)) return R_FAIL;
+	if (calibrate(&r->o, &r->in, r->im, r->m, r->f, r->buf, r->nbuf, r->t0, r->t1, r->qcal, &r->ret)) return R_OUT;
+	r->calibrated = 1;
+	for (k = 0; k < r->nbuf; k++) {
+		int hr = handle(&r->op, r->im, &r->buf[k], r->ns, r->q, r->o.norm, r->evs);
+		if (hr) { *rc = hr; return R_HFAIL; }   /* *rc (the input's state) only on failure */
+		r->nout++;
+	}
+	r->nbuf = 0;
+	return R_ON;
+}
+
+/* the loop: buffer the calibration window, calibrate, then stream; -n
+ * writes the cycles at the end */
+static int run_loop(struct run *r, int *rc)
+{
+	struct sample x;
+	int s, full;
+	for (;;) {
+		*rc = r->stop ? 0 : src_next(&r->in, &x, &r->err);
+		if (*rc < 0) return R_FAIL;
+		if (*rc == 1 && x.t > r->o.tend) *rc = 0;        /* -t: a sample past END ends the input */
+		if (*rc == 1 && x.t >= r->o.tend) r->stop = 1;   /* -t: END reached, read no further */
+		if (*rc == 1 && (s = take(r, &x))) return s;
+		if (r->calibrated) {
+			if (*rc == 0) break;
+			if ((s = stream(r, &x, rc))) return s;
 			continue;
 		}
-		if (rc == 1) {
-			tlast = x.t;
-			if (nbuf == cap) {
-				long nc2 = cap ? 2 * cap : 256;
-				struct sample *nb = realloc(buf, sizeof *nb * (size_t)nc2);
-				if (!nb) goto out;
-				buf = nb; cap = nc2;
-			}
-			buf[nbuf++] = x;
-			if (!(x.t > t1 && nbuf > NDT)) continue;
+		if (*rc == 1) {
+			if ((s = keep(r, &x, &full))) return s;
+			if (!full) continue;
 		}
-		/* median dt, gap check on the buffer */
-		if (nbuf < 2) { fprintf(stderr, PROG ": %s: fewer than 2 samples\n", in.file); goto out; }
-		if (median_dt(&in, buf, nbuf, &mdt, &err)) goto fail;
-		if (calibrate(&o, &in, im, m, f, buf, nbuf, t0, t1, qcal, &ret)) goto out;
-		calibrated = 1;
-		for (k = 0; k < nbuf; k++) {
-			int hr = handle(&op, im, &buf[k], ns, q, o.norm, evs);
-			if (hr) { rc = hr; goto hfail; }
-			nout++;
-		}
-		nbuf = 0;
-		if (rc == 0) break;
+		if ((s = calibrate_buffer(r, rc))) return s;
+		if (*rc == 0) break;
 	}
-	if (o.verbose && in.rx)
-		fprintf(stderr, PROG ": %s: %ld messages, %s\n", in.file, msk_lcmio_rx_number(in.rx),
-		        stop ? "-t reached" : msk_lcmio_rx_end(in.rx) == MSK_LCMIO_LOG_END ? "end of the log" : "no message for -W s");
-	if (o.norm && (rc = cycles(&op, o.verbose))) goto hfail;
-	ret = 0;
-	goto out;
-hfail:
-	if (op.pubfail) fprintf(stderr, PROG ": -L %s: LCM publish failed at t = %.10g s\n", o.lcm_out, op.tprev);
-	else if (rc == MSK_EIO) fprintf(stderr, PROG ": write error\n");
-	else if (rc == MSK_ENOTFOUND) fprintf(stderr, PROG ": %s: -n: fewer than two heel strikes found on sensor '%s'\n", in.file, in.name[evs]);
-	else fprintf(stderr, PROG ": %s\n", msk_strerror(rc));
-	goto out;
-fail:
-	msk_err_format(&err, msg, sizeof msg);
-	fprintf(stderr, PROG ": %s\n", msg);
-out:
-	if (op.w) { if (msk_wr_close(op.w) && ret == 0) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno)); ret = 1; } }
-	if (opened) {
+	if (r->o.verbose && r->in.rx)
+		fprintf(stderr, PROG ": %s: %ld messages, %s\n", r->in.file, msk_lcmio_rx_number(r->in.rx),
+		        r->stop ? "-t reached" : msk_lcmio_rx_end(r->in.rx) == MSK_LCMIO_LOG_END ? "end of the log" : "no message for -W s");
+	if (r->o.norm && (*rc = cycles(&r->op, r->o.verbose))) return R_HFAIL;
+	r->ret = 0;
+	return R_ON;
+}
+
+/* the message of how the run ended */
+static void report(const struct run *r, int how, int rc)
+{
+	char msg[1400];
+	if (how == R_HFAIL) {
+		if (r->op.pubfail) fprintf(stderr, PROG ": -L %s: LCM publish failed at t = %.10g s\n", r->o.lcm_out, r->op.tprev);
+		else if (rc == MSK_EIO) fprintf(stderr, PROG ": write error\n");
+		else if (rc == MSK_ENOTFOUND) fprintf(stderr, PROG ": %s: -n: fewer than two heel strikes found on sensor '%s'\n", r->in.file, r->in.name[r->evs]);
+		else fprintf(stderr, PROG ": %s\n", msk_strerror(rc));
+	} else if (how == R_FAIL) {
+		msk_err_format(&r->err, msg, sizeof msg);
+		fprintf(stderr, PROG ": %s\n", msg);
+	}
+}
+
+/* close the table and commit (or drop) the output file; release it all;
+ * the exit status */
+static int finish(struct run *r)
+{
+	struct outp *op = &r->op;
+	char msg[1400];
+	int ret = r->ret;
+	if (op->w) { if (msk_wr_close(op->w) && ret == 0) { fprintf(stderr, PROG ": write error: %s\n", strerror(errno)); ret = 1; } }
+	if (r->opened) {
 		if (ret == 0) {
-			if (msk_afile_commit(&af, &err)) { msk_err_format(&err, msg, sizeof msg); fprintf(stderr, PROG ": %s\n", msg); ret = 1; }
-		} else msk_afile_abort(&af);
+			if (msk_afile_commit(&r->af, &r->err)) { msk_err_format(&r->err, msg, sizeof msg); fprintf(stderr, PROG ": %s\n", msg); ret = 1; }
+		} else msk_afile_abort(&r->af);
 	}
 	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
 		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
 		ret = 1;
 	}
-	if (op.lcm) lcm_destroy(op.lcm);
-	if (pub) lcm_destroy(pub);
-	free(op.coord); free(op.row); free(op.qprev); free(op.cname);
-	free(buf); free(q); free(qcal); free(op.allt); free(op.allq); free(op.allR);
-	src_close(&in);
-	msk_imu_free(im);
-	msk_model_free(m);
+	if (op->lcm) lcm_destroy(op->lcm);
+	if (r->pub) lcm_destroy(r->pub);
+	free(op->coord); free(op->row); free(op->qprev); free(op->cname);
+	free(r->buf); free(r->q); free(r->qcal); free(op->allt); free(op->allq); free(op->allR);
+	src_close(&r->in);
+	msk_imu_free(r->im);
+	msk_model_free(r->m);
 	return ret;
+}
+
+int main(int argc, char **argv)
+{
+	static struct run r;   /* static: the filters and buffers are large */
+	int rc = 0, how;
+
+	r.out = stdout;
+	r.ret = 1;
+	r.evs = -1;
+	r.mdt = r.tlast = NAN;
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &r.o))) return rc;
+	if ((rc = check_window(&r))) return rc;
+	how = setup(&r);
+	if (how == R_ON) how = run_loop(&r, &rc);
+	report(&r, how, rc);
+	return finish(&r);
 }
