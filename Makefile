@@ -97,7 +97,7 @@ $(BUILD)/bin/%: tools/%.c $(LIB_A) $(HDRS) $(LCM_H) $(wildcard tools/*.h)
 $(BUILD)/tests/%: tests/unit/%.c tests/unit/tap.h $(LIB_A) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Itests/unit $(CFLAGS) $< $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
-$(BUILD)/bench/%: bench/%.c $(LIB_A) $(HDRS)
+$(BUILD)/bench/%: bench/%.c bench/bench.h $(LIB_A) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
 
@@ -239,7 +239,7 @@ $(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
 	rm -f $@.tmp && cd $(FMU_DIR)/pkg && python3 -c 'import zipfile,os,sys; z=zipfile.ZipFile(sys.argv[1],"w",zipfile.ZIP_DEFLATED); [z.write(os.path.join(d,f),os.path.relpath(os.path.join(d,f),".")) for d,_,fs in sorted(os.walk(".")) for f in sorted(fs)]; z.close()' ../msk.fmu.tmp
 	mv $@.tmp $@
 # the FMU's overhead per step (make bench): a small C host dlopen-ing msk.so
-$(BUILD)/bench/bench_fmu: bench/bench_fmu.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu
+$(BUILD)/bench/bench_fmu: bench/bench_fmu.c bench/bench.h fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Ifmu -I$(FMI_INC) $(CFLAGS) bench/bench_fmu.c fmu/fmu_vars.c $(LIB_A) $(LDFLAGS) $(LDLIBS) -ldl -o $@
 

@@ -10,28 +10,12 @@
 #include "msk.h"
 #include "msk_sim.h"
 #include "msk_surrogate.h"
+#include "bench.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-#define PI 3.14159265358979323846
-
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);   /* CPU time: steadier than the wall clock on a loaded machine */
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double pulse_mean(int i, double t0, double t1)
-{
-	msk_train tr;
-	msk_train_defaults(&tr);
-	tr.period = 0.5; tr.duty = 0.4; tr.amp = 0.5;
-	return msk_train_mean(&tr, t0 + 0.01 * i, t1 + 0.01 * i);
-}
 
 /* kind 0 fixed pelvis, 1 free, 2 free with contact; returns the wall time per step (us) */
 static double run(const msk_model *m, const msk_surr *S, double T, int kind, msk_scene *sc, const double *q0)
@@ -54,14 +38,14 @@ static double run(const msk_model *m, const msk_surr *S, double T, int kind, msk
 		memset(u, 0, sizeof(double) * (size_t)m->nmus);
 		if (msk_sim_new(m, &o, &s, &err) || msk_sim_start(s, u, &err)) { fprintf(stderr, "bench_contact: %s\n", err.msg); free(u); return NAN; }
 		ns = (long)floor((kind ? fmin(1.0, T - rep) : T) / o.step + 0.5);
-		t0 = now();
+		t0 = bench_process_cpu();
 		for (n = 1; n <= ns && !rc; n++) {
 			double t = n * o.step;
-			for (i = 0; i < m->nmus; i++) u[i] = pulse_mean(i, t - o.step, t);
+			for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, t - o.step, t);
 			msk_sim_set_excitation(s, u);
 			rc = msk_sim_step(s, &err);
 		}
-		wall += now() - t0;
+		wall += bench_process_cpu() - t0;
 		steps += n - 1;
 		if (rc) fprintf(stderr, "bench_contact: %s (kept the %ld steps before it)\n", err.msg, n - 1);
 		msk_sim_free(s);
@@ -87,7 +71,7 @@ int main(int argc, char **argv)
 	q0 = malloc(sizeof(double) * (size_t)m->ncoord);
 	P = malloc(sizeof *P * (size_t)m->nbody);
 	msk_model_default_q(m, q0);
-	for (i = 0; i < 4; i++) q0[msk_model_coord(m, cn[i])] = 22 * PI / 180;
+	for (i = 0; i < 4; i++) q0[msk_model_coord(m, cn[i])] = 22 * MSK_PI / 180;
 	msk_model_couple(m, q0);
 	msk_kin_poses(m, q0, P);
 	for (i = 0; i < m->nsphere; i++) {

@@ -16,6 +16,7 @@
 #include "fmu_vars.h"
 
 #include "fmi2Functions.h"
+#include "bench.h"
 
 #include <dlfcn.h>
 #include <math.h>
@@ -23,21 +24,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static double pulse_mean(int i, double t0, double t1)
-{
-	msk_train tr;
-	msk_train_defaults(&tr);
-	tr.period = 0.5; tr.duty = 0.4; tr.amp = 0.5;
-	return msk_train_mean(&tr, t0 + 0.01 * i, t1 + 0.01 * i);
-}
 
 static void logger(fmi2ComponentEnvironment e, fmi2String n, fmi2Status st, fmi2String cat, fmi2String msg, ...)
 {
@@ -68,16 +54,16 @@ static double run_sim(const msk_model *m, int fast, double h, long n, double *qs
 	msk_sim_opts_default(&o);
 	o.fast = fast; o.step = h;
 	if (!u || msk_sim_new(m, &o, &s, &e) || msk_sim_start(s, u, &e)) { fprintf(stderr, "bench_fmu: %s\n", e.msg); exit(1); }
-	t0 = now();
+	t0 = bench_thread_cpu();
 	for (k = 0; k < n; k++) {
 		const double *q;
-		for (i = 0; i < m->nmus; i++) u[i] = pulse_mean(i, k * h, (k + 1) * h);
+		for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, k * h, (k + 1) * h);
 		msk_sim_set_excitation(s, u);
 		if (msk_sim_step(s, &e)) { fprintf(stderr, "bench_fmu: %s\n", e.msg); exit(1); }
 		q = msk_sim_q(s);
 		for (i = 0; i < m->ncoord; i++) *qsum += q[i];
 	}
-	t = now() - t0;
+	t = bench_thread_cpu() - t0;
 	msk_sim_free(s);
 	free(u);
 	return t;
@@ -104,24 +90,24 @@ static double run_fmu(const struct api *f, const char *guid, const char *res, co
 		fprintf(stderr, "bench_fmu: initialisation failed\n");
 		exit(1);
 	}
-	t0 = now();
+	t0 = bench_thread_cpu();
 	for (k = 0; k < n; k++) {
-		for (i = 0; i < m->nmus; i++) u[i] = pulse_mean(i, k * h, (k + 1) * h);
+		for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, k * h, (k + 1) * h);
 		if (f->set(c, ve, (size_t)m->nmus, u) || f->step(c, k * h, h, fmi2True) || f->get(c, vq, (size_t)m->ncoord, q)) {
 			fprintf(stderr, "bench_fmu: step %ld failed\n", k);
 			exit(1);
 		}
 		for (i = 0; i < m->ncoord; i++) *qsum += q[i];
 	}
-	t = now() - t0;
+	t = bench_thread_cpu() - t0;
 	/* the interface alone: the same set and get calls without the steps */
-	t0 = now();
+	t0 = bench_thread_cpu();
 	for (k = 0; k < n; k++) {
-		for (i = 0; i < m->nmus; i++) u[i] = pulse_mean(i, k * h, (k + 1) * h);
+		for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, k * h, (k + 1) * h);
 		if (f->set(c, ve, (size_t)m->nmus, u) || f->get(c, vq, (size_t)m->ncoord, q)) exit(1);
 		for (i = 0; i < m->ncoord; i++) *qsum += 0 * q[i];
 	}
-	*tcalls = now() - t0;
+	*tcalls = bench_thread_cpu() - t0;
 	f->free_(c);
 	free(ve); free(vq); free(u); free(q);
 	return t;

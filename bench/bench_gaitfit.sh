@@ -2,7 +2,9 @@
 # bench_gaitfit.sh -- the default gait fit (`gaitfit -F -r normal`: static
 # optimisation first guess, GN_DIRECT_L then LN_BOBYQA, 800 simulations of one
 # 1.234 s cycle) on one core: RMSE of hip, knee and ankle flexion against the
-# shipped normal reference, wall time, machine load.
+# shipped normal reference, wall time, machine load; and in the same run the
+# baseline of the start alone (-n 0: static optimisation and one simulation),
+# so the fit's cost is also a ratio that the machine's load does not move.
 # Targets: RMSE <= 2 deg at each joint (the paper, Table 10: 2.22, 2.79,
 # 0.96 deg) in under 30 s.  Needs MSK_BIN and MSK_SHAREDIR (make bench sets them).
 B=${MSK_BIN:?}
@@ -17,6 +19,11 @@ t1=$(date +%s%N)
 load1=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)
 ms=$(( (t1 - t0) / 1000000 ))
 [ -s "$tmp/rep.tsv" ] || { echo "bench_gaitfit: gaitfit failed: $(cat "$tmp/err.txt")" >&2; exit 1; }
+t2=$(date +%s%N)
+$one "$B/gaitfit" -F -r normal -n 0 -q -o "$tmp/exc0.tsv" > /dev/null 2>> "$tmp/err.txt" ||
+	{ echo "bench_gaitfit: gaitfit -n 0 failed: $(cat "$tmp/err.txt")" >&2; exit 1; }
+t3=$(date +%s%N)
+ms0=$(( (t3 - t2) / 1000000 ))
 r() { awk -F'\t' -v j="$1" '$1 == j { printf "%.3f", $2 }' "$tmp/rep.tsv"; }
 h=$(r hip_flexion_r); k=$(r knee_angle_r); a=$(r ankle_angle_r)
 sims=$(sed -n 's/.*; \([0-9]*\) simulations,.*/\1/p' "$tmp/exc.tsv")
@@ -25,3 +32,5 @@ verdict=$(awk -v h="$h" -v k="$k" -v a="$a" -v ms="$ms" 'BEGIN {
 	v = v ", " (ms < 30000 ? "time ok" : "SLOW"); print v }')
 printf 'gaitfit -F -r normal: rmse hip %s, knee %s, ankle %s deg (paper 2.22, 2.79, 0.96; target <= 2); %s simulations, %.1f s wall (target < 30 s)%s: %s; exit %d; load %s -> %s (cores %s)\n' \
 	"$h" "$k" "$a" "$sims" "$(echo "$ms" | awk '{ print $1 / 1000 }')" "${one:+, one core}" "$verdict" "$rc" "$load0" "$load1" "$(nproc)"
+printf 'gaitfit -F -n 0 (the start alone: static optimisation, one simulation) %.2f s in the same run: the fit is %s x its start\n' \
+	"$(echo "$ms0" | awk '{ print $1 / 1000 }')" "$(awk -v a="$ms" -v b="$ms0" 'BEGIN { printf "%.1f", (b > 0 ? a / b : 0) }')"

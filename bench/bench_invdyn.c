@@ -5,18 +5,12 @@
  * (filter, quintic splines, solve) on a 3.5 s, 60 Hz motion (subject01's
  * length) as a multiple of real time. */
 #include "msk.h"
+#include "bench.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
-
-static double now(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 int main(void)
 {
@@ -37,12 +31,12 @@ int main(void)
 	for (c = 0; c < n; c++) if (m->coord[c].indep < 0) { q[c] += 0.2; qd[c] = 1; qdd[c] = -3; }
 	msk_model_couple(m, q);
 	for (rep = 0; rep < 5; rep++) {
-		t0 = now();
+		t0 = bench_wall();
 		for (k = 0; k < 2000; k++) msk_invdyn_solve(m, q, qd, qdd, 0, NULL, tau, NULL);
-		if ((now() - t0) / 2000 < tsol) tsol = (now() - t0) / 2000;
-		t0 = now();
+		if ((bench_wall() - t0) / 2000 < tsol) tsol = (bench_wall() - t0) / 2000;
+		t0 = bench_wall();
 		for (k = 0; k < 2000; k++) msk_kin_poses(m, q, pose);
-		if ((now() - t0) / 2000 < tpos) tpos = (now() - t0) / 2000;
+		if ((bench_wall() - t0) / 2000 < tpos) tpos = (bench_wall() - t0) / 2000;
 	}
 	mo = calloc(1, sizeof *mo);
 	mo->n = N; mo->ncoord = n; mo->nmus = m->nmus;
@@ -56,9 +50,9 @@ int main(void)
 	}
 	msk_invdyn_opts_default(&o);
 	for (rep = 0; rep < 5; rep++) {
-		t0 = now();
+		t0 = bench_wall();
 		if (msk_invdyn_run(m, mo, NULL, &o, &r, &e)) { fprintf(stderr, "bench_invdyn: %s\n", e.msg); return 1; }
-		if (now() - t0 < tpipe) tpipe = now() - t0;
+		if (bench_wall() - t0 < tpipe) tpipe = bench_wall() - t0;
 		msk_invdyn_res_free(r);
 	}
 	printf("invdyn (default model, free pelvis, %d coordinates, %d bodies): one solve %.1f us, body poses alone %.1f us (ratio %.2f);\n"

@@ -5,6 +5,7 @@
  * harmonics).  Prints ns per solve and the largest difference of the
  * solutions.  Same random SPD matrices for both. */
 #include "msk.h"
+#include "bench.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -32,13 +33,6 @@ static int hand_chol(double *A, double *b, int n)
 	return 0;
 }
 
-static double now(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
 int main(void)
 {
 	static const int sizes[] = { 1, 2, 3, 6, 12 };
@@ -55,18 +49,18 @@ int main(void)
 				for (k = 0; k < n; k++) A[i * n + j] += M[i * n + k] * M[j * n + k];
 			}
 		for (i = 0; i < n; i++) b[i] = 1.0 + i;
-		t0 = now();
+		t0 = bench_wall();
 		for (k = 0; k < reps; k++) {
 			memcpy(W, A, sizeof(double) * (size_t)(n * n)); memcpy(x1, b, sizeof(double) * (size_t)n);
 			hand_chol(W, x1, n); sink += x1[0];
 		}
-		th = (now() - t0) / reps * 1e9;
-		t0 = now();
+		th = (bench_wall() - t0) / reps * 1e9;
+		t0 = bench_wall();
 		for (k = 0; k < reps; k++) {
 			memcpy(x2, b, sizeof(double) * (size_t)n);
 			msk_linalg_chol_solve_eigen(A, x2, n); sink += x2[0];
 		}
-		te = (now() - t0) / reps * 1e9;
+		te = (bench_wall() - t0) / reps * 1e9;
 		for (i = 0; i < n; i++) dmax = fmax(dmax, fabs(x1[i] - x2[i]) / fmax(1, fabs(x1[i])));
 		printf("n = %2d: hand-written %7.1f ns, Eigen %7.1f ns (x %.2f), max relative difference %.2g%s\n",
 		       n, th, te, te / th, dmax, sink == 0.12345 ? " " : "");

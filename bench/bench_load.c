@@ -1,16 +1,10 @@
 /* bench_load.c -- time to load the compiled default model (target < 5 ms),
  * against a baseline in the same process: reading the same bytes with fread. */
 #include "msk.h"
+#include "bench.h"
 
 #include <stdlib.h>
 #include <time.h>
-
-static double now(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
-	return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 int main(int argc, char **argv)
 {
@@ -21,19 +15,19 @@ int main(int argc, char **argv)
 	for (i = 0; i < 50; i++) {
 		msk_model *m;
 		msk_err e;
-		double t0 = now(), t;
+		double t0 = bench_wall(), t;
 		FILE *fp;
 		char *buf = malloc(1 << 22);
 		size_t n;
 		if (msk_model_load(path, &m, &e)) { fprintf(stderr, "bench_load: %s: %s\n", path, e.msg); return 1; }
-		t = now() - t0;
+		t = bench_wall() - t0;
 		if (t < best) best = t;
 		msk_model_free(m);
-		t0 = now();
+		t0 = bench_wall();
 		fp = fopen(path, "r");
 		n = fp ? fread(buf, 1, 1 << 22, fp) : 0;
 		if (fp) fclose(fp);
-		t = now() - t0;
+		t = bench_wall() - t0;
 		if (t < base && n > 0) base = t;
 		free(buf);
 	}

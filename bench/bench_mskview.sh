@@ -11,7 +11,14 @@ trap 'rm -rf "$d"' EXIT
 t0=$(date +%s.%N)
 "$B/mskview" -o "$d/run.html" "$d/run.tsv" || exit 1
 t1=$(date +%s.%N)
-echo "mskview page: $(grep -vc '^#' "$d/run.tsv") frames in $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s, $(wc -c < "$d/run.html") bytes"
+# the baseline in the same run: the same frames' kinematics alone (-b: body
+# origins, no paths, no page)
+t2=$(date +%s.%N)
+"$B/mskview" -b pelvis,femur_r,tibia_r,calcn_r "$d/run.tsv" > /dev/null || exit 1
+t3=$(date +%s.%N)
+echo "mskview page: $(grep -vc '^#' "$d/run.tsv") frames in $(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.2f", b - a }') s, $(wc -c < "$d/run.html") bytes;" \
+	"the kinematics alone (-b, 4 bodies) $(awk -v a="$t2" -v b="$t3" 'BEGIN { printf "%.2f", b - a }') s in the same run: ratio" \
+	"$(awk -v a="$t0" -v b="$t1" -v c="$t2" -v e="$t3" 'BEGIN { printf "%.1f", (e > c ? (b - a) / (e - c) : 0) }')"
 port=$(( 20000 + $$ % 20000 ))
 "$B/mskview" -v -l "file://$d/run.lcm?speed=1" -P $port -t 0 2> "$d/srv.txt" &
 srv=$!

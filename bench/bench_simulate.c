@@ -13,28 +13,14 @@
 #include "msk.h"
 #include "msk_sim.h"
 #include "msk_surrogate.h"
+#include "bench.h"
 
 #include <math.h>
 #include <stdlib.h>
 #include <time.h>
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* muscle i's train over [t0, t1]: its exact mean (msk_train_mean), the
  * train advanced by 10 ms per muscle */
-static double pulse_mean(int i, double t0, double t1)
-{
-	msk_train tr;
-	msk_train_defaults(&tr);
-	tr.period = 0.5; tr.duty = 0.4; tr.amp = 0.5;
-	return msk_train_mean(&tr, t0 + 0.01 * i, t1 + 0.01 * i);
-}
-
 /* mode 0 default, 1 exact paths, 2 fast */
 static int run(const msk_model *m, double T, int mode, double *factor)
 {
@@ -44,14 +30,13 @@ static int run(const msk_model *m, double T, int mode, double *factor)
 	double *u, t0, wall, load[3] = { 0, 0, 0 };
 	long n, steps;
 	int i, rc = 0;
-	FILE *fp;
 	msk_surr *sr = NULL;
 	msk_sim_opts_default(&o);
 	if (mode == 1) o.path_tol = 0;
 	if (mode == 2) {
-		double t1 = now();
+		double t1 = bench_wall();
 		if (msk_surr_new(m, NULL, &sr, &err)) { fprintf(stderr, "bench_simulate: %s\n", err.msg); return 1; }
-		printf("simulate -f: fit of the lengths and moment arms: %ld exact path postures in %.3f s wall\n", msk_surr_nodes(sr), now() - t1);
+		printf("simulate -f: fit of the lengths and moment arms: %ld exact path postures in %.3f s wall\n", msk_surr_nodes(sr), bench_wall() - t1);
 		o.fast = 1;
 		o.step = MSK_SIM_FAST_STEP;
 		o.surr = sr;
@@ -59,15 +44,15 @@ static int run(const msk_model *m, double T, int mode, double *factor)
 	u = calloc((size_t)m->nmus, sizeof(double));
 	if (!u || msk_sim_new(m, &o, &s, &err) || msk_sim_start(s, u, &err)) { fprintf(stderr, "bench_simulate: %s\n", err.msg); free(u); msk_sim_free(s); msk_surr_free(sr); return 1; }
 	steps = (long)floor(T / o.step + 0.5);
-	t0 = now();
+	t0 = bench_wall();
 	for (n = 1; n <= steps && !rc; n++) {
 		double t = n * o.step;
-		for (i = 0; i < m->nmus; i++) u[i] = pulse_mean(i, t - o.step, t);
+		for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, t - o.step, t);
 		msk_sim_set_excitation(s, u);
 		rc = msk_sim_step(s, &err);
 	}
-	wall = now() - t0;
-	if ((fp = fopen("/proc/loadavg", "r"))) { if (fscanf(fp, "%lf %lf %lf", &load[0], &load[1], &load[2]) != 3) load[0] = NAN; fclose(fp); }
+	wall = bench_wall() - t0;
+	bench_load(load);
 	if (rc) fprintf(stderr, "bench_simulate: %s\n", err.msg);
 	else *factor = T / wall;
 	if (!rc)
