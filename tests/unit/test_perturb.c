@@ -7,14 +7,11 @@
 
 #include <stdlib.h>
 
+/* the compiled default model (share/models/default.msk) */
 static msk_model *load(void)
 {
-	char path[1024];
 	msk_model *m = NULL;
-	msk_err err;
-	snprintf(path, sizeof path, "%s/models/default", msk_sharedir());
-	if (msk_model_build(path, &m, NULL, &err)) return NULL;
-	return m;
+	return msk_model_open("default", &m, NULL) ? NULL : m;
 }
 
 static int distinct_base(const msk_model *m, int i)
