@@ -97,7 +97,7 @@ $(BUILD)/bin/%: tools/%.c $(LIB_A) $(HDRS) $(LCM_H) $(wildcard tools/*.h)
 $(BUILD)/tests/%: tests/unit/%.c tests/unit/tap.h $(LIB_A) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Itests/unit $(CFLAGS) $< $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
-$(BUILD)/bench/%: bench/%.c $(LIB_A) $(HDRS)
+$(BUILD)/bench/%: bench/%.c bench/bench.h $(LIB_A) $(HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) $(CFLAGS) $< $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
 
@@ -114,6 +114,16 @@ check: deps
 	@$(MAKE) --no-print-directory BUILD=build-san SAN=1 test-run
 	@echo "== fuzz harnesses: seed corpora replayed, then $(FUZZ_CHECK_TIME) s of fuzzing each =="
 	@$(MAKE) --no-print-directory fuzz-check
+
+# The FES sweep as a Slurm job array on a real single-node Slurm that the
+# script starts on 127.0.0.1 and stops (mk/check-slurm.sh); not part of make
+# check (it needs root and takes about 15 s); skips with a message where
+# Slurm cannot start.
+.PHONY: check-slurm
+check-slurm:
+	@MSK_DEPS_MORE="munge slurmctld slurmd slurm-client" sh mk/deps.sh
+	@$(MAKE) --no-print-directory build
+	@MSK_BIN=$(CURDIR)/$(BUILD)/bin sh mk/check-slurm.sh
 
 .PHONY: build-san-only
 build-san-only: $(LIB_A) $(BINS) $(UNIT)
@@ -229,7 +239,7 @@ $(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
 	rm -f $@.tmp && cd $(FMU_DIR)/pkg && python3 -c 'import zipfile,os,sys; z=zipfile.ZipFile(sys.argv[1],"w",zipfile.ZIP_DEFLATED); [z.write(os.path.join(d,f),os.path.relpath(os.path.join(d,f),".")) for d,_,fs in sorted(os.walk(".")) for f in sorted(fs)]; z.close()' ../msk.fmu.tmp
 	mv $@.tmp $@
 # the FMU's overhead per step (make bench): a small C host dlopen-ing msk.so
-$(BUILD)/bench/bench_fmu: bench/bench_fmu.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu
+$(BUILD)/bench/bench_fmu: bench/bench_fmu.c bench/bench.h fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu
 	@mkdir -p $(@D)
 	$(CC) $(CPPFLAGS) -Ifmu -I$(FMI_INC) $(CFLAGS) bench/bench_fmu.c fmu/fmu_vars.c $(LIB_A) $(LDFLAGS) $(LDLIBS) -ldl -o $@
 

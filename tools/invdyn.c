@@ -20,8 +20,6 @@
 
 #define PROG "invdyn"
 #include "tool.h"
-#define PI 3.14159265358979323846
-#define DEG (PI / 180)
 
 struct opts {
 	const char *model, *xml, *data, *grf, *gmap, *neg, *pose, *out, *opfile, *motion;
@@ -67,18 +65,6 @@ static void help(void)
 	      "         subject01_walk1_ik.mot > moments.tsv\n", stdout);
 }
 
-static int fnum(const char *opt, const char *s, double lo, double hi, double *v)
-{
-	char *end;
-	errno = 0;
-	*v = strtod(s, &end);
-	if (end == s || *end || errno || !(*v >= lo && *v <= hi)) {
-		fprintf(stderr, PROG ": %s: a number in [%g, %g] expected, found '%s'\n", opt, lo, hi, s);
-		return 2;
-	}
-	return 0;
-}
-
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch;
@@ -94,7 +80,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'd': o->data = optarg; break;
 		case 'g': o->grf = optarg; break;
 		case 'G': o->gmap = optarg; break;
-		case 'f': if (fnum("-f", optarg, -1e300, 1e300, &o->fc)) { usage(stderr); return 2; }
+		case 'f': if (tool_num("-f", optarg, -1e300, 1e300, &o->fc)) { usage(stderr); return 2; }
 			if (o->fc == 0) { fprintf(stderr, PROG ": -f: a cut-off > 0 Hz, or -1 for none\n"); usage(stderr); return 2; }
 			break;
 		case 't': {
@@ -111,8 +97,8 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'W': o->weld = 1; break;
 		case 'n': o->per_kg = 1; break;
 		case 'S': o->size = 1; break;
-		case 'a': if (fnum("-a", optarg, 0, 1, &o->frac)) { usage(stderr); return 2; } break;
-		case 'B': if (fnum("-B", optarg, 1e-3, 1e4, &o->bmass)) { usage(stderr); return 2; } break;
+		case 'a': if (tool_num("-a", optarg, 0, 1, &o->frac)) { usage(stderr); return 2; } break;
+		case 'B': if (tool_num("-B", optarg, 1e-3, 1e4, &o->bmass)) { usage(stderr); return 2; } break;
 		case 'O': o->opfile = optarg; break;
 		case 'o': o->out = optarg; break;
 		case 'q': o->quiet = 1; break;
@@ -247,7 +233,7 @@ static int write_sizing(const struct opts *o, const msk_model *m, const msk_invd
 		if (!sized(m, c)) continue;
 		msk_invdyn_size(r, c, o->frac, scale, &z);
 		v[0] = z.tpk; v[1] = z.trms; v[2] = z.ppos; v[3] = z.pneg;
-		v[4] = z.wpk / (m->coord[c].type == MSK_COORD_ROT ? DEG : 1);
+		v[4] = z.wpk / (m->coord[c].type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1);
 		v[5] = z.work_pos; v[6] = z.work_neg;
 		L = (size_t)snprintf(line, sizeof line, "%s", m->coord[c].name);
 		for (k = 0; k < 7; k++) { msk_fmt_num(num, sizeof num, v[k]); L += (size_t)snprintf(line + L, sizeof line - L, "\t%s", num); }
@@ -282,7 +268,7 @@ static int write_sizing(const struct opts *o, const msk_model *m, const msk_invd
 				row[0] = r->t[i];
 				for (c = 0, k = 1; c < nc; c++) {
 					if (!sized(m, c)) continue;
-					row[k++] = r->qd[(size_t)i * nc + c] / (m->coord[c].type == MSK_COORD_ROT ? DEG : 1);
+					row[k++] = r->qd[(size_t)i * nc + c] / (m->coord[c].type == MSK_COORD_ROT ? MSK_RAD_PER_DEG : 1);
 					row[k++] = o->frac * scale * r->tau[(size_t)i * nc + c];
 				}
 				if (msk_wr_row(w, row)) ret = 1;
