@@ -40,3 +40,11 @@ SHARED=$(cd "$TESTDIR/../../.." 2>/dev/null && pwd)/shared
 # same_data A B: the files are the same apart from their provenance lines
 # (the "## <command>  # msk VERSION" line every tool writes first)
 same_data() { grep -v '  # msk [0-9.]*$' "$1" > "$1.nocmd"; grep -v '  # msk [0-9.]*$' "$2" > "$2.nocmd"; cmp -s "$1.nocmd" "$2.nocmd"; }
+# nomuscle_model DIR: the default model's tables without muscles and
+# ligaments (rigid-body dynamics only: invdyn's moments have no muscles)
+nomuscle_model() {
+	cp -r "$MSK_SHAREDIR/models/default" "$1" || die "no $MSK_SHAREDIR/models/default"
+	for f in muscles paths fibres ligaments lpaths pathwraps groups; do
+		[ -f "$1/$f.tsv" ] && { grep '^#' "$1/$f.tsv" > "$1/$f.tsv.tmp"; mv "$1/$f.tsv.tmp" "$1/$f.tsv"; }
+	done
+}

@@ -23,12 +23,7 @@
 # couplers, sampling; a torque of the wrong sign or unit is tens of
 # degrees off within 0.1 s).
 . "$TESTDIR/../lib.sh"
-D=$MSK_SHAREDIR/models/default
-[ -d "$D" ] || die "no $D"
-cp -r "$D" nomus
-for f in muscles paths fibres ligaments lpaths pathwraps groups; do
-	[ -f nomus/$f.tsv ] && { grep '^#' nomus/$f.tsv > t.tsv; mv t.tsv nomus/$f.tsv; }
-done
+nomuscle_model nomus
 # q = q0 + A sin(w t + 0.3 i + 1.1 side): mode m the motion, p / w simulate's -p / -w lists
 gen() {
 	awk -v mode="$1" 'BEGIN {
