@@ -13,45 +13,76 @@ void msk_motion_free(msk_motion *mo)
 	if (!mo) return;
 	free(mo->t); free(mo->q); free(mo->qd); free(mo->act);
 	free(mo->col); free(mo->scol); free(mo->acol); free(mo->line);
+	free(mo->lm); free(mo->lcol); free(mo->lnorm);
 	free(mo);
 }
 
-/* "/jointset/<joint>/<coord>/<what>" or "/forceset/<muscle>/<what>": the
- * element name (copied to el) and the last part; 0 when not a path */
-static int state_path(const char *s, const char *set, char *el, size_t n, const char **what)
+/* What a column name says it holds, the one reading of column names for
+ * every tool (msk_motion.h): */
+enum {
+	CK_TIME = 1,
+	CK_PLAIN,       /* a bare name: a coordinate's value when the model has it */
+	CK_VALUE,       /* /jointset/<joint>/<coord>/value */
+	CK_SPEED,       /* /jointset/<joint>/<coord>/speed or <coord>.speed */
+	CK_BADJ,        /* /jointset/<joint>/<coord>/<other>: not a state */
+	CK_ACT,         /* /forceset/<muscle>/activation or <muscle>.activation */
+	CK_FIBRE,       /* /forceset/<muscle>/fiber_length (m) */
+	CK_NFIBRE,      /* /forceset/<muscle>/normalized_fiber_length (of lopt) */
+	CK_MSTATE,      /* another /forceset/<element>/<state>: not used */
+	CK_OTHER        /* anything else (a /bodyset/ path, <x>.force ...) */
+};
+typedef struct {
+	int kind, path; /* path: an OpenSim 4 state path */
+	char el[MSK_NAME];      /* coordinate or muscle */
+	char joint[MSK_NAME];   /* /jointset/ paths: the joint named */
+} colname;
+
+static int copy_part(char *dst, const char *b, const char *e)
 {
-	size_t k = strlen(set);
-	const char *p, *e;
-	if (strncmp(s, set, k) != 0) return 0;
-	p = s + k;
-	e = strrchr(p, '/');
-	if (!e || e == p) return 0;
-	*what = e + 1;
-	/* the element is the part just before the last '/' */
-	{
-		const char *b = e;
-		while (b > p && b[-1] != '/') b--;
-		if ((size_t)(e - b) >= n) return 0;
-		memcpy(el, b, (size_t)(e - b));
-		el[e - b] = 0;
-	}
+	if (e <= b || (size_t)(e - b) >= MSK_NAME) return 0;
+	memcpy(dst, b, (size_t)(e - b));
+	dst[e - b] = 0;
 	return 1;
 }
 
-/* "<name>.<what>": split; 0 when there is no dot */
-static int dotted(const char *s, char *el, size_t n, const char **what)
+static void classify(const char *s, colname *cn)
 {
-	const char *d = strrchr(s, '.');
-	if (!d || d == s || (size_t)(d - s) >= n) return 0;
-	memcpy(el, s, (size_t)(d - s));
-	el[d - s] = 0;
-	*what = d + 1;
-	return 1;
+	const char *p, *q, *r;
+	memset(cn, 0, sizeof *cn);
+	cn->kind = CK_OTHER;
+	if (!strcmp(s, "time")) { cn->kind = CK_TIME; return; }
+	if (!strncmp(s, "/jointset/", 10)) {
+		/* exactly /jointset/J/C/W */
+		p = s + 10;
+		if (!(q = strchr(p, '/')) || !(r = strchr(q + 1, '/')) || strchr(r + 1, '/') ||
+		    !copy_part(cn->joint, p, q) || !copy_part(cn->el, q + 1, r) || !r[1])
+			return;
+		cn->path = 1;
+		cn->kind = !strcmp(r + 1, "value") ? CK_VALUE : !strcmp(r + 1, "speed") ? CK_SPEED : CK_BADJ;
+		return;
+	}
+	if (!strncmp(s, "/forceset/", 10)) {
+		p = s + 10;
+		if (!(q = strchr(p, '/')) || strchr(q + 1, '/') || !copy_part(cn->el, p, q) || !q[1]) return;
+		cn->path = 1;
+		cn->kind = !strcmp(q + 1, "activation") ? CK_ACT : !strcmp(q + 1, "fiber_length") ? CK_FIBRE
+		         : !strcmp(q + 1, "normalized_fiber_length") ? CK_NFIBRE : CK_MSTATE;
+		return;
+	}
+	if (*s == '/') return;
+	if ((p = strrchr(s, '.')) && p > s && copy_part(cn->el, s, p)) {
+		if (!strcmp(p + 1, "speed")) { cn->kind = CK_SPEED; return; }
+		if (!strcmp(p + 1, "activation")) { cn->kind = CK_ACT; return; }
+		if (!strcmp(p + 1, "fibre_length")) { cn->kind = CK_FIBRE; return; }   /* simulate's own */
+	}
+	if (copy_part(cn->el, s, s + strlen(s))) cn->kind = CK_PLAIN;
 }
 
 /* factor to SI of column c for a coordinate of type ty (speed: a rate);
- * 0 with err set when the unit is unknown or missing */
-static int unit_factor(const msk_tab *t, int c, int ty, int speed, double *f, msk_err *err)
+ * 0 with err set when the unit is unknown, missing or contradicts the
+ * header's inDegrees.  deg_default: a rotational column of a TSV with
+ * neither a unit nor inDegrees is in degrees (gaitfit's tables). */
+static int unit_factor(const msk_tab *t, int c, int ty, int speed, int deg_default, double *f, msk_err *err)
 {
 	const char *u = t->unit[c];
 	if (ty == MSK_COORD_TRANS) {
@@ -59,10 +90,19 @@ static int unit_factor(const msk_tab *t, int c, int ty, int speed, double *f, ms
 		if (!speed && !strcmp(u, "cm")) { *f = 0.01; return 0; }
 		if (!speed && !strcmp(u, "mm")) { *f = 0.001; return 0; }
 	} else if (*u) {
-		if ((!speed && !strcmp(u, "deg")) || (speed && !strcmp(u, "deg/s"))) { *f = DEG; return 0; }
-		if ((!speed && !strcmp(u, "rad")) || (speed && !strcmp(u, "rad/s"))) { *f = 1; return 0; }
+		int deg = (!speed && !strcmp(u, "deg")) || (speed && !strcmp(u, "deg/s"));
+		int rad = (!speed && !strcmp(u, "rad")) || (speed && !strcmp(u, "rad/s"));
+		if ((deg || rad) && t->in_degrees >= 0 && deg != t->in_degrees)
+			return msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1,
+			                   "column '%s[%s]': unit contradicts the header's inDegrees=%s (mixed degrees and radians)",
+			                   t->name[c], u, t->in_degrees ? "yes" : "no");
+		if (deg) { *f = DEG; return 0; }
+		if (rad) { *f = 1; return 0; }
 	} else if (t->in_degrees >= 0) {
 		*f = t->in_degrees ? DEG : 1;
+		return 0;
+	} else if (deg_default && t->format == MSK_FMT_TSV) {
+		*f = DEG;
 		return 0;
 	} else {
 		return msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1,
@@ -73,13 +113,53 @@ static int unit_factor(const msk_tab *t, int c, int ty, int speed, double *f, ms
 	                   t->name[c], u, ty == MSK_COORD_TRANS ? "translation" : "rotation", speed ? " speed" : "");
 }
 
+static int bad_state(const msk_tab *t, int c, msk_err *err)
+{
+	return msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1,
+	                   "column '%s': a coordinate's state is .../value or .../speed", t->name[c]);
+}
+
+int msk_motion_find(const msk_tab *t, const char *coord, int type, int flags, int *col, double *si, msk_err *err)
+{
+	colname cn;
+	int c, vc = -1, sc = -1;
+	*col = -1;
+	*si = 1;
+	for (c = 0; c < t->ncol; c++) {
+		classify(t->name[c], &cn);
+		if (strcmp(cn.el, coord)) continue;
+		if (cn.kind == CK_BADJ) return bad_state(t, c, err);
+		if (cn.kind == CK_SPEED) { if (sc < 0) sc = c; continue; }
+		if (cn.kind != CK_PLAIN && cn.kind != CK_VALUE) continue;
+		if (vc >= 0)
+			return msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1, "column '%s': coordinate '%s' given twice (also column %d, '%s')",
+			                   t->name[c], coord, vc + 1, t->name[vc]);
+		vc = c;
+	}
+	if (vc < 0 && sc >= 0)
+		return msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, sc + 1, "column '%s': a speed of '%s' without its value column",
+		                   t->name[sc], coord);
+	if (vc < 0)
+		return msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, 0, "missing column '%s' (or '/jointset/<joint>/%s/value')",
+		                   coord, coord);
+	*col = vc;
+	return unit_factor(t, vc, type, 0, flags & MSK_MOTION_DEG, si, err);
+}
+
+static void note_unmapped(char *buf, size_t n, int *nun, const char *nm)
+{
+	size_t l = strlen(buf);
+	if (*nun < 8 && l + strlen(nm) + 4 < n) snprintf(buf + l, n - l, "%s'%s'", *nun ? ", " : "", nm);
+	(*nun)++;
+}
+
 int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
                         msk_motion **out, msk_msgs *warn, msk_err *err)
 {
 	msk_motion *mo;
-	double *fq = NULL, *fs = NULL, v;
-	char el[MSK_NAME], unmapped[512] = "";
-	int c, k, tcol = -1, anys = 0, anya = 0, nun = 0, rc;
+	double *fq = NULL, *fs = NULL, *fl = NULL, v;
+	char unmapped[512] = "", forjoint[512] = "";
+	int c, k, tcol = -1, anys = 0, anya = 0, anyl = 0, nun = 0, nfj = 0, rc;
 	long r;
 	size_t nq, na;
 
@@ -97,60 +177,89 @@ int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
 	mo->col = malloc((size_t)(m->ncoord + 1) * sizeof(int));
 	mo->scol = malloc((size_t)(m->ncoord + 1) * sizeof(int));
 	mo->acol = malloc((size_t)(m->nmus + 1) * sizeof(int));
+	mo->lcol = malloc((size_t)(m->nmus + 1) * sizeof(int));
+	mo->lnorm = calloc((size_t)m->nmus + 1, 1);
 	fq = calloc((size_t)m->ncoord + 1, sizeof *fq);
 	fs = calloc((size_t)m->ncoord + 1, sizeof *fs);
-	if (!mo->t || !mo->line || !mo->q || !mo->col || !mo->scol || !mo->acol || !fq || !fs) {
+	fl = calloc((size_t)m->nmus + 1, sizeof *fl);
+	if (!fl || !mo->t || !mo->line || !mo->q || !mo->col || !mo->scol || !mo->acol || !mo->lcol || !mo->lnorm || !fq || !fs) {
 		rc = msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory");
 		goto fail;
 	}
 	for (k = 0; k < m->ncoord; k++) mo->col[k] = mo->scol[k] = -1;
-	for (k = 0; k < m->nmus; k++) mo->acol[k] = -1;
+	for (k = 0; k < m->nmus; k++) mo->acol[k] = mo->lcol[k] = -1;
 
-	/* columns -> coordinates, speeds, activations */
+	/* columns -> coordinates, speeds, activations, fibre lengths */
 	for (c = 0; c < t->ncol; c++) {
-		const char *nm = t->name[c], *what = NULL;
-		int ci = -1, mi = -1, speed = 0, dup = 0;
-		if (!strcmp(nm, "time")) { tcol = c; continue; }
-		if ((ci = msk_model_coord(m, nm)) >= 0) speed = 0;
-		else if (state_path(nm, "/jointset/", el, sizeof el, &what) && (ci = msk_model_coord(m, el)) >= 0) {
-			if (!strcmp(what, "value")) speed = 0;
-			else if (!strcmp(what, "speed")) speed = 1;
-			else ci = -1;
-		} else if (state_path(nm, "/forceset/", el, sizeof el, &what) && (mi = msk_model_muscle(m, el)) >= 0) {
-			if (strcmp(what, "activation")) mi = -1;
-		} else if (dotted(nm, el, sizeof el, &what)) {
-			if ((ci = msk_model_coord(m, el)) >= 0) { if (strcmp(what, "speed")) ci = -1; else speed = 1; }
-			else if ((mi = msk_model_muscle(m, el)) >= 0 && strcmp(what, "activation")) mi = -1;
-		}
-		if (ci >= 0) {
-			int *slot = speed ? &mo->scol[ci] : &mo->col[ci];
-			dup = *slot >= 0;
-			if (!dup) {
-				*slot = c;
-				if ((rc = unit_factor(t, c, m->coord[ci].type, speed, speed ? &fs[ci] : &fq[ci], err)) < 0) goto fail;
-				anys |= speed;
+		const char *nm = t->name[c];
+		colname cn;
+		int ci = -1, mi = -1, speed = 0, *slot = NULL;
+		classify(nm, &cn);
+		switch (cn.kind) {
+		case CK_TIME: tcol = c; continue;
+		case CK_BADJ: rc = bad_state(t, c, err); goto fail;
+		case CK_PLAIN: case CK_VALUE: case CK_SPEED:
+			ci = msk_model_coord(m, cn.el);
+			speed = cn.kind == CK_SPEED;
+			if (ci < 0 && cn.path) {
+				rc = msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, c + 1,
+				                 "column '%s': model '%s' has no coordinate '%s'", nm, m->name, cn.el);
+				goto fail;
 			}
-		} else if (mi >= 0) {
-			dup = mo->acol[mi] >= 0;
-			if (!dup) { mo->acol[mi] = c; anya = 1; }
+			if (ci >= 0 && cn.path) {
+				int j = msk_model_joint(m, cn.joint);
+				if (j >= 0 && j != m->coord[ci].joint) {
+					rc = msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, c + 1,
+					                 "column '%s': coordinate '%s' is on joint '%s' of model '%s', not on '%s'",
+					                 nm, cn.el, m->joint[m->coord[ci].joint].name, m->name, cn.joint);
+					goto fail;
+				}
+				if (j < 0 && !speed) note_unmapped(forjoint, sizeof forjoint, &nfj, nm);
+			}
+			if (ci >= 0) slot = speed ? &mo->scol[ci] : &mo->col[ci];
+			break;
+		case CK_ACT: case CK_FIBRE: case CK_NFIBRE:
+			if ((mi = msk_model_muscle(m, cn.el)) >= 0) slot = cn.kind == CK_ACT ? &mo->acol[mi] : &mo->lcol[mi];
+			break;
+		default: break;
 		}
-		if (dup) {
-			rc = msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1, "column '%s': %s '%s' given twice",
-			                 nm, ci >= 0 ? (speed ? "speed of" : "coordinate") : "activation of",
-			                 ci >= 0 ? m->coord[ci].name : m->mus[mi].name);
+		if (!slot) { note_unmapped(unmapped, sizeof unmapped, &nun, nm); continue; }
+		if (*slot >= 0) {
+			rc = msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1, "column '%s': %s '%s' given twice (also column %d, '%s')",
+			                 nm, ci >= 0 ? (speed ? "speed of" : "coordinate") : cn.kind == CK_ACT ? "activation of" : "fibre length of",
+			                 ci >= 0 ? m->coord[ci].name : m->mus[mi].name, *slot + 1, t->name[*slot]);
 			goto fail;
 		}
-		if (ci < 0 && mi < 0) {
-			size_t l = strlen(unmapped);
-			if (nun < 8 && l + strlen(nm) + 4 < sizeof unmapped)
-				snprintf(unmapped + l, sizeof unmapped - l, "%s'%s'", nun ? ", " : "", nm);
-			nun++;
+		*slot = c;
+		if (ci >= 0) {
+			if ((rc = unit_factor(t, c, m->coord[ci].type, speed, 0, speed ? &fs[ci] : &fq[ci], err)) < 0) goto fail;
+			anys |= speed;
+		} else if (cn.kind == CK_ACT) anya = 1;
+		else {
+			anyl = 1;
+			mo->lnorm[mi] = cn.kind == CK_NFIBRE;
+			if (mo->lnorm[mi]) fl[mi] = m->mus[mi].lopt;
+			else if (msk_unit_factor(t->unit[c], MSK_Q_LENGTH, &fl[mi])) {
+				rc = msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, c + 1, "column '%s[%s]': not a length unit", nm, t->unit[c]);
+				goto fail;
+			}
 		}
 	}
 	if (tcol < 0) { rc = msk_tab_need(t, "time", NULL, err); goto fail; }
+	/* a speed names its coordinate's value too */
+	for (k = 0; k < m->ncoord; k++)
+		if (mo->scol[k] >= 0 && mo->col[k] < 0) {
+			rc = msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, mo->scol[k] + 1,
+			                 "column '%s': a speed of '%s' without its value column ('%s' or '/jointset/%s/%s/value')",
+			                 t->name[mo->scol[k]], m->coord[k].name, m->coord[k].name, m->joint[m->coord[k].joint].name, m->coord[k].name);
+			goto fail;
+		}
 	if (nun && warn)
 		msk_msgs_add(warn, "%s:%ld: %d column%s not in the model, not used: %s%s", t->file, t->hdr_line, nun,
 		             nun > 1 ? "s" : "", unmapped, nun > 8 ? ", ..." : "");
+	if (nfj && warn)
+		msk_msgs_add(warn, "%s:%ld: %d column%s name%s a joint model '%s' lacks, mapped by the coordinate's name: %s%s", t->file,
+		             t->hdr_line, nfj, nfj > 1 ? "s" : "", nfj > 1 ? "" : "s", m->name, forjoint, nfj > 8 ? ", ..." : "");
 	if (flags & MSK_MOTION_ALL)
 		for (k = 0; k < m->ncoord; k++) {
 			const msk_coord *cd = &m->coord[k];
@@ -163,6 +272,7 @@ int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
 	if (t->nrow < 1) { rc = msk_err_set(err, MSK_EPARSE, t->file, t->hdr_line, 0, "no rows"); goto fail; }
 	if (anys && !(mo->qd = calloc(nq, sizeof *mo->qd))) { rc = msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory"); goto fail; }
 	if (anya && !(mo->act = calloc(na, sizeof *mo->act))) { rc = msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory"); goto fail; }
+	if (anyl && !(mo->lm = calloc(na, sizeof *mo->lm))) { rc = msk_err_set(err, MSK_ENOMEM, t->file, 0, 0, "out of memory"); goto fail; }
 
 	for (r = 0; r < t->nrow; r++) {
 		double *q = mo->q + (size_t)r * m->ncoord;
@@ -184,15 +294,26 @@ int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
 				mo->qd[(size_t)r * m->ncoord + k] = v * fs[k];
 			}
 		}
-		for (k = 0; mo->act && k < m->nmus; k++)
-			if (mo->acol[k] >= 0) msk_tab_num(t, r, mo->acol[k], 0, &mo->act[(size_t)r * m->nmus + k], err);
+		for (k = 0; k < m->nmus; k++) {
+			if (mo->act) {
+				double *a = &mo->act[(size_t)r * m->nmus + k];
+				if (mo->acol[k] >= 0) msk_tab_num(t, r, mo->acol[k], 0, a, err);
+			}
+			if (mo->lm) {
+				double *l = &mo->lm[(size_t)r * m->nmus + k];
+				if (mo->lcol[k] >= 0) {
+					msk_tab_num(t, r, mo->lcol[k], 0, l, err);
+					*l *= fl[k];
+				}
+			}
+		}
 		msk_model_couple(m, q);
 	}
-	free(fq); free(fs);
+	free(fq); free(fs); free(fl);
 	*out = mo;
 	return 0;
 fail:
-	free(fq); free(fs);
+	free(fq); free(fs); free(fl);
 	msk_motion_free(mo);
 	return rc;
 }

@@ -402,17 +402,10 @@ static int load(const char *path, char **joint, int nj, const double *hs_given, 
 	hs = malloc(sizeof *hs * MAXHS);
 	if (!jc || !x || !y || !hs) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	for (j = 0; j < nj; j++) {
-		const char *u;
 		double f = 1;
-		if (msk_tab_need(t, joint[j], &jc[j], &e)) { err_out(&e); goto out; }
-		u = t->unit[jc[j]];
-		if (t->format != MSK_FMT_TSV && t->in_degrees == 0) f = 180 / PI;
-		else if (!strcmp(u, "rad")) f = 180 / PI;
-		else if (*u && strcmp(u, "deg")) {
-			fprintf(stderr, PROG ": %s:%ld: column '%s[%s]' is not an angle in deg or rad\n",
-			        t->file, t->hdr_line, t->name[jc[j]], u);
-			goto out;
-		}
+		/* plain or OpenSim 4 state-path columns, units: msk_motion.h */
+		if (msk_motion_find(t, joint[j], MSK_COORD_ROT, MSK_MOTION_DEG, &jc[j], &f, &e)) { err_out(&e); goto out; }
+		f *= 180 / PI;
 		if (in_list(flip, nflip, joint[j])) f = -f;
 		if (column(t, jc[j], y + (size_t)j * (size_t)nr)) goto out;
 		for (r = 0; r < nr; r++) y[(size_t)j * (size_t)nr + (size_t)r] *= f;

@@ -19,7 +19,7 @@ awk -v OFMT=%.15g -F'\t' -v OFS='\t' 'NR == 5 { $2 = "1.2.3" } { print }' a.tsv 
 expect_fail 1 "x.tsv:5:2: column 'hip_flexion_r\[deg\]': bad number '1.2.3'" gaitfit -r a.tsv x.tsv
 # not an angle
 sed '1s/knee_angle_r\[deg\]/knee_angle_r[m]/' a.tsv > u.tsv
-expect_fail 1 "u.tsv:1: column 'knee_angle_r\[m\]' is not an angle" gaitfit -r a.tsv u.tsv
+expect_fail 1 "u.tsv:1:3: column 'knee_angle_r': unit 'm' is not one for a rotation" gaitfit -r a.tsv u.tsv
 # heel strikes outside the record, too few, decreasing time
 expect_fail 1 "heel strike 7 s is outside the record" gaitfit -r a.tsv -e 0.1,7 c.tsv
 expect_fail 2 "need at least two heel strikes" gaitfit -r a.tsv -e 0.1 c.tsv

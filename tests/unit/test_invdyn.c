@@ -383,7 +383,8 @@ static void test_motion(void)
 		near(mo->act[1 * m->nmus + mu], 0.25, 1e-15, "/forceset/<muscle>/activation read");
 		patw[0] = msk_fn_eval(&m->coord[pat].couple, 0.31, NULL, NULL);
 		near(mo->q[1 * m->ncoord + pat], patw[0], 1e-15, "the patella coupled to knee_angle_r set from it");
-		ok(w.n == 1 && strstr(w.line[0], "fiber_length"), "the unmapped column is reported: %s", w.n ? w.line[0] : "(none)");
+		ok(mo->lm && mo->lcol[mu] == 5 && fabs(mo->lm[1 * m->nmus + mu] - 0.1) < 1e-15, "/forceset/<muscle>/fiber_length read (m)");
+		ok(w.n == 0, "nothing unmapped: %s", w.n ? w.line[0] : "(none)");
 	}
 	msk_motion_free(mo); mo = NULL; msk_msgs_clear(&w);
 	rc = msk_motion_read(path, m, MSK_MOTION_ALL, &mo, NULL, &err);
