@@ -318,6 +318,21 @@ fail:
 	return rc;
 }
 
+void msk_motion_state(const msk_motion *mo, const msk_model *m, long r, double *q, double *qd, double *a, double *lm)
+{
+	int k;
+	if (r < 0 || r >= mo->n) return;
+	for (k = 0; k < mo->ncoord; k++) {
+		if (q && mo->col[k] >= 0) q[k] = mo->q[(size_t)r * mo->ncoord + k];
+		if (qd && mo->qd && mo->scol[k] >= 0) qd[k] = mo->qd[(size_t)r * mo->ncoord + k];
+	}
+	if (q) msk_model_couple(m, q);
+	for (k = 0; k < mo->nmus; k++) {
+		if (a && mo->act && mo->acol[k] >= 0) a[k] = mo->act[(size_t)r * mo->nmus + k];
+		if (lm && mo->lm && mo->lcol[k] >= 0) lm[k] = mo->lm[(size_t)r * mo->nmus + k];
+	}
+}
+
 int msk_motion_read(const char *path, const msk_model *m, int flags,
                     msk_motion **out, msk_msgs *warn, msk_err *err)
 {

@@ -68,6 +68,11 @@ int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
 int msk_motion_read(const char *path, const msk_model *m, int flags,
                     msk_motion **out, msk_msgs *warn, msk_err *err);
 void msk_motion_free(msk_motion *mo);
+/* The state of frame r into the arrays given (each may be NULL): q[ncoord]
+ * and qd[ncoord] where the table has the coordinate's value / speed (the
+ * coupled coordinates recomputed), a[nmus] and lm[nmus] where it has the
+ * muscle's activation / fibre length; other entries are left as they are. */
+void msk_motion_state(const msk_motion *mo, const msk_model *m, long r, double *q, double *qd, double *a, double *lm);
 /* Negate coordinate c in every frame (value and speed; a model whose sign
  * convention differs: gait2392's knee_angle is negative in flexion) and
  * recompute the coordinates coupled to it.  0 or MSK_EINVAL (coupled c). */

@@ -162,6 +162,12 @@ void msk_sim_input_at(double t, double ta, const double *ua, double span, const 
 /* Set excitations, activations = clip(u) and fibres in static equilibrium at
  * the current posture (the start of a run).  0 or MSK_E*. */
 int msk_sim_start(msk_sim *s, const double *u, msk_err *err);
+/* The same from a given muscle state (an OpenSim states file, simulate -I):
+ * activations a[nmus] (NaN or a NULL array: clip(u)) in [amin, 1], fibre
+ * lengths lm[nmus] in m (NaN or NULL: static equilibrium; ignored with
+ * rigid tendons) in (0, 10 lopt).  0, MSK_ERANGE naming the muscle, or
+ * MSK_E*. */
+int msk_sim_start_state(msk_sim *s, const double *u, const double *a, const double *lm, msk_err *err);
 
 /* Advance one step.  0, or MSK_EDIVERGE (NaN, absurd speed, runaway energy,
  * muscle state failure: err->msg names the time and the element), or another

@@ -268,6 +268,12 @@ void msk_sim_set_excitation(msk_sim *s, const double *u)
 	}
 }
 
+static int eval_start(msk_sim *s, const void *unused, msk_err *err)
+{
+	(void)unused;
+	return eval_forces(s, 1, err);
+}
+
 static int sim_start(msk_sim *s, const void *u, msk_err *err)
 {
 	int i;
@@ -281,6 +287,27 @@ int msk_sim_start(msk_sim *s, const double *u, msk_err *err)
 {
 	if (s->broken) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "the simulation failed earlier and is not valid");
 	return ode_guarded(sim_start, s, u, err);
+}
+
+int msk_sim_start_state(msk_sim *s, const double *u, const double *a, const double *lm, msk_err *err)
+{
+	const msk_model *m = s->m;
+	int i, rc;
+	if (s->broken) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "the simulation failed earlier and is not valid");
+	for (i = 0; i < m->nmus; i++) {
+		if (a && isfinite(a[i]) && (a[i] < m->mus[i].amin - 1e-12 || a[i] > 1))
+			return msk_err_set(err, MSK_ERANGE, "", 0, 0, "muscle %s: initial activation %.10g is outside [%g, 1]", m->mus[i].name, a[i], m->mus[i].amin);
+		if (lm && isfinite(lm[i]) && !(lm[i] > 0 && lm[i] < 10 * m->mus[i].lopt))
+			return msk_err_set(err, MSK_ERANGE, "", 0, 0, "muscle %s: initial fibre length %.10g m is outside (0, 10 lopt)", m->mus[i].name, lm[i]);
+		if (a && !isnan(a[i]) && !isfinite(a[i])) return msk_err_set(err, MSK_ERANGE, "", 0, 0, "muscle %s: initial activation is not finite", m->mus[i].name);
+	}
+	s->nstep = 0;
+	msk_sim_set_excitation(s, u);
+	for (i = 0; i < m->nmus; i++) s->a[i] = a && isfinite(a[i]) ? a[i] : msk_act_clip(&m->mus[i], s->u[i]);
+	s->lm_start = s->o.rigid_tendon ? NULL : lm;
+	rc = ode_guarded(eval_start, s, NULL, err);
+	s->lm_start = NULL;
+	return rc;
 }
 
 static int check(msk_sim *s, msk_err *err)

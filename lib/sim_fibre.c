@@ -124,6 +124,11 @@ int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 	if (s->o.rigid_tendon) {
 		rc = msk_mtu_rigid(mu, s->lmt[i], s->vmt[i], s->a[i], &o);
 		if (!rc) s->lm[i] = o.lm;
+	} else if (init && s->lm_start && isfinite(s->lm_start[i])) {
+		double dlm;
+		s->lm[i] = s->lm_start[i];
+		rc = msk_mtu_deriv(mu, s->lmt[i], s->vmt[i], s->a[i], s->lm[i], &dlm, &o);
+		s->vm[i] = 0;
 	} else if (init) {
 		rc = msk_mtu_equilibrium(mu, s->lmt[i], s->a[i], &o);
 		if (!rc) s->lm[i] = o.lm;

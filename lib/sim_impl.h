@@ -72,6 +72,7 @@ struct msk_sim {
 	msk_pose *P, *Pa, *Pb;           /* poses at q, q +- eps qd */
 	/* muscles */
 	double *u, *a, *lm, *lmt, *vmt, *ft;
+	const double *lm_start; /* during msk_sim_start_state: given fibre lengths (NaN: equilibrium) */
 	double *vm;                      /* fibre velocity of the last step (Newton's start) */
 	double *ll, *lv, *lf;            /* ligaments: length, speed, force */
 	msk_path *mp, *lp;               /* paths of the current state */

@@ -2,7 +2,7 @@
  * simulate -- muscle-driven forward dynamics of the model on ODE.
  *
  *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuvq] [-j DAMP]
- *                         [-p C=V,...] [-w C=V,...] [-K C,...] [-s LIST] [-l URL] [-L URL]
+ *                         [-p C=V,...] [-w C=V,...] [-K C,...] [-I FILE] [-s LIST] [-l URL] [-L URL]
  *                         [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]
  *
  * Reads muscle excitations (TSV/.sto: time[s], <muscle>.excitation, one per
@@ -34,6 +34,7 @@
 #define DT_OUT 0.01     /* output interval the default -d is nearest to, s */
 
 struct opts {
+	const char *init;       /* -I FILE: initial state from a states table */
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
 	double tend, step, dt, damp;
 	int free_pelvis, zero, rigid, realtime, flush, verbose, quiet, no_passive, exact, fast, step_set, dt_set;
@@ -80,6 +81,9 @@ static void help(void)
 	      "  -p C=V,..  initial coordinates C at V degrees (metres) [model defaults]\n"
 	      "  -w C=V,..  initial speeds of coordinates C, V deg/s (m/s) [0]\n"
 	      "  -K C,...   lock coordinates C at their initial values (-p or default) [none]\n"
+	      "  -I FILE    initial state from the first row of FILE: coordinates, speeds,\n"
+	      "             activations, fibre lengths (msk or OpenSim 3/4 columns, e.g. a\n"
+	      "             Moco states file); -p and -w still win [defaults, equilibrium]\n"
 	      "             (the input's '## msk-state:' lines give -k, -d, -p, -w, -K defaults;\n"
 	      "             gaitfit -F writes them; options given here win)\n"
 	      "  -s LIST    output only the columns whose names start with one of the\n"
@@ -144,7 +148,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->damp = -1;
 	o->chan_in = "MSK_EXCITATION";
 	o->chan_out = "MSK_STATE";
-	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:s:l:c:L:C:o:G:U:E:FzrRPxfuvqhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:I:s:l:c:L:C:o:G:U:E:FzrRPxfuvqhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
@@ -156,6 +160,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'f': o->fast = 1; break;
 		case 'p': o->pose = optarg; break;
 		case 'w': o->speeds = optarg; break;
+		case 'I': o->init = optarg; break;
 		case 'K': o->lock = optarg; break;
 		case 's': o->sel = optarg; break;
 		case 'l': o->lcm_in = optarg; break;
@@ -659,6 +664,8 @@ int main(int argc, char **argv)
 	ocol *cols = NULL;
 	int ncols = 0, rc, ret = 1, opened = 0, i, fmt = MSK_FMT_TSV;
 	char *klock = NULL;
+	double *a0 = NULL, *lm0 = NULL;
+	msk_motion *imo = NULL;
 	double *q0 = NULL, *qd0 = NULL, *u = NULL, *row = NULL, t0 = 0, start;
 	long n = 0, nstep = -1, per = 1;
 	lcm_t *lout = NULL;
@@ -716,10 +723,21 @@ int main(int argc, char **argv)
 		}
 	}
 	if (st.pose && (rc = tool_pose(m, st.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = 1; goto out; }
+	if (o.init) {
+		/* -I: the first row of a states table (msk_motion.h: plain or OpenSim 4 columns) */
+		msk_msgs w = { 0 };
+		if (!(a0 = malloc(sizeof(double) * ((size_t)m->nmus + 1))) || !(lm0 = malloc(sizeof(double) * ((size_t)m->nmus + 1)))) goto out;
+		for (i = 0; i < m->nmus; i++) a0[i] = lm0[i] = NAN;
+		rc = msk_motion_read(o.init, m, 0, &imo, &w, &err);
+		tool_warnings(&w);
+		if (rc) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": -I %s\n", buf); goto out; }
+		msk_motion_state(imo, m, 0, q0, NULL, a0, lm0);
+	}
 	if (o.pose && (rc = tool_pose(m, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
 	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
 	if (st.speeds && (rc = tool_pose(m, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
+	if (imo) msk_motion_state(imo, m, 0, NULL, qd0, NULL, NULL);
 	if (o.speeds && (rc = tool_pose(m, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
 
 	/* input */
@@ -762,7 +780,7 @@ int main(int argc, char **argv)
 		so.surr = surr;
 		if (o.verbose) fprintf(stderr, PROG ": fitted paths %s in %.3f s\n", what[cst], wall() - t1);
 	}
-	if ((rc = msk_sim_new(m, &so, &s, &err)) || (rc = msk_sim_start(s, u, &err))) {
+	if ((rc = msk_sim_new(m, &so, &s, &err)) || (rc = msk_sim_start_state(s, u, a0, lm0, &err))) {
 		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
 	}
 	if (o.lcm_tau) {
@@ -800,6 +818,7 @@ int main(int argc, char **argv)
 		if (o.pose && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -p %s", o.pose);
 		if (o.speeds && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -w %s", o.speeds);
 		if (o.lock && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -K %s", o.lock);
+		if (o.init && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -I %s", o.init);
 		if (o.scene && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -G %s", o.scene);
 		if (o.act && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -U %s", o.act);
 		if (o.lcm_tau && L < sizeof dj) snprintf(dj + L, sizeof dj - L, " -E %s", o.lcm_tau);
@@ -914,6 +933,7 @@ out:
 	free(in.tsel); free(in.ltau); free(tau);
 	msk_rd_free(in.rd);
 	free(in.map); free(in.row); free(in.u0); free(in.u1); free(in.lu);
+	free(a0); free(lm0); msk_motion_free(imo);
 	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
 	msk_sim_free(s);
 	msk_scene_free(scene);
