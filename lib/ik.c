@@ -393,65 +393,13 @@ int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int
 int msk_ik_motion_read(const msk_model *m, const char *path, long *nrow, double **time, double **q,
                        int *nskip, msk_err *err)
 {
-	FILE *fp = strcmp(path, "-") ? fopen(path, "r") : stdin;
-	msk_rd *r = NULL;
-	int nc, i, rc, tcol = -1, *map = NULL;
-	double *fac = NULL, *row = NULL, *T = NULL, *Q = NULL;
-	long n = 0, cap = 0;
+	/* the one reading of kinematics columns (msk_motion.h) */
+	msk_motion *mo = NULL;
+	int rc;
 	*nrow = 0; *time = NULL; *q = NULL; *nskip = 0;
-	if (!fp) return msk_err_set(err, MSK_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
-	if ((rc = msk_rd_open(fp, path, &r, err))) goto out;
-	nc = msk_rd_ncol(r);
-	map = malloc(sizeof *map * (size_t)nc);
-	fac = malloc(sizeof *fac * (size_t)nc);
-	row = malloc(sizeof *row * (size_t)nc);
-	if (!map || !fac || !row) { rc = MSK_ENOMEM; goto out; }
-	for (i = 0; i < nc; i++) {
-		const char *nm = msk_rd_name(r, i), *u = msk_rd_unit(r, i);
-		int c = msk_model_coord(m, nm);
-		map[i] = c; fac[i] = 1;
-		if (!strcmp(nm, "time")) { tcol = i; map[i] = -1; if (u[0] && strcmp(u, "s")) { rc = msk_err_set(err, MSK_EPARSE, path, 0, i + 1, "column 'time': unit '%s' (s)", u); goto out; } continue; }
-		if (c < 0) { (*nskip)++; continue; }
-		if (m->coord[c].type == MSK_COORD_ROT) {
-			if (!strcmp(u, "deg") || (!u[0] && msk_rd_in_degrees(r) == 1)) fac[i] = 3.14159265358979323846 / 180;
-			else if (!strcmp(u, "rad") || (!u[0] && msk_rd_in_degrees(r) == 0)) fac[i] = 1;
-			else { rc = msk_err_set(err, MSK_EPARSE, path, 0, i + 1, "column '%s': unit '%s' (deg or rad)", nm, u); goto out; }
-		} else {
-			if (!u[0] || !strcmp(u, "m")) fac[i] = 1;
-			else if (!strcmp(u, "cm")) fac[i] = 0.01;
-			else if (!strcmp(u, "mm")) fac[i] = 0.001;
-			else { rc = msk_err_set(err, MSK_EPARSE, path, 0, i + 1, "column '%s': unit '%s' (m, cm or mm)", nm, u); goto out; }
-		}
-	}
-	if (tcol < 0) { rc = msk_err_set(err, MSK_EPARSE, path, 0, 0, "no 'time' column"); goto out; }
-	while ((rc = msk_rd_next(r, row, err)) == 1) {
-		if (n == cap) {
-			long nc2 = cap ? 2 * cap : 256;
-			double *nt = realloc(T, sizeof *T * (size_t)nc2), *nq;
-			if (!nt) { rc = MSK_ENOMEM; goto out; }
-			T = nt;
-			nq = realloc(Q, sizeof *Q * (size_t)nc2 * (size_t)(m->ncoord ? m->ncoord : 1));
-			if (!nq) { rc = MSK_ENOMEM; goto out; }
-			Q = nq;
-			cap = nc2;
-		}
-		T[n] = row[tcol];
-		if (!isfinite(T[n]) || (n && !(T[n] > T[n - 1]))) { rc = msk_err_set(err, MSK_EPARSE, path, msk_rd_line(r), tcol + 1, "time must increase and be finite"); goto out; }
-		msk_model_default_q(m, Q + (size_t)n * (size_t)m->ncoord);
-		for (i = 0; i < nc; i++) {
-			if (map[i] < 0) continue;
-			if (!isfinite(row[i])) { rc = msk_err_set(err, MSK_EPARSE, path, msk_rd_line(r), i + 1, "column '%s': NaN or infinite", msk_rd_name(r, i)); goto out; }
-			Q[(size_t)n * (size_t)m->ncoord + (size_t)map[i]] = row[i] * fac[i];
-		}
-		msk_model_couple(m, Q + (size_t)n * (size_t)m->ncoord);
-		n++;
-	}
-	if (rc < 0) goto out;
-	rc = 0;
-	*nrow = n; *time = T; *q = Q; T = Q = NULL;
-out:
-	msk_rd_free(r);
-	if (fp != stdin) fclose(fp);
-	free(map); free(fac); free(row); free(T); free(Q);
-	return rc;
+	if ((rc = msk_motion_read(path, m, 0, &mo, NULL, err)) < 0) return rc;
+	*nrow = mo->n; *time = mo->t; *q = mo->q; *nskip = mo->nunmapped;
+	mo->t = mo->q = NULL;
+	msk_motion_free(mo);
+	return 0;
 }

@@ -254,6 +254,7 @@ int msk_motion_from_tab(const msk_tab *t, const msk_model *m, int flags,
 			                 t->name[mo->scol[k]], m->coord[k].name, m->coord[k].name, m->joint[m->coord[k].joint].name, m->coord[k].name);
 			goto fail;
 		}
+	mo->nunmapped = nun;
 	if (nun && warn)
 		msk_msgs_add(warn, "%s:%ld: %d column%s not in the model, not used: %s%s", t->file, t->hdr_line, nun,
 		             nun > 1 ? "s" : "", unmapped, nun > 8 ? ", ..." : "");

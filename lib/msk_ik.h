@@ -105,9 +105,10 @@ int msk_ik_setup_read(const char *path, msk_ik_setup **out, msk_err *err);
 void msk_ik_setup_free(msk_ik_setup *s);
 
 /* A motion of model m from a table (TSV with units, or .mot/.sto with
- * inDegrees): a time column and any of the model's coordinates by name
- * (rotations in deg or rad, translations in m, cm or mm; a .mot/.sto column
- * without unit follows inDegrees).  Coordinates the table lacks keep their
+ * inDegrees): a time column and any of the model's coordinates, read by
+ * msk_motion_read (plain names or OpenSim 4 state paths; rotations in deg or
+ * rad, translations in m, cm or mm; a .mot/.sto column without unit follows
+ * inDegrees).  Coordinates the table lacks keep their
  * default; coupled ones follow.  *time[nrow], *q[nrow * ncoord] (caller
  * frees).  Columns that are not coordinates are counted in *nskip.  0 or
  * MSK_E* with file:line:col. */

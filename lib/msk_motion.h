@@ -43,6 +43,7 @@ typedef struct msk_motion {
 	int *lcol;              /* [nmus] column of each fibre length, -1 none */
 	char *lnorm;            /* [nmus] 1: that column is normalised by lopt */
 	long *line;             /* [n] source line of each frame */
+	int nunmapped;          /* columns that map to nothing (listed in warn) */
 	char file[256];
 } msk_motion;
 
