@@ -380,8 +380,7 @@ int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int
 			double v;
 			k = msk_model_coord(m, t[i].name);
 			if (k < 0) { nu++; msk_msgs_add(unknown, "%s:%ld: coordinate task '%s': the model has no such coordinate", file, t[i].line, t[i].name); continue; }
-			if (t[i].value_type == 2)
-				return msk_err_set(err, MSK_EUNSUP, file, t[i].line, 0, "coordinate task '%s': value_type from_file is not supported (give manual_value or default_value)", t[i].name);
+			/* from_file: the default until msk_ik_cfile_set gives the frame's value */
 			v = t[i].value_type == 1 ? t[i].value : m->coord[k].def;
 			if (msk_ik_set_coord(ik, k, t[i].weight, v))
 				return msk_err_set(err, MSK_EINVAL, file, t[i].line, 0, "coordinate task '%s': bad weight or value", t[i].name);
@@ -401,5 +400,88 @@ int msk_ik_motion_read(const msk_model *m, const char *path, long *nrow, double 
 	*nrow = mo->n; *time = mo->t; *q = mo->q; *nskip = mo->nunmapped;
 	mo->t = mo->q = NULL;
 	msk_motion_free(mo);
+	return 0;
+}
+
+/* ---- from_file coordinate tasks ---- */
+struct msk_ik_cfile {
+	int n;
+	int *coord;
+	double *w;
+	double t0, t1;
+	msk_invdyn_spline **sp;
+	char file[256];
+};
+
+void msk_ik_cfile_free(msk_ik_cfile *cf)
+{
+	int i;
+	if (!cf) return;
+	for (i = 0; i < cf->n; i++) msk_invdyn_spline_free(cf->sp[i]);
+	free(cf->sp); free(cf->coord); free(cf->w);
+	free(cf);
+}
+
+int msk_ik_cfile_new(const msk_model *m, const char *path, const msk_ik_task *t, int n, const char *setup,
+                     msk_ik_cfile **out, msk_err *err)
+{
+	msk_motion *mo = NULL;
+	msk_ik_cfile *cf;
+	double *y = NULL;
+	int i, k, rc = 0, nf = 0;
+	long r;
+	*out = NULL;
+	for (i = 0; i < n; i++) nf += t[i].apply && t[i].coord && t[i].value_type == 2 && msk_model_coord(m, t[i].name) >= 0;
+	if (!nf) return 0;
+	if (!path || !*path) {
+		for (i = 0; i < n && !(t[i].apply && t[i].coord && t[i].value_type == 2); i++) {}
+		return msk_err_set(err, MSK_ENOTFOUND, setup, t[i].line, 0,
+		                   "coordinate task '%s': value_type from_file, but the set-up names no <coordinate_file>", t[i].name);
+	}
+	if ((rc = msk_motion_read(path, m, 0, &mo, NULL, err)) < 0) return rc;
+	if (!(cf = calloc(1, sizeof *cf)) || !(cf->coord = calloc((size_t)nf, sizeof *cf->coord)) ||
+	    !(cf->w = calloc((size_t)nf, sizeof *cf->w)) || !(cf->sp = calloc((size_t)nf, sizeof *cf->sp)) ||
+	    !(y = malloc(sizeof *y * (size_t)mo->n))) {
+		rc = msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory");
+		goto fail;
+	}
+	snprintf(cf->file, sizeof cf->file, "%s", mo->file);
+	cf->t0 = mo->t[0]; cf->t1 = mo->t[mo->n - 1];
+	for (i = 0; i < n; i++) {
+		if (!(t[i].apply && t[i].coord && t[i].value_type == 2) || (k = msk_model_coord(m, t[i].name)) < 0) continue;
+		if (mo->col[k] < 0) {
+			rc = msk_err_set(err, MSK_ENOTFOUND, setup, t[i].line, 0, "coordinate task '%s': value_type from_file, but %s has no column '%s'",
+			                 t[i].name, mo->file, t[i].name);
+			goto fail;
+		}
+		for (r = 0; r < mo->n; r++) y[r] = mo->q[(size_t)r * (size_t)m->ncoord + (size_t)k];
+		cf->coord[cf->n] = k;
+		cf->w[cf->n] = t[i].weight;
+		if (msk_invdyn_spline_new((int)mo->n, mo->t, y, &cf->sp[cf->n])) {
+			rc = msk_err_set(err, MSK_EINVAL, mo->file, 0, mo->col[k] + 1, "column '%s': cannot spline it (%ld rows)", t[i].name, mo->n);
+			goto fail;
+		}
+		cf->n++;
+	}
+	free(y);
+	msk_motion_free(mo);
+	*out = cf;
+	return 0;
+fail:
+	free(y);
+	msk_motion_free(mo);
+	msk_ik_cfile_free(cf);
+	return rc;
+}
+
+int msk_ik_cfile_set(msk_ik *ik, const msk_ik_cfile *cf, double t, msk_err *err)
+{
+	int i;
+	if (!cf) return 0;
+	if (t < cf->t0 - 1e-9 || t > cf->t1 + 1e-9)
+		return msk_err_set(err, MSK_ERANGE, cf->file, 0, 0, "time %g s is outside the coordinate file's %g..%g s", t, cf->t0, cf->t1);
+	for (i = 0; i < cf->n; i++)
+		if (msk_ik_set_coord(ik, cf->coord[i], cf->w[i], msk_invdyn_spline_eval(cf->sp[i], t, NULL, NULL)))
+			return msk_err_set(err, MSK_EINVAL, cf->file, 0, 0, "bad coordinate value at %g s", t);
 	return 0;
 }

@@ -119,9 +119,25 @@ int msk_ik_motion_read(const msk_model *m, const char *path, long *nrow, double 
  * applied IKMarkerTask's weight; IKCoordinateTasks with their value
  * (default_value: the coordinate's default).  A task that names a marker or
  * coordinate the model lacks goes to unknown (one line each, with the
- * set-up's file:line) and is ignored; from_file tasks fail with MSK_EUNSUP.
+ * set-up's file:line) and is ignored; from_file tasks get their weight and,
+ * until msk_ik_cfile_set gives each frame its value, the default.
  * Returns the number of unknown names, or a negative MSK_E*. */
 int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int n, const char *file,
                        msk_msgs *unknown, msk_err *err);
+
+/* from_file coordinate tasks.  OpenSim's InverseKinematicsTool takes their
+ * values from its <coordinate_file> through a GCVSplineSet of degree 5 with
+ * zero error variance: the natural quintic interpolating spline
+ * (msk_invdyn_spline), evaluated at each frame's time.  msk_ik_cfile_new
+ * reads path (msk_motion_read: units, inDegrees, state paths) for the
+ * applied from_file tasks of t[n] (setup: the set-up's file, for messages);
+ * *out is NULL when there are none.  MSK_ENOTFOUND (file:line of the task)
+ * when path is empty or lacks a task's coordinate.  msk_ik_cfile_set sets
+ * those tasks on ik at time t: 0, or MSK_ERANGE outside the file's span. */
+typedef struct msk_ik_cfile msk_ik_cfile;
+int msk_ik_cfile_new(const msk_model *m, const char *path, const msk_ik_task *t, int n, const char *setup,
+                     msk_ik_cfile **out, msk_err *err);
+int msk_ik_cfile_set(msk_ik *ik, const msk_ik_cfile *cf, double t, msk_err *err);
+void msk_ik_cfile_free(msk_ik_cfile *cf);
 
 #endif

@@ -160,7 +160,8 @@ int main(int argc, char **argv)
 	msk_afile af, ae;
 	FILE *out = stdout, *ef = NULL;
 	msk_wr *wr = NULL;
-	char mpath[1024], tpath[1024], opath[1024];
+	char mpath[1024], tpath[1024], opath[1024], cpath[1024];
+	msk_ik_cfile *cf = NULL;
 	const char **names = NULL;
 	char (*lab)[MSK_NAME + 8] = NULL;
 	double *q = NULL, *x = NULL, *row = NULL, *e = NULL, t0 = -INFINITY, t1 = INFINITY, *tinit = NULL, *qinit = NULL;
@@ -220,6 +221,10 @@ int main(int argc, char **argv)
 				fprintf(stderr, PROG ": %d task(s) name what the model lacks (-a ignores them)\n", rc);
 				goto done;
 			}
+			/* from_file tasks: the set-up's <coordinate_file> */
+			cpath[0] = 0;
+			if (su && su->coordinate_file[0]) tool_relpath(o.setup, su->coordinate_file, cpath, sizeof cpath);
+			if (msk_ik_cfile_new(m, cpath, ts->task, ts->ntask, ts->file, &cf, &err)) { tool_err(&err); goto done; }
 		}
 	}
 	trc_of = malloc(sizeof *trc_of * (size_t)m->nmark);
@@ -287,6 +292,7 @@ int main(int argc, char **argv)
 			memcpy(q, qinit + (size_t)a * (size_t)m->ncoord, sizeof *q * (size_t)m->ncoord);
 		}
 		msk_ik_targets(m, trc, trc_of, f, x);
+		if (msk_ik_cfile_set(ik, cf, trc->time[f], &err)) { tool_err(&err); goto done; }
 		rc = msk_ik_solve(ik, x, q, e, &fr);
 		nfr++;
 		if (rc == MSK_EINVAL) {
@@ -357,6 +363,7 @@ done:
 	msk_model_free(m);
 	msk_ik_setup_free(su);
 	msk_ik_setup_free(tk);
+	msk_ik_cfile_free(cf);
 	free(trc_of); free(names); free(lab); free(row); free(q); free(x); free(e); free(tinit); free(qinit);
 	return status;
 }
