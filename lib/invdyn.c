@@ -28,6 +28,8 @@ int msk_invdyn_free_root(const msk_model *m, msk_model **out, msk_err *err)
 		if (msk_model_add_body(s, &m->body[b]) < 0) goto nomem;
 	for (c = 0; c < m->ncoord; c++)
 		if (msk_model_add_coord(s, &m->coord[c]) < 0) goto nomem;
+	for (k = 0; k < m->nmark; k++)
+		if (msk_model_add_marker(s, &m->mark[k]) < 0) goto nomem;
 	for (j = 0; j < m->njoint; j++) {
 		const msk_joint *jt = &m->joint[j];
 		int has = 0;

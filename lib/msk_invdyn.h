@@ -20,7 +20,8 @@
 #ifndef MSK_INVDYN_H
 #define MSK_INVDYN_H
 
-/* A skeleton copy of m (bodies, joints, coordinates; no muscles) in which a
+/* A skeleton copy of m (bodies, joints, coordinates, markers; no muscles:
+ * what inverse dynamics and marker IK need) in which a
  * root joint from ground that has no coordinate (a weld: the default
  * model's pelvis) becomes a 6-DoF joint with the coordinates
  * <body>_tilt, _list, _rotation (z, x, y body-fixed, as OpenSim's

@@ -26,14 +26,14 @@
 
 struct opts {
 	const char *model, *setup, *tasks, *range, *out, *errfile, *trc, *gen, *init;
-	int maxit, allow, flush, quiet, verbose;
+	int maxit, allow, flush, quiet, verbose, free_root;
 };
 
 static void usage(FILE *fp)
 {
 	fputs("usage: markerik [-m MODEL] [-s SETUP.xml] [-k TASKS.xml] [-r T0:T1] [-o OUT]\n"
-	      "                [-e ERRORS.tsv] [-i MOTION] [-n ITER] [-a] [-u] [-q] [-v] [FILE.trc]\n"
-	      "       markerik -G MOTION [-m MODEL] [-o OUT.trc]\n", fp);
+	      "                [-e ERRORS.tsv] [-i MOTION] [-n ITER] [-F] [-a] [-u] [-q] [-v] [FILE.trc]\n"
+	      "       markerik -G MOTION [-m MODEL] [-F] [-o OUT.trc]\n", fp);
 }
 
 static void help(void)
@@ -58,6 +58,10 @@ static void help(void)
 	      "  -n ITER    iterations per frame at most, 0..100000 [100]\n"
 	      "  -G MOTION  generate: write the model's markers along MOTION (.mot/.sto/TSV) as a\n"
 	      "             .trc (mm) and exit\n"
+	      "  -F         free pelvis: the model's root weld to ground (the default model's\n"
+	      "             ground_pelvis) becomes a 6-DoF joint, pelvis_tilt, _list, _rotation\n"
+	      "             (deg), _tx, _ty, _tz (m), for trials that move through the room\n"
+	      "             [the model as it is: pelvis fixed]\n"
 	      "  -a         allow tasks on markers or coordinates the model lacks (listed, ignored)\n"
 	      "  -u  flush every row;  -q  quiet (no summary);  -v  verbose (every frame's errors)\n"
 	      "  -h  help;  -V  version\n\n"
@@ -71,7 +75,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	char *end;
 	memset(o, 0, sizeof *o);
 	o->maxit = 100;
-	while ((ch = getopt(argc, argv, "m:s:k:r:o:e:n:i:G:auqvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:s:k:r:o:e:n:i:G:FauqvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 's': o->setup = optarg; break;
@@ -90,6 +94,7 @@ static int parse(int argc, char **argv, struct opts *o)
 				return 2;
 			}
 			break;
+		case 'F': o->free_root = 1; break;
 		case 'a': o->allow = 1; break;
 		case 'u': o->flush = 1; break;
 		case 'q': o->quiet = 1; break;
@@ -110,6 +115,18 @@ static int ends(const char *s, const char *e)
 	return a >= b && !strcmp(s + a - b, e);
 }
 
+/* The model at path; with -F its welded root made free (msk_invdyn_free_root). */
+static int open_model(const struct opts *o, const char *path, msk_model **m, msk_err *err)
+{
+	msk_model *f = NULL;
+	int rc;
+	if ((rc = msk_model_open(path, m, err)) || !o->free_root) return rc;
+	if ((rc = msk_invdyn_free_root(*m, &f, err))) return rc;
+	msk_model_free(*m);
+	*m = f;
+	return 0;
+}
+
 /* -G: the model's markers along a motion, as a .trc */
 static int generate(const struct opts *o)
 {
@@ -121,7 +138,7 @@ static int generate(const struct opts *o)
 	long n, f;
 	int nskip, k, status = 1, rc;
 	FILE *out = stdout;
-	if (msk_model_open(o->model ? o->model : "default", &m, &err)) { tool_err(&err); return 1; }
+	if (open_model(o, o->model ? o->model : "default", &m, &err)) { tool_err(&err); return 1; }
 	if (!m->nmark) { fprintf(stderr, PROG ": the model has no markers\n"); goto done; }
 	if (msk_ik_motion_read(m, o->gen, &n, &t, &q, &nskip, &err)) { tool_err(&err); goto done; }
 	if (n < 1) { fprintf(stderr, PROG ": %s: no rows\n", o->gen); goto done; }
@@ -182,7 +199,7 @@ int main(int argc, char **argv)
 	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
 	else if (su && su->model_file[0]) tool_relpath(o.setup, su->model_file, mpath, sizeof mpath);
 	else snprintf(mpath, sizeof mpath, "default");
-	if (msk_model_open(mpath, &m, &err)) { tool_err(&err); goto done; }
+	if (open_model(&o, mpath, &m, &err)) { tool_err(&err); goto done; }
 	if (!m->nmark) { fprintf(stderr, PROG ": %s: the model has no markers\n", mpath); goto done; }
 	/* marker file */
 	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
