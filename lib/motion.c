@@ -127,7 +127,8 @@ int msk_motion_find(const msk_tab *t, const char *coord, int type, int flags, in
 	*si = 1;
 	for (c = 0; c < t->ncol; c++) {
 		classify(t->name[c], &cn);
-		if (strcmp(cn.el, coord)) continue;
+		if (!strcmp(t->name[c], coord)) cn.kind = CK_PLAIN;   /* asked by its whole name ("x.speed") */
+		else if (strcmp(cn.el, coord)) continue;
 		if (cn.kind == CK_BADJ) return bad_state(t, c, err);
 		if (cn.kind == CK_SPEED) { if (sc < 0) sc = c; continue; }
 		if (cn.kind != CK_PLAIN && cn.kind != CK_VALUE) continue;
