@@ -380,8 +380,7 @@ int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int
 			double v;
 			k = msk_model_coord(m, t[i].name);
 			if (k < 0) { nu++; msk_msgs_add(unknown, "%s:%ld: coordinate task '%s': the model has no such coordinate", file, t[i].line, t[i].name); continue; }
-			if (t[i].value_type == 2)
-				return msk_err_set(err, MSK_EUNSUP, file, t[i].line, 0, "coordinate task '%s': value_type from_file is not supported (give manual_value or default_value)", t[i].name);
+			/* from_file: the default until msk_ik_cfile_set gives the frame's value */
 			v = t[i].value_type == 1 ? t[i].value : m->coord[k].def;
 			if (msk_ik_set_coord(ik, k, t[i].weight, v))
 				return msk_err_set(err, MSK_EINVAL, file, t[i].line, 0, "coordinate task '%s': bad weight or value", t[i].name);
@@ -393,65 +392,96 @@ int msk_ik_apply_tasks(msk_ik *ik, const msk_model *m, const msk_ik_task *t, int
 int msk_ik_motion_read(const msk_model *m, const char *path, long *nrow, double **time, double **q,
                        int *nskip, msk_err *err)
 {
-	FILE *fp = strcmp(path, "-") ? fopen(path, "r") : stdin;
-	msk_rd *r = NULL;
-	int nc, i, rc, tcol = -1, *map = NULL;
-	double *fac = NULL, *row = NULL, *T = NULL, *Q = NULL;
-	long n = 0, cap = 0;
+	/* the one reading of kinematics columns (msk_motion.h) */
+	msk_motion *mo = NULL;
+	int rc;
 	*nrow = 0; *time = NULL; *q = NULL; *nskip = 0;
-	if (!fp) return msk_err_set(err, MSK_EIO, path, 0, 0, "cannot open: %s", strerror(errno));
-	if ((rc = msk_rd_open(fp, path, &r, err))) goto out;
-	nc = msk_rd_ncol(r);
-	map = malloc(sizeof *map * (size_t)nc);
-	fac = malloc(sizeof *fac * (size_t)nc);
-	row = malloc(sizeof *row * (size_t)nc);
-	if (!map || !fac || !row) { rc = MSK_ENOMEM; goto out; }
-	for (i = 0; i < nc; i++) {
-		const char *nm = msk_rd_name(r, i), *u = msk_rd_unit(r, i);
-		int c = msk_model_coord(m, nm);
-		map[i] = c; fac[i] = 1;
-		if (!strcmp(nm, "time")) { tcol = i; map[i] = -1; if (u[0] && strcmp(u, "s")) { rc = msk_err_set(err, MSK_EPARSE, path, 0, i + 1, "column 'time': unit '%s' (s)", u); goto out; } continue; }
-		if (c < 0) { (*nskip)++; continue; }
-		if (m->coord[c].type == MSK_COORD_ROT) {
-			if (!strcmp(u, "deg") || (!u[0] && msk_rd_in_degrees(r) == 1)) fac[i] = 3.14159265358979323846 / 180;
-			else if (!strcmp(u, "rad") || (!u[0] && msk_rd_in_degrees(r) == 0)) fac[i] = 1;
-			else { rc = msk_err_set(err, MSK_EPARSE, path, 0, i + 1, "column '%s': unit '%s' (deg or rad)", nm, u); goto out; }
-		} else {
-			if (!u[0] || !strcmp(u, "m")) fac[i] = 1;
-			else if (!strcmp(u, "cm")) fac[i] = 0.01;
-			else if (!strcmp(u, "mm")) fac[i] = 0.001;
-			else { rc = msk_err_set(err, MSK_EPARSE, path, 0, i + 1, "column '%s': unit '%s' (m, cm or mm)", nm, u); goto out; }
-		}
+	if ((rc = msk_motion_read(path, m, 0, &mo, NULL, err)) < 0) return rc;
+	*nrow = mo->n; *time = mo->t; *q = mo->q; *nskip = mo->nunmapped;
+	mo->t = mo->q = NULL;
+	msk_motion_free(mo);
+	return 0;
+}
+
+/* ---- from_file coordinate tasks ---- */
+struct msk_ik_cfile {
+	int n;
+	int *coord;
+	double *w;
+	double t0, t1;
+	msk_invdyn_spline **sp;
+	char file[256];
+};
+
+void msk_ik_cfile_free(msk_ik_cfile *cf)
+{
+	int i;
+	if (!cf) return;
+	for (i = 0; i < cf->n; i++) msk_invdyn_spline_free(cf->sp[i]);
+	free(cf->sp); free(cf->coord); free(cf->w);
+	free(cf);
+}
+
+int msk_ik_cfile_new(const msk_model *m, const char *path, const msk_ik_task *t, int n, const char *setup,
+                     msk_ik_cfile **out, msk_err *err)
+{
+	msk_motion *mo = NULL;
+	msk_ik_cfile *cf;
+	double *y = NULL;
+	int i, k, rc = 0, nf = 0;
+	long r;
+	*out = NULL;
+	for (i = 0; i < n; i++) nf += t[i].apply && t[i].coord && t[i].value_type == 2 && msk_model_coord(m, t[i].name) >= 0;
+	if (!nf) return 0;
+	if (!path || !*path) {
+		for (i = 0; i < n && !(t[i].apply && t[i].coord && t[i].value_type == 2); i++) {}
+		return msk_err_set(err, MSK_ENOTFOUND, setup, t[i].line, 0,
+		                   "coordinate task '%s': value_type from_file, but the set-up names no <coordinate_file>", t[i].name);
 	}
-	if (tcol < 0) { rc = msk_err_set(err, MSK_EPARSE, path, 0, 0, "no 'time' column"); goto out; }
-	while ((rc = msk_rd_next(r, row, err)) == 1) {
-		if (n == cap) {
-			long nc2 = cap ? 2 * cap : 256;
-			double *nt = realloc(T, sizeof *T * (size_t)nc2), *nq;
-			if (!nt) { rc = MSK_ENOMEM; goto out; }
-			T = nt;
-			nq = realloc(Q, sizeof *Q * (size_t)nc2 * (size_t)(m->ncoord ? m->ncoord : 1));
-			if (!nq) { rc = MSK_ENOMEM; goto out; }
-			Q = nq;
-			cap = nc2;
-		}
-		T[n] = row[tcol];
-		if (!isfinite(T[n]) || (n && !(T[n] > T[n - 1]))) { rc = msk_err_set(err, MSK_EPARSE, path, msk_rd_line(r), tcol + 1, "time must increase and be finite"); goto out; }
-		msk_model_default_q(m, Q + (size_t)n * (size_t)m->ncoord);
-		for (i = 0; i < nc; i++) {
-			if (map[i] < 0) continue;
-			if (!isfinite(row[i])) { rc = msk_err_set(err, MSK_EPARSE, path, msk_rd_line(r), i + 1, "column '%s': NaN or infinite", msk_rd_name(r, i)); goto out; }
-			Q[(size_t)n * (size_t)m->ncoord + (size_t)map[i]] = row[i] * fac[i];
-		}
-		msk_model_couple(m, Q + (size_t)n * (size_t)m->ncoord);
-		n++;
+	if ((rc = msk_motion_read(path, m, 0, &mo, NULL, err)) < 0) return rc;
+	if (!(cf = calloc(1, sizeof *cf)) || !(cf->coord = calloc((size_t)nf, sizeof *cf->coord)) ||
+	    !(cf->w = calloc((size_t)nf, sizeof *cf->w)) || !(cf->sp = calloc((size_t)nf, sizeof *cf->sp)) ||
+	    !(y = malloc(sizeof *y * (size_t)mo->n))) {
+		rc = msk_err_set(err, MSK_ENOMEM, path, 0, 0, "out of memory");
+		goto fail;
 	}
-	if (rc < 0) goto out;
-	rc = 0;
-	*nrow = n; *time = T; *q = Q; T = Q = NULL;
-out:
-	msk_rd_free(r);
-	if (fp != stdin) fclose(fp);
-	free(map); free(fac); free(row); free(T); free(Q);
+	snprintf(cf->file, sizeof cf->file, "%s", mo->file);
+	cf->t0 = mo->t[0]; cf->t1 = mo->t[mo->n - 1];
+	for (i = 0; i < n; i++) {
+		if (!(t[i].apply && t[i].coord && t[i].value_type == 2) || (k = msk_model_coord(m, t[i].name)) < 0) continue;
+		if (mo->col[k] < 0) {
+			rc = msk_err_set(err, MSK_ENOTFOUND, setup, t[i].line, 0, "coordinate task '%s': value_type from_file, but %s has no column '%s'",
+			                 t[i].name, mo->file, t[i].name);
+			goto fail;
+		}
+		for (r = 0; r < mo->n; r++) y[r] = mo->q[(size_t)r * (size_t)m->ncoord + (size_t)k];
+		cf->coord[cf->n] = k;
+		cf->w[cf->n] = t[i].weight;
+		if (msk_invdyn_spline_new((int)mo->n, mo->t, y, &cf->sp[cf->n])) {
+			rc = msk_err_set(err, MSK_EINVAL, mo->file, 0, mo->col[k] + 1, "column '%s': cannot spline it (%ld rows)", t[i].name, mo->n);
+			goto fail;
+		}
+		cf->n++;
+	}
+	free(y);
+	msk_motion_free(mo);
+	*out = cf;
+	return 0;
+fail:
+	free(y);
+	msk_motion_free(mo);
+	msk_ik_cfile_free(cf);
 	return rc;
+}
+
+int msk_ik_cfile_set(msk_ik *ik, const msk_ik_cfile *cf, double t, msk_err *err)
+{
+	int i;
+	if (!cf) return 0;
+	if (t < cf->t0 - 1e-9 || t > cf->t1 + 1e-9)
+		return msk_err_set(err, MSK_ERANGE, cf->file, 0, 0, "time %g s is outside the coordinate file's %g..%g s", t, cf->t0, cf->t1);
+	for (i = 0; i < cf->n; i++)
+		if (msk_ik_set_coord(ik, cf->coord[i], cf->w[i], msk_invdyn_spline_eval(cf->sp[i], t, NULL, NULL)))
+			return msk_err_set(err, MSK_EINVAL, cf->file, 0, 0, "bad coordinate value at %g s", t);
+	return 0;
 }
