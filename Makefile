@@ -40,6 +40,8 @@ LDFLAGS += $(OPT)
 LDLIBS  += $(PKG_LIBS) -lcholmod -lsuitesparseconfig -lstdc++ -lm
 # the viewer's live server (lib/view_srv.c)
 LDLIBS  += $(shell pkg-config --libs libmicrohttpd 2>/dev/null)
+# the viewer's page: path points deflated (lib/view.c)
+LDLIBS  += $(shell pkg-config --libs zlib 2>/dev/null)
 
 LIB_C   := $(sort $(wildcard lib/*.c))
 LIB_CC  := $(sort $(wildcard lib/*.cc))

@@ -38,7 +38,31 @@ typedef struct msk_view {
 	float *act, *force;     /* [n][nmus] (0 where absent) */
 	int nshape;
 	msk_view_shape *shape;
+	int f32_points;         /* 1: the page carries P as float32, not packed */
+	/* ground contact (drawn when present): the scene (-G; NULL: none) and
+	 * per frame each foot's ground reaction (simulate -G's r_/l_ground_force
+	 * columns): force (N) at the centre of pressure (m), ground axes */
+	const msk_scene *scene;
+	int has_grf;
+	long ngrf_cap;
+	float *grf;             /* [n][2][6] r then l: fx fy fz px py pz */
 } msk_view;
+
+/* Path points packed for the page (msk_view_pack_points): per frame an
+ * origin o (per axis the least coordinate of its points, float32), one step
+ * s (m) for the file (the largest per-frame extent / 65534), and per point
+ * and axis a code c = round((x - o) / s) in 0..65534, stored as its
+ * difference (mod 2^16) from the code of the same point of the same path in
+ * the previous frame when that path had that point, else as it is.  The
+ * page decodes x = o + c s in double precision, then float32; err is the
+ * largest |decoded - P| over every point (about s / 2). */
+typedef struct msk_view_pack {
+	double step, err;
+	float *org;             /* [n][3] */
+	unsigned short *d;      /* [npt][3] the stored differences */
+} msk_view_pack;
+int msk_view_pack_points(const msk_view *v, msk_view_pack *pk, msk_err *err);
+void msk_view_pack_free(msk_view_pack *pk);
 
 /* An empty set of frames for m (its shapes computed).  0 or MSK_ENOMEM. */
 int msk_view_new(const msk_model *m, msk_view **out, msk_err *err);
@@ -47,6 +71,9 @@ void msk_view_free(msk_view *v);
  * force [nmus] may be NULL.  0, MSK_ENOMEM, or the path error. */
 int msk_view_add(msk_view *v, double t, const double *q, const double *act,
                  const double *force, msk_err *err);
+/* The ground reaction of the frame last added (grf [2][6] as msk_view.grf;
+ * sets has_grf).  0 or MSK_ENOMEM. */
+int msk_view_set_grf(msk_view *v, const double *grf, msk_err *err);
 /* The shapes of m's bodies (capsules along each body's child joint
  * offsets; a leaf body along twice its COM offset, or a sphere), radius from
  * the mass at 1000 kg/m^3.  Returns the count written (at most max). */

@@ -7,6 +7,7 @@
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #include "view_page.h"   /* view_page_js: lib/view_page.js as a C string (Makefile) */
 
@@ -82,7 +83,7 @@ void msk_view_free(msk_view *v)
 {
 	if (!v) return;
 	free(v->t); free(v->X); free(v->np); free(v->P); free(v->len);
-	free(v->act); free(v->force); free(v->shape);
+	free(v->act); free(v->force); free(v->shape); free(v->grf);
 	free(v);
 }
 
@@ -181,10 +182,46 @@ oom:
 	return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
 }
 
+int msk_view_set_grf(msk_view *v, const double *grf, msk_err *err)
+{
+	long k = v->n - 1;
+	int i;
+	if (k < 0) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "no frame");
+	if (!v->grf || v->ngrf_cap < v->cap) {
+		float *g = realloc(v->grf, (size_t)v->cap * 12 * sizeof *g);
+		if (!g) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
+		v->grf = g;
+		v->ngrf_cap = v->cap;
+	}
+	for (i = 0; i < 12; i++) v->grf[k * 12 + i] = (float)grf[i];
+	v->has_grf = 1;
+	return 0;
+}
+
 static int model_element(const msk_model *m, const char *el)
 {
+	int i;
+	for (i = 0; i < m->nsphere; i++)
+		if (!strcmp(m->sphere[i].name, el)) return 1;
 	return msk_model_coord(m, el) >= 0 || msk_model_muscle(m, el) >= 0 || msk_model_ligament(m, el) >= 0
 	       || msk_model_joint(m, el) >= 0 || msk_model_body(m, el) >= 0;
+}
+
+/* OpenSim's external-load column of a foot (simulate -G): "r_ground_force_vx"
+ * -> 0..2, "..._force_px" -> 3..5, "..._torque_x" -> 6..8, side 0 r / 1 l;
+ * -1 when nm is none of them */
+static int grf_column(const char *nm, int *side)
+{
+	static const char *kind[3] = { "ground_force_v", "ground_force_p", "ground_torque_" };
+	int k;
+	if ((nm[0] != 'r' && nm[0] != 'l') || nm[1] != '_') return -1;
+	*side = nm[0] == 'l';
+	for (k = 0; k < 3; k++) {
+		size_t l = strlen(kind[k]);
+		if (!strncmp(nm + 2, kind[k], l) && nm[2 + l] >= 'x' && nm[2 + l] <= 'z' && !nm[3 + l])
+			return 3 * k + nm[2 + l] - 'x';
+	}
+	return -1;
 }
 
 /* column c of t belongs to an element of m: "<name>.<what>" or a state path */
@@ -192,7 +229,8 @@ static int model_column(const msk_tab *t, const msk_model *m, int c)
 {
 	const char *nm = t->name[c], *d = strrchr(nm, '.');
 	char el[MSK_NAME];
-	if (!strcmp(nm, "time") || msk_model_coord(m, nm) >= 0) return 1;
+	int side;
+	if (!strcmp(nm, "time") || msk_model_coord(m, nm) >= 0 || grf_column(nm, &side) >= 0) return 1;
 	if (d && d > nm && (size_t)(d - nm) < sizeof el) {
 		memcpy(el, nm, (size_t)(d - nm));
 		el[d - nm] = 0;
@@ -215,7 +253,7 @@ int msk_view_from_tab(const msk_tab *t, const msk_model *m, msk_view **out,
 {
 	msk_motion *mo = NULL;
 	msk_view *v = NULL;
-	int c, i, nun = 0, *fcol = NULL, rc;
+	int c, i, nun = 0, *fcol = NULL, rc, gcol[12], ng = 0;
 	char list[400] = "";
 	double *force = NULL, *act = NULL;
 	long k;
@@ -267,6 +305,15 @@ int msk_view_from_tab(const msk_tab *t, const msk_model *m, msk_view **out,
 		if (fcol[i] >= 0) v->has_force = 1;
 	}
 	v->has_act = mo->act != NULL;
+	/* the feet's ground reactions: force and centre of pressure, both feet */
+	for (i = 0; i < 12; i++) gcol[i] = -1;
+	for (c = 0; c < t->ncol; c++) {
+		int side, g = grf_column(t->name[c], &side);
+		if (g >= 0 && g < 6 && gcol[side * 6 + g] < 0) { gcol[side * 6 + g] = c; ng++; }
+	}
+	if (ng && ng < 12 && warn)
+		msk_msgs_add(warn, "%s: %d of the 12 ground-reaction columns (r_/l_ground_force_v*, _p*): the arrows are not drawn",
+		             t->file, ng);
 	for (k = 0; k < mo->n; k++) {
 		for (i = 0; i < m->nmus; i++) {
 			force[i] = 0;
@@ -278,6 +325,12 @@ int msk_view_from_tab(const msk_tab *t, const msk_model *m, msk_view **out,
 			snprintf(err->file, sizeof err->file, "%s", t->file);
 			goto done;
 		}
+		if (ng == 12) {
+			double g[12];
+			for (i = 0; i < 12; i++)
+				if ((rc = msk_tab_num(t, k, gcol[i], 0, &g[i], err)) < 0) goto done;
+			if ((rc = msk_view_set_grf(v, g, err)) < 0) goto done;
+		}
 	}
 	rc = 0;
 done:
@@ -285,6 +338,76 @@ done:
 	msk_motion_free(mo);
 	if (rc < 0) { msk_view_free(v); return rc; }
 	*out = v;
+	return 0;
+}
+
+/* ---- path points packed (msk_view.h) ---- */
+void msk_view_pack_free(msk_view_pack *pk)
+{
+	if (!pk) return;
+	free(pk->org); free(pk->d);
+	pk->org = NULL; pk->d = NULL;
+}
+
+int msk_view_pack_points(const msk_view *v, msk_view_pack *pk, msk_err *err)
+{
+	long k, p = 0, i;
+	int e, a, nel = v->nel;
+	long *poff = NULL, *pn = NULL;
+	unsigned short *code = NULL;
+	double ext = 0;
+	memset(pk, 0, sizeof *pk);
+	pk->org = malloc(((size_t)v->n * 3 + 1) * sizeof *pk->org);
+	pk->d = malloc(((size_t)v->npt * 3 + 1) * sizeof *pk->d);
+	code = malloc(((size_t)v->npt * 3 + 1) * sizeof *code);
+	poff = calloc((size_t)nel + 1, sizeof *poff);
+	pn = calloc((size_t)nel + 1, sizeof *pn);
+	if (!pk->org || !pk->d || !code || !poff || !pn) {
+		free(code); free(poff); free(pn);
+		msk_view_pack_free(pk);
+		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
+	}
+	/* each frame's origin and extent */
+	for (k = 0; k < v->n; k++) {
+		long np = 0;
+		for (e = 0; e < nel; e++) np += v->np[k * nel + e];
+		for (a = 0; a < 3; a++) {
+			float lo = 0, hi = 0;
+			for (i = 0; i < np; i++) {
+				float x = v->P[(p + i) * 3 + a];
+				if (!i || x < lo) lo = x;
+				if (!i || x > hi) hi = x;
+			}
+			pk->org[k * 3 + a] = lo;
+			if ((double)hi - lo > ext) ext = (double)hi - lo;
+		}
+		p += np;
+	}
+	pk->step = ext > 0 ? ext / 65534 : 1e-6;
+	/* codes, their differences from the previous frame, the decoding error */
+	p = 0;
+	for (k = 0; k < v->n; k++) {
+		for (e = 0; e < nel; e++) {
+			long n = v->np[k * nel + e];
+			for (i = 0; i < n; i++)
+				for (a = 0; a < 3; a++) {
+					long j = (p + i) * 3 + a;
+					double o = pk->org[k * 3 + a], c = floor(((double)v->P[j] - o) / pk->step + 0.5), dx;
+					unsigned short cs;
+					if (c < 0) c = 0;
+					if (c > 65534) c = 65534;
+					cs = (unsigned short)c;
+					code[j] = cs;
+					pk->d[j] = k > 0 && i < pn[e] ? (unsigned short)(cs - code[(poff[e] + i) * 3 + a]) : cs;
+					dx = fabs((double)(float)(o + cs * pk->step) - (double)v->P[j]);
+					if (dx > pk->err) pk->err = dx;
+				}
+			poff[e] = p;
+			pn[e] = n;
+			p += n;
+		}
+	}
+	free(code); free(poff); free(pn);
 	return 0;
 }
 
@@ -377,6 +500,50 @@ static int put_file(FILE *fp, const char *path, msk_err *err)
 	return 0;
 }
 
+/* the path points packed (msk_view_pack_points): the origins as float32,
+ * the differences deflated (zlib; the page inflates them with the
+ * browser's DecompressionStream) as their low bytes, then their high bytes */
+static int put_packed(FILE *fp, const msk_view *v, msk_err *err)
+{
+	msk_view_pack pk;
+	size_t n = (size_t)v->npt * 3, i;
+	unsigned char *raw, *z;
+	uLongf nz;
+	int rc;
+	char b[40];
+	if ((rc = msk_view_pack_points(v, &pk, err)) < 0) return rc;
+	raw = malloc(2 * n);
+	nz = compressBound((uLong)(2 * n));
+	z = malloc(nz);
+	if (!raw || !z) {
+		free(raw); free(z); msk_view_pack_free(&pk);
+		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
+	}
+	for (i = 0; i < n; i++) { raw[i] = (unsigned char)pk.d[i]; raw[n + i] = (unsigned char)(pk.d[i] >> 8); }
+	if (compress2(z, &nz, raw, (uLong)(2 * n), 6) != Z_OK) {
+		free(raw); free(z); msk_view_pack_free(&pk);
+		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "zlib: out of memory");
+	}
+	/* the step with every digit: the page decodes with this very double */
+	snprintf(b, sizeof b, "%.17g", pk.step);
+	fprintf(fp, ",\npk:{step:%s,err:", b);
+	put_num(fp, pk.err);
+	fputs(",org:", fp);
+	put_f32(fp, pk.org, (size_t)v->n * 3);
+	fputs(",z:", fp);
+	{
+		/* in chunks of 3072 bytes joined by '+', as put_f32 */
+		size_t o;
+		for (o = 0; o < nz; o += 3072) {
+			if (o) fputc('+', fp);
+			put_b64(fp, z + o, nz - o < 3072 ? nz - o : 3072);
+		}
+	}
+	fputc('}', fp);
+	free(raw); free(z); msk_view_pack_free(&pk);
+	return 0;
+}
+
 int msk_view_write_html(const msk_view *v, FILE *fp, const char *title, const char *three_js,
                         int live, msk_err *err)
 {
@@ -444,8 +611,11 @@ int msk_view_write_html(const msk_view *v, FILE *fp, const char *title, const ch
 	put_f32(fp, v->X, (size_t)v->n * m->nbody * 12);
 	fputs(",\nnp:", fp);
 	put_u16(fp, v->np, (size_t)v->n * v->nel);
-	fputs(",\nP:", fp);
-	put_f32(fp, v->P, (size_t)v->npt * 3);
+	if (v->f32_points || !v->npt) {
+		fputs(",\nP:", fp);
+		put_f32(fp, v->P, (size_t)v->npt * 3);
+	} else if ((rc = put_packed(fp, v, err)) < 0)
+		return rc;
 	fputs(",\nlen:", fp);
 	put_f32(fp, v->len, (size_t)v->n * v->nel);
 	fputs(",\nact:", fp);

@@ -1,7 +1,9 @@
 // view_page.js -- the player of mskview's page (embedded by lib/view.c after
 // three.js and the data object MSK).  It draws what MSK holds: body
-// transforms and path points computed by msk's kinematics; it computes no
-// model geometry of its own.  The page's state is in #status (JSON) for tests.
+// transforms, path points, contact spheres, the ground scene and the feet's
+// ground reactions as msk computed them; it computes no model geometry of
+// its own.  The page's state is in #status (JSON) for tests, and
+// window.MSKSTAT holds the live latencies and drawn-frame counts.
 (function () {
 "use strict";
 var errors = [];
@@ -12,7 +14,40 @@ function b64(s) {
 	return u.buffer;
 }
 var M = MSK, nb = M.bodies.length, nm = M.muscles.length, nl = M.ligaments.length, nel = nm + nl;
-var X = new Float32Array(b64(M.X)), NP = new Uint16Array(b64(M.np)), P = new Float32Array(b64(M.P));
+var X = new Float32Array(b64(M.X)), NP = new Uint16Array(b64(M.np));
+// the path points: float32 as written, or packed (msk_view_pack_points in
+// lib/view.c): per frame an origin, one step, 16-bit codes stored as
+// differences from the previous frame's same point, deflated (low bytes,
+// then high bytes)
+function unpack(buf) {
+	var u = new Uint8Array(buf), N = u.length / 2, P = new Float32Array(N), code = new Uint16Array(N);
+	var org = new Float32Array(b64(M.pk.org)), st = M.pk.step, poff = new Int32Array(nel), pn = new Int32Array(nel);
+	var p = 0, k, e, i, a, j, c;
+	for (k = 0; k < M.n; k++)
+		for (e = 0; e < nel; e++) {
+			var n = NP[k * nel + e];
+			for (i = 0; i < n; i++)
+				for (a = 0; a < 3; a++) {
+					j = (p + i) * 3 + a;
+					c = u[j] | u[N + j] << 8;
+					if (k > 0 && i < pn[e]) c = (c + code[(poff[e] + i) * 3 + a]) & 65535;
+					code[j] = c;
+					P[j] = org[k * 3 + a] + c * st;
+				}
+			poff[e] = p; pn[e] = n; p += n;
+		}
+	return P;
+}
+if (M.pk) {
+	if (typeof DecompressionStream === "undefined") {
+		document.getElementById("status").textContent = JSON.stringify({ errors: ["this browser has no DecompressionStream: the path points cannot be read"] });
+		return;
+	}
+	new Response(new Blob([b64(M.pk.z)]).stream().pipeThrough(new DecompressionStream("deflate"))).arrayBuffer()
+		.then(function (buf) { start(unpack(buf)); })
+		.catch(function (e) { errors.push("path points: " + e); document.getElementById("status").textContent = JSON.stringify({ errors: errors }); });
+} else start(new Float32Array(b64(M.P)));
+function start(P) {
 var LEN = new Float32Array(b64(M.len)), ACT = new Float32Array(b64(M.act)), FRC = new Float32Array(b64(M.force));
 var nf = M.n, off = new Float64Array(nf + 1), k, e;
 // start of each frame's points
@@ -235,4 +270,5 @@ else status({ t: 0, X: null });
 draw();
 // ?frame=K: a still (images, tests): drawn once, no animation loop
 if (!("frame" in q)) requestAnimationFrame(tick);
+}
 })();

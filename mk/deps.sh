@@ -14,6 +14,8 @@ liblcm-dev liblcm-bin libglib2.0-dev libsuitesparse-dev libxml2-dev gawk"
 # the viewer (mskview): three.js for its page, libmicrohttpd for its live
 # server, headless Chromium for its still images and browser tests
 PKGS="$PKGS libjs-three libmicrohttpd-dev chromium-headless-shell"
+# zlib: the page's path points are deflated (the browser inflates them)
+PKGS="$PKGS zlib1g-dev"
 # python3-venv: the FMU tests' FMPy venv (mk/fmpy.sh); curl: the viewer's live
 # test; psmisc (fuser): the wait for another apt's dpkg lock
 PKGS="$PKGS python3 python3-venv curl psmisc"

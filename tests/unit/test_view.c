@@ -67,6 +67,51 @@ int main(void)
 		free(js);
 		ok(msk_view_frame_json(v, 3, 0, &js, &err) == MSK_EINVAL, "no frame 3");
 	}
+	{
+		/* the packed points, decoded as the page does (view_page.js unpack):
+		 * within 0.1 mm of P, and the bound the writer states is the one seen */
+		msk_view_pack pk;
+		unsigned short *code = malloc((size_t)v->npt * 3 * sizeof *code);
+		long p = 0, poff[256] = { 0 }, pn[256] = { 0 }, small = 0, nd = 0;
+		double emax = 0, ext = 0;
+		int a, kk;
+		ok(msk_view_pack_points(v, &pk, &err) == 0, "points packed: step %.3g m, error %.3g m", pk.step, pk.err);
+		for (kk = 0; kk < 3; kk++)
+			for (e = 0; e < v->nel; e++) {
+				long n = v->np[kk * v->nel + e];
+				for (i = 0; i < n; i++)
+					for (a = 0; a < 3; a++) {
+						long j = (p + i) * 3 + a;
+						unsigned c = pk.d[j];
+						double x;
+						if (kk > 0 && i < pn[e]) {
+							c = (c + code[(poff[e] + i) * 3 + a]) & 65535;
+							nd++;
+							if (pk.d[j] < 2000 || pk.d[j] > 65535 - 2000) small++;
+						}
+						code[j] = (unsigned short)c;
+						x = (float)(pk.org[kk * 3 + a] + c * pk.step);
+						if (fabs(x - v->P[j]) > emax) emax = fabs(x - v->P[j]);
+					}
+				poff[e] = p; pn[e] = n; p += n;
+			}
+		for (kk = 0; kk < 3; kk++)
+			for (a = 0; a < 3; a++) {
+				float lo = 1e9, hi = -1e9;
+				long o = 0, n = 0;
+				for (i = 0; i < kk * v->nel; i++) o += v->np[i];
+				for (i = 0; i < v->nel; i++) n += v->np[kk * v->nel + i];
+				for (i = 0; i < n; i++) { float x = v->P[(o + i) * 3 + a]; if (x < lo) lo = x; if (x > hi) hi = x; }
+				if ((double)hi - lo > ext) ext = (double)hi - lo;
+			}
+		ok(fabs(pk.step - ext / 65534) < 1e-15, "step = the largest frame extent / 65534 (%.4f m)", ext);
+		ok(emax <= pk.step / 2 + 1e-7 && emax < 1e-4, "decoded within %.3g m (half a step %.3g, bound 0.1 mm)", emax, pk.step / 2);
+		ok(emax == pk.err, "the stated error is the one seen (%.3g)", pk.err);
+		ok(nd > 0, "%ld codes stored as differences (%ld under 2000 steps)", nd, small);
+		msk_view_pack_free(&pk);
+		msk_view_pack_free(&pk);
+		free(code);
+	}
 	ok(v->nshape >= m->nbody - 1, "%d shapes for %d bodies", v->nshape, m->nbody - 1);
 	for (i = 0, e = 1; i < v->nshape; i++) e &= v->shape[i].r > 0 && v->shape[i].r < 0.2;
 	ok(e, "shape radii in (0, 0.2) m");
