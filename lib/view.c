@@ -602,7 +602,45 @@ int msk_view_write_html(const msk_view *v, FILE *fp, const char *title, const ch
 		put_num(fp, s->r);
 		fputc(']', fp);
 	}
-	fprintf(fp, "],hasAct:%d,hasForce:%d,n:%ld,nel:%d,\nt:[", v->has_act, v->has_force, v->n, v->nel);
+	/* contact spheres: body, centre in its frame, radius */
+	fputs("],spheres:[", fp);
+	for (i = 0; i < m->nsphere; i++) {
+		const msk_csphere *c = &m->sphere[i];
+		int j;
+		if (i) fputc(',', fp);
+		fputc('[', fp);
+		put_str(fp, c->name);
+		fprintf(fp, ",%d", c->body);
+		for (j = 0; j < 3; j++) { fputc(',', fp); put_num(fp, c->loc[j]); }
+		fputc(',', fp);
+		put_num(fp, c->r);
+		fputc(']', fp);
+	}
+	fputs("],scene:", fp);
+	if (v->scene) {
+		/* the floor: a point and its normal; each box: centre, edge
+		 * lengths, its axes in ground (the columns of R, row-major) */
+		const msk_scene *sc = v->scene;
+		int j;
+		fputs("{p0:[", fp);
+		for (j = 0; j < 3; j++) { if (j) fputc(',', fp); put_num(fp, sc->p0[j]); }
+		fputs("],n:[", fp);
+		for (j = 0; j < 3; j++) { if (j) fputc(',', fp); put_num(fp, sc->n[j]); }
+		fputs("],boxes:[", fp);
+		for (i = 0; i < sc->nbox; i++) {
+			const msk_scene_box *bx = &sc->box[i];
+			if (i) fputc(',', fp);
+			fputc('[', fp);
+			for (j = 0; j < 3; j++) { if (j) fputc(',', fp); put_num(fp, bx->c[j]); }
+			for (j = 0; j < 3; j++) { fputc(',', fp); put_num(fp, bx->size[j]); }
+			for (j = 0; j < 9; j++) { fputc(',', fp); put_num(fp, bx->R[j]); }
+			fputc(']', fp);
+		}
+		fputs("]}", fp);
+	} else
+		fputs("null", fp);
+	fprintf(fp, ",hasAct:%d,hasForce:%d,hasGrf:%d,n:%ld,nel:%d,\nt:[", v->has_act, v->has_force,
+	        v->has_grf, v->n, v->nel);
 	for (k = 0; k < v->n; k++) { if (k) fputc(',', fp); put_num(fp, v->t[k]); }
 	for (k = 0; k < v->n * m->nmus; k++) if (v->force[k] > fmax) fmax = v->force[k];
 	fputs("],fmax:", fp);
@@ -622,6 +660,8 @@ int msk_view_write_html(const msk_view *v, FILE *fp, const char *title, const ch
 	put_f32(fp, v->act, v->has_act ? (size_t)v->n * m->nmus : 0);
 	fputs(",\nforce:", fp);
 	put_f32(fp, v->force, v->has_force ? (size_t)v->n * m->nmus : 0);
+	fputs(",\ngrf:", fp);
+	put_f32(fp, v->grf, v->has_grf ? (size_t)v->n * 12 : 0);
 	fputs("};\n</script>\n<script>\n", fp);
 	fputs(view_page_js, fp);
 	fputs("\n</script>\n</body></html>\n", fp);

@@ -106,6 +106,49 @@ M.shapes.forEach(function (s) {
 		g.add(sp);
 	}
 });
+// contact spheres, on their bodies
+var sphMat = new THREE.MeshLambertMaterial({ color: 0x406080, transparent: true, opacity: 0.6 }), sph = [];
+M.spheres.forEach(function (c) {
+	var sp = new THREE.Mesh(new THREE.SphereBufferGeometry(c[5], 16, 12), sphMat);
+	sp.position.set(c[2], c[3], c[4]);
+	sp.name = c[0];
+	sp.userData.contact = 1;
+	bodyG[c[1]].add(sp);
+	sph.push(sp);
+});
+// the ground scene: the floor plane (the grid lies on it) and the boxes
+var floor = null, boxes = [];
+if (M.scene) {
+	var sc = M.scene, nrm = new THREE.Vector3(sc.n[0], sc.n[1], sc.n[2]);
+	floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(6, 6),
+		new THREE.MeshLambertMaterial({ color: 0xc8c8b8, side: THREE.DoubleSide, transparent: true, opacity: 0.5 }));
+	floor.name = "floor";
+	floor.quaternion.setFromUnitVectors(new THREE.Vector3(0, 0, 1), nrm);
+	floor.position.set(sc.p0[0], sc.p0[1], sc.p0[2]);
+	scene.add(floor);
+	grid.quaternion.setFromUnitVectors(Y, nrm);
+	grid.position.set(sc.p0[0], sc.p0[1] + 1e-3, sc.p0[2]);
+	var boxMat = new THREE.MeshLambertMaterial({ color: 0xa08060 });
+	sc.boxes.forEach(function (b, i) {
+		var bx = new THREE.Mesh(new THREE.BoxBufferGeometry(b[3], b[4], b[5]), boxMat);
+		bx.matrixAutoUpdate = false;
+		bx.matrix.set(b[6], b[7], b[8], b[0], b[9], b[10], b[11], b[1], b[12], b[13], b[14], b[2], 0, 0, 0, 1);
+		bx.name = "box" + i;
+		scene.add(bx);
+		boxes.push(bx);
+	});
+}
+// the feet's ground reactions: an arrow per foot from the centre of
+// pressure, 1 m per GRF_M newtons
+var GRF = new Float32Array(b64(M.grf)), GRF_N = 1000, arrows = [];
+if (M.hasGrf)
+	for (k = 0; k < 2; k++) {
+		var ar = new THREE.ArrowHelper(new THREE.Vector3(0, 1, 0), new THREE.Vector3(), 0.1, k ? 0x20a040 : 0xd04020, 0.05, 0.025);
+		ar.name = k ? "grf_l" : "grf_r";
+		ar.visible = false;
+		scene.add(ar);
+		arrows.push(ar);
+	}
 // paths: one line per muscle and ligament, positions rewritten each frame
 var lines = [], MAXP = 96;
 for (e = 0; e < nel; e++) {
@@ -126,7 +169,8 @@ function frameData(k) {
 		t: M.t[k], X: X.subarray(k * nb * 12, (k + 1) * nb * 12), np: NP.subarray(k * nel, (k + 1) * nel),
 		P: P.subarray(off[k] * 3, off[k + 1] * 3), len: LEN.subarray(k * nel, (k + 1) * nel),
 		act: M.hasAct ? ACT.subarray(k * nm, (k + 1) * nm) : null,
-		force: M.hasForce ? FRC.subarray(k * nm, (k + 1) * nm) : null
+		force: M.hasForce ? FRC.subarray(k * nm, (k + 1) * nm) : null,
+		grf: M.hasGrf ? GRF.subarray(k * 12, (k + 1) * 12) : null
 	};
 }
 var blue = new THREE.Color(0x3050c0), red = new THREE.Color(0xe02010);
@@ -155,6 +199,16 @@ function show(F) {
 		}
 		if (e === picked) lines[e].material.color.setHex(0xff00ff);
 	}
+	for (i = 0; i < arrows.length; i++) {
+		var g6 = F.grf ? F.grf.subarray(i * 6, i * 6 + 6) : null, fv = g6 ? new THREE.Vector3(g6[0], g6[1], g6[2]) : null;
+		var L = fv ? fv.length() : 0;
+		arrows[i].visible = L > 1;
+		if (L > 1) {
+			arrows[i].position.set(g6[3], g6[4], g6[5]);
+			arrows[i].setDirection(fv.divideScalar(L));
+			arrows[i].setLength(L / GRF_N, Math.min(0.05, 0.3 * L / GRF_N), Math.min(0.025, 0.15 * L / GRF_N));
+		}
+	}
 	$("time").textContent = "t = " + F.t.toFixed(3) + " s" + (M.live ? "" : "  frame " + cur + " / " + (nf - 1));
 	if (picked >= 0) {
 		var s = (picked < nm ? M.muscles[picked] : M.ligaments[picked - nm]) + ": length " + (F.len[picked] * 1000).toFixed(1) + " mm";
@@ -178,6 +232,16 @@ function status(F) {
 	var st = { bodies: nb - 1, shapes: M.shapes.length, muscles: nm, ligaments: nl, frames: M.live ? liveCount : nf,
 		frame: cur, time: F.t, pos: pos, screen: scr, errors: errors, live: M.live };
 	st.fps = fps;
+	// the scene graph as drawn: contact spheres (world centres), floor,
+	// boxes, and each arrow's force read back from its pose and length
+	var cs = {}, ar = {}, w = new THREE.Vector3();
+	sph.forEach(function (o) { o.getWorldPosition(w); cs[o.name] = [w.x, w.y, w.z]; });
+	arrows.forEach(function (a) {
+		var d = new THREE.Vector3(0, 1, 0).applyQuaternion(a.quaternion), L = a.cone.position.y * GRF_N;
+		ar[a.name] = { visible: a.visible, o: [a.position.x, a.position.y, a.position.z], f: [d.x * L, d.y * L, d.z * L] };
+	});
+	st.contact = { spheres: sph.length, centres: cs, floor: floor ? 1 : 0, boxes: boxes.length, arrows: ar };
+	if (floor) { floor.getWorldPosition(w); st.contact.floor_p = [w.x, w.y, w.z]; }
 	if (M.live) { st.seq = F.seq; st.inorder = liveInOrder; st.ended = liveEnded; st.received = liveCount; st.lat_ms_mean = latN ? latSum / latN : null; st.lat_ms_max = latMax; }
 	$("status").textContent = JSON.stringify(st);
 }
@@ -234,7 +298,7 @@ var liveCount = 0, liveInOrder = true, lastSeq = -1, fps = 0, nframes = 0, tfps 
 if (M.live) {
 	$("scrub").style.display = "none"; $("play").style.display = "none";
 	var es = new EventSource("/stream");
-	es.addEventListener("end", function () { es.close(); liveEnded = true; status(live.X ? live : { t: 0, X: null }); });
+	es.addEventListener("end", function () { es.close(); liveEnded = true; if (livePending) drawLive(); status(live.X ? live : { t: 0, X: null }); });
 	es.onerror = function () { if (q.debug) console.log("msk stream error " + es.readyState); };
 	es.onmessage = function (ev) {
 		var F = JSON.parse(ev.data);
@@ -243,15 +307,36 @@ if (M.live) {
 		lastSeq = F.seq;
 		liveCount++;
 		live = F;
-		show(F);
-		draw();
-		// publish-to-page latency: the sender's wall clock against the page's, after drawing
-		var lat = (Date.now() * 1000 - F.utime) / 1000;
-		latN++; latSum += lat; if (lat > latMax) latMax = lat;
-		status(F);
+		livePending = true;
+		// a page that is not animating (a still) draws at once
+		if ("frame" in q) drawLive();
 	};
 }
-function draw() { renderer.render(scene, camera); nframes++; }
+// the newest state drawn; its latency from publication (the msk_state_t's
+// utime, the publisher's wall clock) to the end of the drawing, on the
+// page's wall clock (same machine: the same clock)
+var MSKSTAT = window.MSKSTAT = { lat: [], drawn: 0, frames: 0, seqs: [] }, livePending = false;
+function drawLive() {
+	show(live);
+	draw();
+	livePending = false;
+	var lat = (performance.timeOrigin + performance.now()) - live.utime / 1000;
+	latN++; latSum += lat; if (lat > latMax) latMax = lat;
+	MSKSTAT.drawn++;
+	if (MSKSTAT.lat.length < 100000) {
+		MSKSTAT.lat.push(lat); MSKSTAT.seqs.push(live.seq);
+		// ?sync=1: wait for the pixels (a one-pixel read makes the GPU
+		// process finish the frame): publication to pixels drawn
+		if (q.sync) {
+			var gl = renderer.getContext(), px = new Uint8Array(4);
+			gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+			MSKSTAT.latpx = MSKSTAT.latpx || [];
+			MSKSTAT.latpx.push((performance.timeOrigin + performance.now()) - live.utime / 1000);
+		}
+	}
+	status(live);
+}
+function draw() { renderer.render(scene, camera); nframes++; MSKSTAT.frames++; }
 function tick(now) {
 	if (playing && nf > 1) {
 		if (t0 === null) { t0 = now; tstart = M.t[cur]; }
@@ -261,7 +346,8 @@ function tick(now) {
 		if (k !== cur) setFrame(k);
 	}
 	if (controls) controls.update();
-	draw();
+	if (livePending) drawLive();
+	else draw();
 	if (now - tfps > 1000) { fps = nframes * 1000 / (now - tfps); nframes = 0; tfps = now; $("fps").textContent = fps.toFixed(0) + " fps"; if (!M.live || live.X) status(frameData(cur)); }
 	requestAnimationFrame(tick);
 }
