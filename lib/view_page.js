@@ -60,7 +60,7 @@ var q = {}, qs = location.search.replace(/^\?/, "").split("&");
 for (k = 0; k < qs.length; k++) { var kv = qs[k].split("="); if (kv[0]) q[kv[0]] = decodeURIComponent(kv[1] || ""); }
 var $ = function (id) { return document.getElementById(id); };
 var W = window.innerWidth, H = window.innerHeight;
-var renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+var renderer = new THREE.WebGLRenderer({ antialias: q.aa !== "0", preserveDrawingBuffer: true });
 renderer.setPixelRatio(1);
 renderer.setSize(W, H);
 renderer.setClearColor(0xf4f4f0);
@@ -295,7 +295,9 @@ window.addEventListener("resize", function () {
 // live: frames from the server's event stream
 var liveEnded = false, latN = 0, latSum = 0, latMax = 0;
 var liveCount = 0, liveInOrder = true, lastSeq = -1, fps = 0, nframes = 0, tfps = performance.now();
-if (M.live) {
+// the stream is opened once the page has drawn its first frame (the
+// shaders compiled), so that a replay starts when the page can show it
+function openStream() {
 	$("scrub").style.display = "none"; $("play").style.display = "none";
 	var es = new EventSource("/stream");
 	es.addEventListener("end", function () { es.close(); liveEnded = true; if (livePending) drawLive(); status(live.X ? live : { t: 0, X: null }); });
@@ -315,7 +317,7 @@ if (M.live) {
 // the newest state drawn; its latency from publication (the msk_state_t's
 // utime, the publisher's wall clock) to the end of the drawing, on the
 // page's wall clock (same machine: the same clock)
-var MSKSTAT = window.MSKSTAT = { lat: [], drawn: 0, frames: 0, seqs: [] }, livePending = false;
+var MSKSTAT = window.MSKSTAT = { lat: [], drawn: 0, frames: 0, seqs: [], draw: function () { draw(); } }, livePending = false;
 function drawLive() {
 	show(live);
 	draw();
@@ -354,6 +356,11 @@ function tick(now) {
 if (!M.live) setFrame("frame" in q ? (+q.frame < 0 ? nf - 1 : +q.frame) : 0);
 else status({ t: 0, X: null });
 draw();
+if (M.live) {
+	var gl0 = renderer.getContext();
+	gl0.readPixels(0, 0, 1, 1, gl0.RGBA, gl0.UNSIGNED_BYTE, new Uint8Array(4));
+	openStream();
+}
 // ?frame=K: a still (images, tests): drawn once, no animation loop
 if (!("frame" in q)) requestAnimationFrame(tick);
 }

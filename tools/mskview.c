@@ -34,18 +34,18 @@
 extern char **environ;
 
 struct opts {
-	const char *model, *out, *motion, *bodies, *url, *chan, *addr, *title;
+	const char *model, *out, *motion, *bodies, *url, *chan, *addr, *title, *scene;
 	long frame;
-	int width, height, port, quiet, verbose;
+	int width, height, port, quiet, verbose, f32;
 	double rate, linger;
 };
 
 static void usage(FILE *fp)
 {
-	fputs("usage: mskview [-m MODEL] [-o FILE.html] [MOTION]\n"
+	fputs("usage: mskview [-m MODEL] [-G SCENE] [-F] [-o FILE.html] [MOTION]\n"
 	      "       mskview [-m MODEL] -i FRAME [-W WxH] -o FILE.png [MOTION]\n"
 	      "       mskview [-m MODEL] -b BODY,... [MOTION]\n"
-	      "       mskview [-m MODEL] -l URL [-c CHAN] [-a ADDR] [-P PORT] [-r HZ] [-t S]\n", fp);
+	      "       mskview [-m MODEL] -l URL [-c CHAN] [-a ADDR] [-P PORT] [-r HZ] [-t S] [-G SCENE]\n", fp);
 }
 
 static void help(void)
@@ -63,6 +63,9 @@ static void help(void)
 	      "  -b LIST    print the ground position of these bodies' origins at every frame\n"
 	      "             (TSV, m) instead of a page\n"
 	      "  -T TITLE   page title [the motion's file name]\n"
+	      "  -G SCENE   draw this ground scene (simulate -G's table: floor plane, boxes)\n"
+	      "  -F         path points as float32 (a page about 3x larger) [packed: 16-bit\n"
+	      "             codes, deflated; within half a step, about 0.01 mm]\n"
 	      "  -l URL     live: read msk_state_t from this LCM URL and serve the page\n"
 	      "  -c CHAN    LCM channel [MSK_STATE]\n"
 	      "  -a ADDR    live: address to serve on [127.0.0.1]\n"
@@ -109,7 +112,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->linger = -1;
 	o->frame = -2;
 	o->width = 1000; o->height = 800;
-	while ((ch = getopt(argc, argv, "m:o:i:W:b:T:l:c:a:P:r:t:qvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:o:i:W:b:T:G:Fl:c:a:P:r:t:qvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'o': o->out = optarg; break;
@@ -124,6 +127,8 @@ static int parse(int argc, char **argv, struct opts *o)
 			break;
 		case 'b': o->bodies = optarg; break;
 		case 'T': o->title = optarg; break;
+		case 'G': o->scene = optarg; break;
+		case 'F': o->f32 = 1; break;
 		case 'l': o->url = optarg; break;
 		case 'c': o->chan = optarg; break;
 		case 'a': o->addr = optarg; break;
@@ -324,6 +329,7 @@ int main(int argc, char **argv)
 	msk_tab *t = NULL;
 	msk_view *v = NULL;
 	msk_msgs w = { 0 };
+	msk_scene *scene = NULL;
 	msk_err e;
 	int rc;
 	const char *title;
@@ -336,6 +342,11 @@ int main(int argc, char **argv)
 	rc = msk_view_from_tab(t, m, &v, &w, &e);
 	tool_warnings(&w);
 	if (rc < 0) { report(&e); rc = 1; goto out; }
+	v->f32_points = o.f32;
+	if (o.scene) {
+		if (msk_scene_read(o.scene, &scene, &e)) { rc = report(&e); goto out; }
+		v->scene = scene;
+	}
 	if (v->n == 0) { fprintf(stderr, PROG ": %s: no frames\n", t->file); rc = 1; goto out; }
 	title = o.title ? o.title : o.motion ? o.motion : "msk";
 	if (o.bodies) {
@@ -353,6 +364,7 @@ int main(int argc, char **argv)
 	}
 out:
 	msk_view_free(v);
+	msk_scene_free(scene);
 	msk_tab_free(t);
 	msk_model_free(m);
 	return rc;
@@ -427,6 +439,7 @@ static int live_main(const struct opts *o, const msk_model *m)
 	msk_lcmio_rx *rx = NULL;
 	msk_view_srv *srv = NULL;
 	msk_view *v = NULL;
+	msk_scene *scene = NULL;
 	msk_err e;
 	struct pend p = { 0 };
 	char *page = NULL;
@@ -441,6 +454,8 @@ static int live_main(const struct opts *o, const msk_model *m)
 	p.act = calloc((size_t)m->nmus + 1, sizeof *p.act);
 	p.force = calloc((size_t)m->nmus + 1, sizeof *p.force);
 	if (!p.q || !p.act || !p.force || !(mf = open_memstream(&page, &npage))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (o->scene && msk_scene_read(o->scene, &scene, &e)) { fclose(mf); report(&e); goto out; }
+	v->scene = scene;
 	if (msk_view_write_html(v, mf, "msk live", three_js(), 1, &e) < 0) { fclose(mf); report(&e); goto out; }
 	fclose(mf);
 	if (msk_lcmio_rx_open(o->url, o->chan, &rx, &e)) { report(&e); goto out; }
@@ -494,6 +509,7 @@ out:
 	msk_view_srv_free(srv);
 	msk_lcmio_rx_free(rx);
 	msk_view_free(v);
+	msk_scene_free(scene);
 	free(page); free(p.q); free(p.act); free(p.force);
 	return rc;
 }
