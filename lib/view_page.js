@@ -295,24 +295,38 @@ window.addEventListener("resize", function () {
 // live: frames from the server's event stream
 var liveEnded = false, latN = 0, latSum = 0, latMax = 0;
 var liveCount = 0, liveInOrder = true, lastSeq = -1, fps = 0, nframes = 0, tfps = performance.now();
-// the stream is opened once the page has drawn its first frame (the
-// shaders compiled), so that a replay starts when the page can show it
+// the states are pulled once the page has drawn its first frame (the
+// shaders compiled), so that a replay starts when the page can show it:
+// /state?after=N answers with the newest state after the N-th, and the page
+// asks again when it has drawn it, so a slow page skips states instead of
+// queueing them (?sse=1: the server's event stream /stream instead)
+var evSeen = 0, polls = 0;
+function take(F) {
+	if (q.debug) console.log("msk state " + F.seq);
+	if (F.seq <= lastSeq) liveInOrder = false;
+	lastSeq = F.seq;
+	liveCount++;
+	live = F;
+	livePending = true;
+	// a page that is not animating (a still) draws at once
+	if ("frame" in q) drawLive();
+}
+function ended() { liveEnded = true; if (livePending) drawLive(); status(live.X ? live : { t: 0, X: null }); }
+function poll() {
+	if (liveEnded || polls++ > 1e7) return;
+	fetch("/state?after=" + evSeen, { cache: "no-store" }).then(function (r) { return r.json(); }).then(function (F) {
+		if (F.end) return ended();
+		if (F.ev !== undefined) { evSeen = F.ev; take(F); }
+		if (!livePending) poll();   // else drawLive asks for the next
+	}).catch(function (e) { errors.push("state: " + e); setTimeout(poll, 1000); });
+}
 function openStream() {
 	$("scrub").style.display = "none"; $("play").style.display = "none";
+	if (!q.sse) { poll(); return; }
 	var es = new EventSource("/stream");
-	es.addEventListener("end", function () { es.close(); liveEnded = true; if (livePending) drawLive(); status(live.X ? live : { t: 0, X: null }); });
+	es.addEventListener("end", function () { es.close(); ended(); });
 	es.onerror = function () { if (q.debug) console.log("msk stream error " + es.readyState); };
-	es.onmessage = function (ev) {
-		var F = JSON.parse(ev.data);
-		if (q.debug) console.log("msk event " + F.seq);
-		if (F.seq <= lastSeq) liveInOrder = false;
-		lastSeq = F.seq;
-		liveCount++;
-		live = F;
-		livePending = true;
-		// a page that is not animating (a still) draws at once
-		if ("frame" in q) drawLive();
-	};
+	es.onmessage = function (ev) { take(JSON.parse(ev.data)); };
 }
 // the newest state drawn; its latency from publication (the msk_state_t's
 // utime, the publisher's wall clock) to the end of the drawing, on the
@@ -337,6 +351,7 @@ function drawLive() {
 		}
 	}
 	status(live);
+	if (!q.sse) poll();
 }
 function draw() { renderer.render(scene, camera); nframes++; MSKSTAT.frames++; }
 function tick(now) {

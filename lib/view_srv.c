@@ -1,5 +1,6 @@
 /* view_srv.c -- the viewer's live server (msk_view.h): GNU libmicrohttpd
- * serving the page at / and Server-Sent Events at /stream, nothing else.
+ * serving the page at /, Server-Sent Events at /stream and the newest state
+ * at /state (the page's pull: one state per drawn frame), nothing else.
  * One thread per connection; a stream client waits for the newest event
  * (a slow client skips to it, never blocks the sender). */
 #include "msk_view.h"
@@ -87,6 +88,54 @@ static ssize_t stream_read(void *cls, uint64_t pos, char *out, size_t max)
 	return (ssize_t)k;
 }
 
+/* /state?after=N: the newest event's JSON once there is one after N (the
+ * page asks again when it has drawn it: no backlog can build up in socket
+ * buffers), {"end":1} when the input ended with nothing newer, {} after
+ * 10 s without one */
+static ssize_t state_read(void *cls, uint64_t pos, char *out, size_t max)
+{
+	struct client *c = cls;
+	msk_view_srv *s = c->s;
+	size_t k;
+	(void)pos;
+	if (!c->buf) {
+		struct timespec dl;
+		const char *body = "{}";
+		size_t nb = 2;
+		clock_gettime(CLOCK_REALTIME, &dl);
+		dl.tv_sec += 10;
+		pthread_mutex_lock(&s->mu);
+		while (!s->closing && !s->ended && s->seq <= c->seq)
+			if (pthread_cond_timedwait(&s->cv, &s->mu, &dl) == ETIMEDOUT) break;
+		if (s->seq > c->seq && s->ev && s->nev > 10 && s->ev[6] == '{') {
+			/* {"ev":<this event's number, the next after=>, then the
+			 * event's own object ("data: {...}\n\n") */
+			char h[40];
+			int nh = snprintf(h, sizeof h, "{\"ev\":%ld,", s->seq);
+			nb = s->nev - 9;
+			if ((c->buf = malloc((size_t)nh + nb + 1))) {
+				memcpy(c->buf, h, (size_t)nh);
+				memcpy(c->buf + nh, s->ev + 7, nb);
+				c->n = (size_t)nh + nb;
+			}
+			s->served++;
+			body = NULL;
+		} else if (s->ended) {
+			body = "{\"end\":1}";
+			nb = strlen(body);
+		}
+		if (body && (c->buf = malloc(nb + 1))) { memcpy(c->buf, body, nb); c->n = nb; }
+		pthread_mutex_unlock(&s->mu);
+		if (!c->buf) return MHD_CONTENT_READER_END_WITH_ERROR;
+	}
+	if (c->off == c->n) return MHD_CONTENT_READER_END_OF_STREAM;
+	k = c->n - c->off;
+	if (k > max) k = max;
+	memcpy(out, c->buf + c->off, k);
+	c->off += k;
+	return (ssize_t)k;
+}
+
 static void stream_free(void *cls)
 {
 	struct client *c = cls;
@@ -113,6 +162,21 @@ static enum MHD_Result answer(void *cls, struct MHD_Connection *con, const char 
 	} else if (!strcmp(url, "/") || !strcmp(url, "/index.html")) {
 		r = MHD_create_response_from_buffer(s->npage, s->page, MHD_RESPMEM_PERSISTENT);
 		MHD_add_response_header(r, "Content-Type", "text/html; charset=utf-8");
+		ret = MHD_queue_response(con, MHD_HTTP_OK, r);
+	} else if (!strcmp(url, "/state")) {
+		const char *a = MHD_lookup_connection_value(con, MHD_GET_ARGUMENT_KIND, "after");
+		struct client *c = calloc(1, sizeof *c);
+		char *end = NULL;
+		if (!c) return MHD_NO;
+		c->s = s;
+		c->seq = a ? strtol(a, &end, 10) : -1;
+		if (!a || end == a || *end) c->seq = -1;
+		pthread_mutex_lock(&s->mu);
+		s->clients++;
+		pthread_mutex_unlock(&s->mu);
+		r = MHD_create_response_from_callback(MHD_SIZE_UNKNOWN, 64 * 1024, state_read, c, stream_free);
+		MHD_add_response_header(r, "Content-Type", "application/json");
+		MHD_add_response_header(r, "Cache-Control", "no-cache");
 		ret = MHD_queue_response(con, MHD_HTTP_OK, r);
 	} else if (!strcmp(url, "/stream")) {
 		struct client *c = calloc(1, sizeof *c);

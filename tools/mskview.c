@@ -468,7 +468,8 @@ static int live_main(const struct opts *o, const msk_model *m)
 		const void *d;
 		size_t n;
 		msk_state_t s;
-		int r = msk_lcmio_rx_next(rx, isfile ? 1 : 1e6, &d, &n, &e);
+		/* a log ends at its end (a slow replay may be quiet for long) */
+		int r = msk_lcmio_rx_next(rx, isfile ? 600 : 1e6, &d, &n, &e);
 		if (r < 0) { report(&e); goto out; }
 		if (r == 0) break;
 		if (msk_lcmio_decode_state(d, n, m->ncoord, m->nmus, &s, &e)) { msk_lcmio_rx_place(rx, &e); report(&e); goto out; }
@@ -483,6 +484,18 @@ static int live_main(const struct opts *o, const msk_model *m)
 			t0 = now_s();
 			while (!stop && msk_view_srv_clients(srv) == 0 && now_s() - t0 < 60) nap(0.01);
 			if (!msk_view_srv_clients(srv)) { fprintf(stderr, PROG ": no browser connected to http://%s:%d/ within 60 s\n", o->addr, o->port); goto out; }
+			/* LCM's log player paces each event from the one before's
+			 * due time: after the wait they would all be overdue and
+			 * come at once.  The log again from its start, paced from
+			 * now (its first message, already taken, skipped) */
+			msk_lcmio_rx_free(rx);
+			rx = NULL;
+			if (msk_lcmio_rx_open(o->url, o->chan, &rx, &e)) { report(&e); goto out; }
+			if ((r = msk_lcmio_rx_next(rx, 1, &d, &n, &e)) <= 0) {
+				if (r < 0) report(&e);
+				else fprintf(stderr, PROG ": %s: the log changed while it was replayed\n", o->url);
+				goto out;
+			}
 		}
 		/* thinned to the display rate: the newest state when one is due */
 		if (now_s() - last >= 1 / o->rate) {

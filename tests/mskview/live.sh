@@ -15,7 +15,7 @@ nf=$(grep -vc '^#' run.tsv)
 mskview -b pelvis,tibia_r,toes_r run.tsv > pos.tsv || die "-b"
 row=$(grep -v '^#' pos.tsv | tail -1)
 port=$(( 20000 + $$ % 20000 ))
-timeout 120 mskview -v -l "file://$PWD/run.lcm?speed=0.25" -P $port -t 60 2> srv.txt &
+timeout 240 mskview -v -l "file://$PWD/run.lcm?speed=0.25" -P $port -t 180 2> srv.txt &
 srv=$!
 i=0; until grep -q serving srv.txt; do i=$((i + 1)); [ $i -lt 100 ] || die "server: $(cat srv.txt)"; sleep 0.1; done
 pass "serving on 127.0.0.1:$port"
