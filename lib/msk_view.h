@@ -71,6 +71,11 @@ void msk_view_free(msk_view *v);
  * force [nmus] may be NULL.  0, MSK_ENOMEM, or the path error. */
 int msk_view_add(msk_view *v, double t, const double *q, const double *act,
                  const double *force, msk_err *err);
+/* The same with the skeleton moved rigidly so that body root (> 0) is at
+ * X_root (a free root: simulate -F's <root>_tilt ... _tz); root < 0: as
+ * msk_view_add. */
+int msk_view_add_root(msk_view *v, double t, const double *q, int root, const msk_pose *X_root,
+                      const double *act, const double *force, msk_err *err);
 /* The ground reaction of the frame last added (grf [2][6] as msk_view.grf;
  * sets has_grf).  0 or MSK_ENOMEM. */
 int msk_view_set_grf(msk_view *v, const double *grf, msk_err *err);

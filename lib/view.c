@@ -121,6 +121,12 @@ static int grow(void **p, long *cap, long need, size_t elem, long per)
 int msk_view_add(msk_view *v, double t, const double *q, const double *act,
                  const double *force, msk_err *err)
 {
+	return msk_view_add_root(v, t, q, -1, NULL, act, force, err);
+}
+
+int msk_view_add_root(msk_view *v, double t, const double *q, int root, const msk_pose *X_root,
+                      const double *act, const double *force, msk_err *err)
+{
 	const msk_model *m = v->m;
 	msk_pose *pose;
 	msk_path path;
@@ -148,6 +154,13 @@ int msk_view_add(msk_view *v, double t, const double *q, const double *act,
 	pose = malloc((size_t)m->nbody * sizeof *pose);
 	if (!pose) goto oom;
 	msk_kin_poses(m, q, pose);
+	if (root > 0 && root < m->nbody && X_root) {
+		/* the whole skeleton moved rigidly so that the root is at X_root */
+		msk_pose Wi, C, Y;
+		msk_pose_inv(&pose[root], &Wi);
+		msk_pose_mul(X_root, &Wi, &C);
+		for (b = 1; b < m->nbody; b++) { msk_pose_mul(&C, &pose[b], &Y); pose[b] = Y; }
+	}
 	v->t[k] = t;
 	for (b = 0; b < m->nbody; b++) {
 		float *X = v->X + (k * m->nbody + b) * 12;
@@ -231,6 +244,19 @@ static int model_column(const msk_tab *t, const msk_model *m, int c)
 	char el[MSK_NAME];
 	int side;
 	if (!strcmp(nm, "time") || msk_model_coord(m, nm) >= 0 || grf_column(nm, &side) >= 0) return 1;
+	{
+		/* a free root's coordinates: <body>_tilt ... _tz */
+		static const char *suf[6] = { "_tilt", "_list", "_rotation", "_tx", "_ty", "_tz" };
+		int j;
+		for (j = 0; j < 6; j++) {
+			size_t l = strlen(nm), ls = strlen(suf[j]);
+			if (l > ls && l - ls < sizeof el && !strcmp(nm + l - ls, suf[j])) {
+				memcpy(el, nm, l - ls);
+				el[l - ls] = 0;
+				if (msk_model_body(m, el) > 0) return 1;
+			}
+		}
+	}
 	if (d && d > nm && (size_t)(d - nm) < sizeof el) {
 		memcpy(el, nm, (size_t)(d - nm));
 		el[d - nm] = 0;
@@ -253,7 +279,8 @@ int msk_view_from_tab(const msk_tab *t, const msk_model *m, msk_view **out,
 {
 	msk_motion *mo = NULL;
 	msk_view *v = NULL;
-	int c, i, nun = 0, *fcol = NULL, rc, gcol[12], ng = 0;
+	int c, i, nun = 0, *fcol = NULL, rc, gcol[12], ng = 0, root = -1, rcol[6];
+	double rfac[6];
 	char list[400] = "";
 	double *force = NULL, *act = NULL;
 	long k;
@@ -314,13 +341,43 @@ int msk_view_from_tab(const msk_tab *t, const msk_model *m, msk_view **out,
 	if (ng && ng < 12 && warn)
 		msk_msgs_add(warn, "%s: %d of the 12 ground-reaction columns (r_/l_ground_force_v*, _p*): the arrows are not drawn",
 		             t->file, ng);
+	/* a free root (simulate -F): <body>_tilt, _list, _rotation (z-x-y
+	 * body-fixed, msk_sim_angles_zxy), _tx, _ty, _tz (ground) */
+	for (c = 1; c < m->nbody && root < 0; c++) {
+		static const char *suf[6] = { "tilt", "list", "rotation", "tx", "ty", "tz" };
+		int j, n6 = 0;
+		for (j = 0; j < 6; j++) {
+			char nm[MSK_NAME + 16];
+			snprintf(nm, sizeof nm, "%s_%s", m->body[c].name, suf[j]);
+			rcol[j] = msk_tab_col(t, nm);
+			if (rcol[j] >= 0 && msk_unit_factor(t->unit[rcol[j]], MSK_Q_ANY, &rfac[j]) < 0) rfac[j] = 1;
+			n6 += rcol[j] >= 0;
+		}
+		if (n6 == 6) root = c;
+		else if (n6)
+			{ rc = msk_err_set(err, MSK_ENOTFOUND, t->file, t->hdr_line, 0, "%d of the 6 columns of %s's free root (%s_tilt ... _tz)", n6, m->body[c].name, m->body[c].name); goto done; }
+	}
 	for (k = 0; k < mo->n; k++) {
+		msk_pose XR;
+		if (root > 0) {
+			double a[6], Rz[9], Rx[9], Ry[9], T[9];
+			static const double ez[3] = { 0, 0, 1 }, ex[3] = { 1, 0, 0 }, ey[3] = { 0, 1, 0 };
+			int j;
+			for (j = 0; j < 6; j++) {
+				if ((rc = msk_tab_num(t, k, rcol[j], 0, &a[j], err)) < 0) goto done;
+				a[j] *= rfac[j];
+			}
+			msk_rot_axis(ez, a[0], Rz); msk_rot_axis(ex, a[1], Rx); msk_rot_axis(ey, a[2], Ry);
+			msk_m3_mul(Rz, Rx, T);
+			msk_m3_mul(T, Ry, XR.R);
+			for (j = 0; j < 3; j++) XR.p[j] = a[3 + j];
+		}
 		for (i = 0; i < m->nmus; i++) {
 			force[i] = 0;
 			if (fcol[i] >= 0 && (rc = msk_tab_num(t, k, fcol[i], 0, &force[i], err)) < 0) goto done;
 			act[i] = mo->act ? mo->act[k * m->nmus + i] : 0;
 		}
-		if ((rc = msk_view_add(v, mo->t[k], mo->q + k * m->ncoord, act, force, err)) < 0) {
+		if ((rc = msk_view_add_root(v, mo->t[k], mo->q + k * m->ncoord, root, root > 0 ? &XR : NULL, act, force, err)) < 0) {
 			err->line = mo->line[k];
 			snprintf(err->file, sizeof err->file, "%s", t->file);
 			goto done;

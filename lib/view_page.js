@@ -48,6 +48,7 @@ if (M.pk) {
 		.catch(function (e) { errors.push("path points: " + e); document.getElementById("status").textContent = JSON.stringify({ errors: errors }); });
 } else start(new Float32Array(b64(M.P)));
 function start(P) {
+window.MSKPOINTS = P;   // the decoded path points, for tests
 var LEN = new Float32Array(b64(M.len)), ACT = new Float32Array(b64(M.act)), FRC = new Float32Array(b64(M.force));
 var nf = M.n, off = new Float64Array(nf + 1), k, e;
 // start of each frame's points
@@ -205,7 +206,9 @@ function show(F) {
 		arrows[i].visible = L > 1;
 		if (L > 1) {
 			arrows[i].position.set(g6[3], g6[4], g6[5]);
-			arrows[i].setDirection(fv.divideScalar(L));
+			// (ArrowHelper.setDirection rounds a direction within 0.26 deg of
+			// vertical to vertical)
+			arrows[i].quaternion.setFromUnitVectors(Y, fv.divideScalar(L));
 			arrows[i].setLength(L / GRF_N, Math.min(0.05, 0.3 * L / GRF_N), Math.min(0.025, 0.15 * L / GRF_N));
 		}
 	}

@@ -88,14 +88,21 @@ class WebSocket:
 
 
 class Browser:
-    """headless Chromium driven over the DevTools protocol"""
+    """headless Chromium driven over the DevTools protocol (use as a context
+    manager, or call close(): the browser is ended on every path)"""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *a):
+        self.close()
 
     def __init__(self, exe, width=800, height=600, timeout=60):
         self.dir = tempfile.mkdtemp(prefix="msk-cdp.")
         self.log = open(os.path.join(self.dir, "browser.log"), "w")
         self.p = subprocess.Popen([exe] + FLAGS + ["--user-data-dir=" + os.path.join(self.dir, "profile"),
                                                    "--window-size=%d,%d" % (width, height), "about:blank"],
-                                  stdout=subprocess.DEVNULL, stderr=self.log)
+                                  stdout=subprocess.DEVNULL, stderr=self.log, start_new_session=True)
         self.id = 0
         self.ws = None
         self.events = []
@@ -186,7 +193,12 @@ class Browser:
         try:
             self.p.wait(10)
         except subprocess.TimeoutExpired:
-            self.p.kill()
+            # Debian's chromium-headless-shell is a shell script: the browser
+            # is its child, in the session started for it
+            try:
+                os.killpg(self.p.pid, 9)
+            except OSError:
+                pass
             self.p.wait(10)
         self.log.close()
         shutil.rmtree(self.dir, ignore_errors=True)
