@@ -245,6 +245,7 @@ function status(F) {
 	});
 	st.contact = { spheres: sph.length, centres: cs, floor: floor ? 1 : 0, boxes: boxes.length, arrows: ar };
 	if (floor) { floor.getWorldPosition(w); st.contact.floor_p = [w.x, w.y, w.z]; }
+	st.contact.box_c = boxes.map(function (b) { b.updateMatrixWorld(true); w.setFromMatrixPosition(b.matrixWorld); return [w.x, w.y, w.z]; });
 	if (M.live) { st.seq = F.seq; st.inorder = liveInOrder; st.ended = liveEnded; st.received = liveCount; st.lat_ms_mean = latN ? latSum / latN : null; st.lat_ms_max = latMax; }
 	$("status").textContent = JSON.stringify(st);
 }

@@ -47,10 +47,14 @@ def check(what, got, want, tol):
     return abs(got - want)
 c = st["contact"]
 radius = {l.split("\t")[0]: float(l.split("\t")[5]) for l in open(sys.argv[4]) if not l.startswith("#")}
+# contact.tsv lists the right foot's; the left's are their mirror images (_l)
+radius.update({k[:-2] + "_l": v for k, v in list(radius.items()) if k.endswith("_r")})
 check("contact spheres drawn", c["spheres"], len(radius), 0)
 check("floor drawn", c["floor"], 1, 0)
 check("floor height", c["floor_p"][1], floor, 1e-9)
 check("boxes drawn", c["boxes"], 1, 0)
+for i, want in enumerate((0.8, floor, 0.3)):
+    check("box centre " + "xyz"[i], c["box_c"][0][i], want, 1e-9)
 check("errors", len(st["errors"]), 0, 0)
 print("drawn: %d spheres, floor at %.6f m, %d box" % (c["spheres"], c["floor_p"][1], c["boxes"]))
 n, rows = table(sys.argv[3])
@@ -65,7 +69,7 @@ for s, r in radius.items():
     # at ~1 cm/s: ~1e-5 m); a wrong body, offset or root pose is off by cm
     emax = max(emax, check(s + " centre x", cx, x, 1e-4), check(s + " centre z", cz, z, 1e-4),
                check(s + " centre y", cy, 2 * y - floor + radius[s], 1e-4))
-print("sphere centres vs simulate's contact points: within %.2g m" % emax)
+print("%d sphere centres vs simulate's contact points: within %.3g m" % (len(radius), emax))
 n, rows = table(sys.argv[2])
 last = rows[-1]
 for side in "rl":
