@@ -220,6 +220,7 @@ function show(F) {
 		$("picked").textContent = s;
 	} else $("picked").textContent = "";
 	scene.updateMatrixWorld(true);
+	dirty = true;
 	status(F);
 }
 // the page's state for tests and scripts: read back from the drawn objects
@@ -250,7 +251,8 @@ function status(F) {
 	$("status").textContent = JSON.stringify(st);
 }
 // controls
-var controls = THREE.OrbitControls ? new THREE.OrbitControls(camera, renderer.domElement) : null;
+var controls = THREE.OrbitControls ? new THREE.OrbitControls(camera, renderer.domElement) : null, dirty = true;
+if (controls) controls.addEventListener("change", function () { dirty = true; });
 // the camera looks at the bodies' centre in the first frame, from the front right
 var ctr = new THREE.Vector3(0, 0.5, 0);
 if (!M.live && nf) {
@@ -275,7 +277,7 @@ $("play").textContent = playing ? "pause" : "play";
 scrub.oninput = function () { playing = false; $("play").textContent = "play"; setFrame(+scrub.value); };
 $("speed").onchange = function () { speed = +this.value || 1; t0 = null; };
 $("speed").value = String(speed);
-$("axes").onchange = function () { var on = this.checked; axes.forEach(function (a) { a.visible = on; }); };
+$("axes").onchange = function () { var on = this.checked; axes.forEach(function (a) { a.visible = on; }); dirty = true; };
 $("colour").onchange = function () { colourBy = this.value; show(frameData(cur)); };
 $("colour").value = colourBy;
 var sel = $("muscle");
@@ -294,7 +296,7 @@ renderer.domElement.addEventListener("click", function (ev) {
 });
 window.addEventListener("resize", function () {
 	W = window.innerWidth; H = window.innerHeight;
-	camera.aspect = W / H; camera.updateProjectionMatrix(); renderer.setSize(W, H);
+	camera.aspect = W / H; camera.updateProjectionMatrix(); renderer.setSize(W, H); dirty = true;
 });
 // live: frames from the server's event stream
 var liveEnded = false, latN = 0, latSum = 0, latMax = 0;
@@ -357,7 +359,7 @@ function drawLive() {
 	status(live);
 	if (!q.sse) poll();
 }
-function draw() { renderer.render(scene, camera); nframes++; MSKSTAT.frames++; }
+function draw() { renderer.render(scene, camera); nframes++; MSKSTAT.frames++; dirty = false; }
 function tick(now) {
 	if (playing && nf > 1) {
 		if (t0 === null) { t0 = now; tstart = M.t[cur]; }
@@ -367,8 +369,10 @@ function tick(now) {
 		if (k !== cur) setFrame(k);
 	}
 	if (controls) controls.update();
+	// drawn on demand: a new state, a new frame, the camera moved (a
+	// software renderer spends its time on frames nobody needs otherwise)
 	if (livePending) drawLive();
-	else draw();
+	else if (dirty) draw();
 	if (now - tfps > 1000) { fps = nframes * 1000 / (now - tfps); nframes = 0; tfps = now; $("fps").textContent = fps.toFixed(0) + " fps"; if (!M.live || live.X) status(frameData(cur)); }
 	requestAnimationFrame(tick);
 }
