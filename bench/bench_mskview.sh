@@ -49,7 +49,7 @@ br, url, sim, lcm, exc, aa = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4],
 b = cdp.Browser(br, 1000, 800)
 try:
     b.goto(url)
-    b.wait("window.MSKSTAT && MSKSTAT.frames >= 3", 60)
+    b.wait("window.MSKSTAT && MSKSTAT.frames >= 1", 60)
     time.sleep(1)
     f0, t0 = b.eval("MSKSTAT.frames"), time.time()
     r = subprocess.run([sim, "-R", "-d", "0.001", "-t", "4", "-L", lcm], stdin=open(exc), stdout=subprocess.DEVNULL,
