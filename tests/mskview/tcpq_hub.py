@@ -82,7 +82,10 @@ def main():
     import os
     os.rename(sys.argv[1] + ".tmp", sys.argv[1])
     end = time.time() + float(sys.argv[2])
-    while time.time() < end:
+    stop = []
+    import signal
+    signal.signal(signal.SIGTERM, lambda *a: stop.append(1))   # ends the loop: the .lat file is written
+    while time.time() < end and not stop:
         try:
             c, _ = srv.accept()
         except socket.timeout:
