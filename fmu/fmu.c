@@ -4,9 +4,13 @@
  * binaries/linux64/msk.so, over msk_sim (lib/sim*.c).  The model is
  * resources/model.msk; the variables are fmu_vars()'s (the same table
  * wrote modelDescription.xml).  fmi2DoStep takes the excitation inputs
- * (each muscle: the largest of its own input and its groups' inputs), holds
- * them over the communication step, and makes communication step / step
- * calls of msk_sim_step, as simulate does with its input over each step.
+ * (each muscle: the largest of its own input and its groups' inputs) and the
+ * external joint torques (msk_sim_set_torque, as simulate's <coord>.torque
+ * columns), holds them over the communication step, and makes
+ * communication step / step calls of msk_sim_step, as simulate does with
+ * its input over each step.  Locked coordinates (<coord>.locked) are held
+ * at their start value (simulate -K); contact puts the model's contact
+ * spheres against a floor plane (simulate -G with a floor row).
  * The simulation is built from the parameters when first needed in
  * initialisation mode and at fmi2ExitInitializationMode.  Nothing is
  * written to stdout or stderr: messages go to the host's logger; every error
@@ -14,6 +18,7 @@
  * state: only fmi2Reset, fmi2SetFMUstate and fmi2FreeInstance then). */
 #include "fmu_vars.h"
 #include "msk_sim.h"
+#include "msk_contact.h"
 
 #include "fmi2Functions.h"
 
@@ -32,15 +37,20 @@ typedef struct inst {
 	int state;
 	msk_model *m;
 	double *f0;                     /* the model's own F0 per muscle */
+	int *lock0;                     /* the model's own coord.locked */
+	double *def0;                   /* and coord.def */
 	fmu_var *v;
 	int nv;
 	int *rmap, nr;                  /* Real vr -> variable index */
 	int *bmap, nb;                  /* Boolean vr -> variable index */
 	/* parameters */
 	double step, *q0, *f0s;
-	int fast, free_pelvis, passive;
+	int fast, free_pelvis, passive, contact;
+	int *lock;                      /* per coordinate: held at q0 */
+	double floor[3];                /* height (m), rz, rx (rad) */
 	/* inputs */
-	double *exc, *gexc, *u;
+	double *exc, *gexc, *u, *tau;
+	msk_scene *scene;               /* contact: the floor (owned; outlives s) */
 	msk_sim *s;
 	int dirty;                      /* parameters changed since the simulation was built */
 	double t0;
@@ -93,7 +103,9 @@ static void defaults(inst *c)
 {
 	int i;
 	c->step = FMU_STEP_DEFAULT;
-	c->fast = 0; c->free_pelvis = 0; c->passive = 1;
+	c->fast = 0; c->free_pelvis = 0; c->passive = 1; c->contact = 0;
+	c->floor[0] = c->floor[1] = c->floor[2] = 0;
+	for (i = 0; i < c->m->ncoord; i++) { c->tau[i] = 0; c->lock[i] = c->lock0[i]; }
 	for (i = 0; i < c->nv; i++) {
 		const fmu_var *x = &c->v[i];
 		if (x->kind == FV_Q0) c->q0[x->idx] = x->start;
@@ -133,8 +145,10 @@ static void inst_free(inst *c)
 {
 	if (!c) return;
 	msk_sim_free(c->s);
+	msk_scene_free(c->scene);
 	msk_model_free(c->m);
 	free(c->v); free(c->rmap); free(c->bmap); free(c->q0); free(c->f0s); free(c->f0);
+	free(c->lock0); free(c->def0); free(c->lock); free(c->tau);
 	free(c->exc); free(c->gexc); free(c->u); free(c->name);
 	free(c);
 }
@@ -171,12 +185,18 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
 	c->exc = calloc((size_t)c->m->nmus + 1, sizeof(double));
 	c->u = calloc((size_t)c->m->nmus + 1, sizeof(double));
 	c->gexc = calloc((size_t)c->m->ngroup + 1, sizeof(double));
-	if (!c->rmap || !c->bmap || !c->q0 || !c->f0s || !c->f0 || !c->exc || !c->u || !c->gexc) goto nomem;
+	c->tau = calloc((size_t)c->m->ncoord + 1, sizeof(double));
+	c->def0 = calloc((size_t)c->m->ncoord + 1, sizeof(double));
+	c->lock0 = calloc((size_t)c->m->ncoord + 1, sizeof(int));
+	c->lock = calloc((size_t)c->m->ncoord + 1, sizeof(int));
+	if (!c->rmap || !c->bmap || !c->q0 || !c->f0s || !c->f0 || !c->exc || !c->u || !c->gexc ||
+	    !c->tau || !c->def0 || !c->lock0 || !c->lock) goto nomem;
 	for (i = 0; i < c->nv; i++) {
 		if (c->v[i].type == FV_REAL) c->rmap[c->v[i].vr] = i;
 		else c->bmap[c->v[i].vr] = i;
 	}
 	for (i = 0; i < c->m->nmus; i++) c->f0[i] = c->m->mus[i].f0;
+	for (i = 0; i < c->m->ncoord; i++) { c->lock0[i] = c->m->coord[i].locked; c->def0[i] = c->m->coord[i].def; }
 	defaults(c);
 	c->state = S_INST;
 	return c;
@@ -227,13 +247,27 @@ static fmi2Status build(inst *c, const char *fn)
 	}
 	msk_sim_free(c->s);
 	c->s = NULL;
+	msk_scene_free(c->scene);
+	c->scene = NULL;
 	for (i = 0; i < c->m->nmus; i++) c->m->mus[i].f0 = c->f0[i] * c->f0s[i];
+	/* locked coordinates are held at their start value (simulate -K) */
+	for (i = 0; i < c->m->ncoord; i++) {
+		c->m->coord[i].locked = c->lock[i];
+		c->m->coord[i].def = c->lock[i] ? c->q0[i] : c->def0[i];
+	}
+	if (c->contact) {
+		double p0[3] = { 0, 0, 0 };
+		p0[1] = c->floor[0];
+		if (!(c->scene = msk_scene_new())) return fail(c, fn, "out of memory");
+		msk_scene_set_floor(c->scene, p0, c->floor[1], c->floor[2]);
+	}
 	msk_sim_opts_default(&o);
 	o.step = c->step;
 	o.fast = c->fast;
 	o.free_pelvis = c->free_pelvis;
 	o.no_passive = !c->passive;
 	o.q0 = c->q0;
+	o.scene = c->scene;
 	if ((rc = msk_sim_new(c->m, &o, &c->s, &e)) || (rc = msk_sim_start(c->s, c->u, &e))) {
 		msk_sim_free(c->s);
 		c->s = NULL;
@@ -290,7 +324,10 @@ fmi2Status fmi2Reset(fmi2Component comp)
 	if (!c) return fmi2Error;
 	msk_sim_free(c->s);
 	c->s = NULL;
+	msk_scene_free(c->scene);
+	c->scene = NULL;
 	for (i = 0; i < c->m->nmus; i++) c->m->mus[i].f0 = c->f0[i];
+	for (i = 0; i < c->m->ncoord; i++) { c->m->coord[i].locked = c->lock0[i]; c->m->coord[i].def = c->def0[i]; }
 	defaults(c);
 	c->state = S_INST;
 	return fmi2OK;
@@ -303,7 +340,8 @@ static double sim_time(const inst *c) { return c->t0 + (c->s ? msk_sim_time(c->s
 static double get_real(inst *c, const fmu_var *x)
 {
 	msk_sim_mus mu;
-	double f = 0;
+	double f = 0, F[3], P[3], T;
+	int k;
 	switch (x->kind) {
 	case FV_STEP: return c->step;
 	case FV_Q0: return c->q0[x->idx];
@@ -316,11 +354,19 @@ static double get_real(inst *c, const fmu_var *x)
 	case FV_LM: msk_sim_muscle(c->s, x->idx, &mu); return mu.lm;
 	case FV_FT: msk_sim_muscle(c->s, x->idx, &mu); return mu.ft;
 	case FV_LIGF: msk_sim_ligament(c->s, x->idx, NULL, NULL, &f); return f;
+	case FV_TAU: return c->tau[x->idx];
+	case FV_FLOOR: return c->floor[x->idx];
+	case FV_GRF:
+		/* simulate's r_ground_* columns: force, centre of pressure, the
+		 * free moment along the floor normal as a vector */
+		if (!msk_sim_grf(c->s, x->idx < 9 ? 'r' : 'l', F, P, &T)) return 0;
+		k = x->idx % 9;
+		return k < 3 ? F[k] : k < 6 ? P[k - 3] : T * msk_sim_floor_normal(c->s)[k - 6];
 	}
 	return 0;
 }
 
-static int is_output(int kind) { return kind >= FV_Q && kind <= FV_LIGF; }
+static int is_output(int kind) { return fmu_causality(kind) == FC_OUTPUT; }
 
 fmi2Status fmi2GetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t n, fmi2Real val[])
 {
@@ -360,10 +406,12 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 		if (!isfinite(v)) return fail(c, "fmi2SetReal", "%s: not a number (%g)", x->name, v);
 		if ((x->kind == FV_EXC || x->kind == FV_GEXC) && (v < 0 || v > 1))
 			return fail(c, "fmi2SetReal", "%s = %.10g: an excitation is in [0, 1]", x->name, v);
-		if (x->kind == FV_STEP || x->kind == FV_Q0 || x->kind == FV_F0S) {
+		if (fmu_causality(x->kind) == FC_PARAM) {
 			if (c->state != S_INST && c->state != S_INIT) return fail(c, "fmi2SetReal", "%s: a parameter is set before fmi2ExitInitializationMode", x->name);
 			if (x->kind == FV_STEP && !(v > 0 && v <= 0.1)) return fail(c, "fmi2SetReal", "step = %g s: must be in (0, 0.1]", v);
 			if (x->kind == FV_F0S && v < 0) return fail(c, "fmi2SetReal", "%s = %g: must be >= 0", x->name, v);
+			if (x->kind == FV_FLOOR && x->idx == 0 && fabs(v) > MSK_SIM_Q_MAX) return fail(c, "fmi2SetReal", "%s = %g m: beyond +-%g m", x->name, v, MSK_SIM_Q_MAX);
+			if (x->kind == FV_FLOOR && x->idx > 0 && !(fabs(v) < 1.5)) return fail(c, "fmi2SetReal", "%s = %g rad: a floor slope is within +-1.5 rad", x->name, v);
 		}
 	}
 	for (i = 0; i < n; i++) {
@@ -374,6 +422,8 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 		case FV_F0S: c->f0s[x->idx] = val[i]; c->dirty = 1; break;
 		case FV_EXC: c->exc[x->idx] = val[i]; break;
 		case FV_GEXC: c->gexc[x->idx] = val[i]; break;
+		case FV_TAU: c->tau[x->idx] = val[i]; break;
+		case FV_FLOOR: c->floor[x->idx] = val[i]; c->dirty = 1; break;
 		}
 	}
 	return fmi2OK;
@@ -389,7 +439,8 @@ fmi2Status fmi2GetBoolean(fmi2Component comp, const fmi2ValueReference vr[], siz
 		const fmu_var *x;
 		if (vr[i] >= (fmi2ValueReference)c->nb) return fail(c, "fmi2GetBoolean", "unknown value reference %u", (unsigned)vr[i]);
 		x = &c->v[c->bmap[vr[i]]];
-		val[i] = x->kind == FV_FAST ? c->fast : x->kind == FV_FREE ? c->free_pelvis : c->passive;
+		val[i] = x->kind == FV_FAST ? c->fast : x->kind == FV_FREE ? c->free_pelvis : x->kind == FV_PASSIVE ? c->passive :
+		         x->kind == FV_LOCK ? c->lock[x->idx] : c->contact;
 	}
 	return fmi2OK;
 }
@@ -410,7 +461,9 @@ fmi2Status fmi2SetBoolean(fmi2Component comp, const fmi2ValueReference vr[], siz
 		int b = val[i] != fmi2False;
 		if (x->kind == FV_FAST) c->fast = b;
 		else if (x->kind == FV_FREE) c->free_pelvis = b;
-		else c->passive = b;
+		else if (x->kind == FV_PASSIVE) c->passive = b;
+		else if (x->kind == FV_LOCK) c->lock[x->idx] = b;
+		else c->contact = b;
 		c->dirty = 1;
 	}
 	return fmi2OK;
@@ -469,8 +522,11 @@ fmi2Status fmi2DoStep(fmi2Component comp, fmi2Real tc, fmi2Real hc, fmi2Boolean 
 		return fail(c, "fmi2DoStep", "communication point %.10g s is not the FMU's time %.10g s", tc, sim_time(c));
 	excitations(c);
 	msk_sim_set_excitation(c->s, c->u);
+	/* the torques are set before every step, as simulate sets its torque
+	 * columns (actuator bounds, if any, at each step's speed) */
+	if (msk_sim_set_torque(c->s, c->tau, &e)) return errmsg(c, "fmi2DoStep", &e);
 	for (k = 0; k < n; k++)
-		if (msk_sim_step(c->s, &e)) {
+		if ((k && msk_sim_set_torque(c->s, c->tau, &e)) || msk_sim_step(c->s, &e)) {
 			c->state = S_ERROR;
 			return errmsg(c, "fmi2DoStep", &e);
 		}
@@ -535,14 +591,14 @@ typedef struct fstate {
 	unsigned magic;
 	int state;
 	double t0;
-	int nmus, ngroup;
+	int nmus, ngroup, ncoord;
 	size_t nsim;
-	/* then exc[nmus], gexc[ngroup], the simulation's bytes */
+	/* then exc[nmus], gexc[ngroup], tau[ncoord], the simulation's bytes */
 } fstate;
 
 static size_t fstate_size(const inst *c, size_t nsim)
 {
-	return sizeof(fstate) + sizeof(double) * (size_t)(c->m->nmus + c->m->ngroup) + nsim;
+	return sizeof(fstate) + sizeof(double) * (size_t)(c->m->nmus + c->m->ngroup + c->m->ncoord) + nsim;
 }
 
 static fmi2Status state_write(inst *c, const char *fn, unsigned char *p, size_t nsim)
@@ -551,13 +607,15 @@ static fmi2Status state_write(inst *c, const char *fn, unsigned char *p, size_t 
 	msk_err e;
 	memset(&h, 0, sizeof h);
 	h.magic = FST_MAGIC; h.state = c->state; h.t0 = c->t0;
-	h.nmus = c->m->nmus; h.ngroup = c->m->ngroup; h.nsim = nsim;
+	h.nmus = c->m->nmus; h.ngroup = c->m->ngroup; h.ncoord = c->m->ncoord; h.nsim = nsim;
 	memcpy(p, &h, sizeof h);
 	p += sizeof h;
 	memcpy(p, c->exc, sizeof(double) * (size_t)c->m->nmus);
 	p += sizeof(double) * (size_t)c->m->nmus;
 	memcpy(p, c->gexc, sizeof(double) * (size_t)c->m->ngroup);
 	p += sizeof(double) * (size_t)c->m->ngroup;
+	memcpy(p, c->tau, sizeof(double) * (size_t)c->m->ncoord);
+	p += sizeof(double) * (size_t)c->m->ncoord;
 	if (msk_sim_state_save(c->s, p, nsim, &e)) return errmsg(c, fn, &e);
 	return fmi2OK;
 }
@@ -566,19 +624,21 @@ static fmi2Status state_read(inst *c, const char *fn, const unsigned char *p, si
 {
 	fstate h;
 	msk_err e;
-	const unsigned char *ex, *gx;
+	const unsigned char *ex, *gx, *tx;
 	if (n < sizeof h) return fail(c, fn, "state of %zu bytes: truncated", n);
 	memcpy(&h, p, sizeof h);
 	if (h.magic != FST_MAGIC) return fail(c, fn, "not an msk FMU state");
-	if (h.nmus != c->m->nmus || h.ngroup != c->m->ngroup || n != fstate_size(c, h.nsim))
+	if (h.nmus != c->m->nmus || h.ngroup != c->m->ngroup || h.ncoord != c->m->ncoord || n != fstate_size(c, h.nsim))
 		return fail(c, fn, "state of another model (%d muscles, %zu bytes)", h.nmus, n);
 	if (h.state != S_STEP && h.state != S_TERM) return fail(c, fn, "state saved in mode %d", h.state);
 	if (!c->s || c->dirty) return fail(c, fn, "the instance has no simulation (set its parameters and initialise it first)");
 	ex = p + sizeof h;
 	gx = ex + sizeof(double) * (size_t)h.nmus;
-	if (msk_sim_state_restore(c->s, gx + sizeof(double) * (size_t)h.ngroup, h.nsim, &e)) return errmsg(c, fn, &e);
+	tx = gx + sizeof(double) * (size_t)h.ngroup;
+	if (msk_sim_state_restore(c->s, tx + sizeof(double) * (size_t)h.ncoord, h.nsim, &e)) return errmsg(c, fn, &e);
 	memcpy(c->exc, ex, sizeof(double) * (size_t)h.nmus);
 	memcpy(c->gexc, gx, sizeof(double) * (size_t)h.ngroup);
+	memcpy(c->tau, tx, sizeof(double) * (size_t)h.ncoord);
 	c->t0 = h.t0;
 	c->state = h.state;
 	return fmi2OK;
@@ -652,7 +712,7 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component comp, const fmi2Byte buf[], siz
 	if (!buf) return fail(c, "fmi2DeSerializeFMUstate", "null buffer");
 	if (n < sizeof h) return fail(c, "fmi2DeSerializeFMUstate", "state of %zu bytes: truncated", n);
 	memcpy(&h, buf, sizeof h);
-	if (h.magic != FST_MAGIC || h.nmus != c->m->nmus || h.ngroup != c->m->ngroup || n != fstate_size(c, h.nsim))
+	if (h.magic != FST_MAGIC || h.nmus != c->m->nmus || h.ngroup != c->m->ngroup || h.ncoord != c->m->ncoord || n != fstate_size(c, h.nsim))
 		return fail(c, "fmi2DeSerializeFMUstate", "not a state of this FMU's model (%zu bytes)", n);
 	if (!(s = malloc(sizeof *s + n))) return fail(c, "fmi2DeSerializeFMUstate", "out of memory");
 	s->n = n;

@@ -10,11 +10,8 @@
 
 static const char *causality(int k)
 {
-	switch (k) {
-	case FV_STEP: case FV_Q0: case FV_F0S: case FV_FAST: case FV_FREE: case FV_PASSIVE: return "parameter";
-	case FV_EXC: case FV_GEXC: return "input";
-	default: return "output";
-	}
+	int c = fmu_causality(k);
+	return c == FC_PARAM ? "parameter" : c == FC_INPUT ? "input" : "output";
 }
 
 static void xml_text(FILE *fp, const char *s)
@@ -61,6 +58,7 @@ int main(int argc, char **argv)
 	        "    <Unit name=\"rad\"><BaseUnit rad=\"1\"/><DisplayUnit name=\"deg\" factor=\"57.29577951308232\"/></Unit>\n"
 	        "    <Unit name=\"rad/s\"><BaseUnit rad=\"1\" s=\"-1\"/><DisplayUnit name=\"deg/s\" factor=\"57.29577951308232\"/></Unit>\n"
 	        "    <Unit name=\"N\"><BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/></Unit>\n"
+	        "    <Unit name=\"N.m\"><BaseUnit kg=\"1\" m=\"2\" s=\"-2\"/></Unit>\n"
 	        "  </UnitDefinitions>\n"
 	        "  <LogCategories>\n"
 	        "    <Category name=\"logStatusError\" description=\"errors: bad inputs, failed steps\"/>\n"
@@ -70,7 +68,7 @@ int main(int argc, char **argv)
 	        "  <ModelVariables>\n", guid, MSK_VERSION, FMU_STEP_DEFAULT);
 	for (i = 0; i < n; i++) {
 		const char *c = causality(v[i].kind);
-		int par = v[i].kind == FV_STEP || v[i].kind == FV_Q0 || v[i].kind == FV_F0S || v[i].type == FV_BOOL;
+		int par = fmu_causality(v[i].kind) == FC_PARAM;
 		fprintf(fp, "    <!-- %d --><ScalarVariable name=\"", i + 1);
 		xml_text(fp, v[i].name);
 		fprintf(fp, "\" valueReference=\"%u\" causality=\"%s\" variability=\"%s\"", v[i].vr, c,

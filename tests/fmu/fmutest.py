@@ -96,10 +96,10 @@ def read_tsv(path):
 
 
 def feed(inst, names, rows, h, tend):
-    """simulate's excitation rule: over the step [t - h, t] the input at its
+    """simulate's input rule: over the step [t - h, t] the input at its
     midpoint (linear interpolation of the rows), started from the first row;
-    yields (t, inst) after every step"""
-    mus = [(i, n) for i, n in enumerate(names) if n.endswith(".excitation")]
+    the excitation and joint torque columns; yields (t, inst) after every step"""
+    mus = [(i, n) for i, n in enumerate(names) if n.endswith(".excitation") or n.endswith(".torque")]
     vrs = [inst.vr[n] for _, n in mus]
     r0 = r1 = rows[0]
     k = 0

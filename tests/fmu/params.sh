@@ -1,6 +1,8 @@
 # The FMU's parameters against simulate's options on the same input
 # (within the 1e-9 rad of simulate's printed digits): passive = false is
-# -P, hip_flexion_r.start and knee_angle_r.start are -p, free_pelvis is -F;
+# -P, hip_flexion_r.start and knee_angle_r.start are -p, free_pelvis is -F,
+# <coord>.locked is -K, the <coord>.torque inputs are simulate's
+# <coord>.torque[N*m] input columns;
 # a group input is the max rule: the group at 0.6 with one member's own
 # input at 0.9 gives the run of per-muscle inputs max(own, group), bit for bit.
 . "$TESTDIR/../lib.sh"
@@ -9,6 +11,13 @@ fesgen -g hip-flexion_r -t 0.2 > exc.tsv || die "fesgen"
 simulate -d 0.001 -P -s time,hip_flexion_r,knee_angle_r exc.tsv > nopas.tsv || die "simulate -P"
 simulate -d 0.001 -p hip_flexion_r=20,knee_angle_r=45 -s time,hip_flexion_r,knee_angle_r exc.tsv > pose.tsv || die "simulate -p"
 simulate -d 0.001 -F -s time,hip_flexion_r,knee_angle_r exc.tsv > free.tsv || die "simulate -F"
+simulate -d 0.001 -p knee_angle_r=30,ankle_angle_r=10 -K knee_angle_r,ankle_angle_r -s time,hip_flexion_r,knee_angle_r exc.tsv > lock.tsv || die "simulate -K"
+# joint torques: the hip-flexion run with 20 N m sin(2 pi 3 t) on the right
+# knee and -15 N m on the left hip (extending it)
+awk -F'\t' -v OFS='\t' '/^##/ { print; next } /^#/ { print $0, "knee_angle_r.torque[N*m]", "hip_flexion_l.torque[N*m]"; next }
+	{ print $0, 20 * sin(6.283185307179586 * 3 * $1), -15 }' exc.tsv > exctau.tsv
+simulate -d 0.001 -s time,hip_flexion_r,knee_angle_r,hip_flexion_l exctau.tsv > tau.tsv || die "simulate with torque columns"
+[ "$(col tau.tsv hip_flexion_l | tail -1 | awk '{ print ($1 < -1) }')" = 1 ] || die "the left hip torque did not extend the hip: $(col tau.tsv hip_flexion_l | tail -1)"
 "$PY" - <<'PY' || die "params"
 import math, struct, sys
 import fmutest as ft
@@ -16,8 +25,12 @@ names, rows = ft.read_tsv("exc.tsv")
 d = math.pi / 180
 cases = (("passive = false (-P)", "nopas.tsv", {}, {"passive": False}),
          ("hip 20 deg, knee 45 deg at the start (-p)", "pose.tsv", {"hip_flexion_r.start": 20 * d, "knee_angle_r.start": 45 * d}, {}),
-         ("free pelvis (-F)", "free.tsv", {}, {"free_pelvis": True}))
+         ("free pelvis (-F)", "free.tsv", {}, {"free_pelvis": True}),
+         ("knee 30 deg and ankle 10 deg locked (-p, -K)", "lock.tsv", {"knee_angle_r.start": 30 * d, "ankle_angle_r.start": 10 * d},
+          {"knee_angle_r.locked": True, "ankle_angle_r.locked": True}),
+         ("joint torques on the right knee and the left hip (<coord>.torque columns)", "tau.tsv", {}, {}))
 for label, ref, real, boolean in cases:
+    names, rows = ft.read_tsv("exctau.tsv" if ref == "tau.tsv" else "exc.tsv")
     sn, sr = ft.read_tsv(ref)
     ih, ik = sn.index("hip_flexion_r"), sn.index("knee_angle_r")
     want = {round(r[0] / 0.001): r for r in sr}
@@ -29,6 +42,8 @@ for label, ref, real, boolean in cases:
         r = want[round(t / 0.001)]
         worst = max(worst, abs(q[0] - r[ih] * d), abs(q[1] - r[ik] * d))
         n += 1
+    if ref == "lock.tsv" and abs(x.get(["knee_angle_r"])[0] - 30 * d) > 1e-12:
+        sys.exit("FAIL: the locked knee moved")
     i.close()
     if n != 200 or not worst <= 1e-9:
         sys.exit("FAIL: %s: %d steps, FMU vs simulate %.3g rad" % (label, n, worst))

@@ -1,26 +1,31 @@
 # FMU state: saved at 0.5 s, run on to 1 s, restored, run again: every
-# output bit for bit the same (in memory and through serialise /
+# output bit for bit the same (excitations and a knee torque as inputs; the
+# inputs are part of the state) (in memory and through serialise /
 # deserialise into a second instance), in both modes; two instances with
 # different parameters in one process stay independent.
 . "$TESTDIR/../lib.sh"
 . "$TESTDIR/setup.inc"
 fesgen -g hip-flexion_r -t 1 > exc.tsv || die "fesgen"
 "$PY" - <<'PY' || die "state"
-import struct, sys
+import math, struct, sys
 import fmutest as ft
 names, rows = ft.read_tsv("exc.tsv")
 for fast, h in ((False, 0.001), (True, 0.004)):
     mode = "fast" if fast else "default"
     a = ft.Inst(real={"step": h}, boolean={"fast": fast})
     outs = [n for n, v in a.var.items() if v.causality == "output"]
-    run, ins, saved, blob = [], [], None, None
+    run, ins, saved, blob, tau = [], [], None, None, 0.0
     for t, i in ft.feed(a, names, rows, h, 1.0):
-        ins.append(i.last_u)
+        # the knee torque this step ran with; the next one's (an input held
+        # in the state: the saved value must come back)
+        ins.append(dict(i.last_u, **{"knee_angle_r.torque": tau}))
         run.append(i.get(outs))
+        tau = 8 * math.sin(2 * math.pi * 2 * t)
+        i.set({"knee_angle_r.torque": tau})
         if saved is None and t >= 0.5 - 1e-12:
             saved = i.f.getFMUstate()
             blob = i.f.serializeFMUstate(saved)
-            t_saved, k_saved = t, len(run) - 1
+            t_saved, k_saved, tau_saved = t, len(run) - 1, tau
     if saved is None:
         sys.exit("FAIL: no state saved")
     # restore, replay the same inputs after 0.5 s
@@ -46,6 +51,8 @@ for fast, h in ((False, 0.001), (True, 0.004)):
     c.t = t_saved
     if bits(c.get(outs)) != bits(run[k_saved]):
         sys.exit("FAIL: %s: deserialised state's outputs differ" % mode)
+    if c.get(["knee_angle_r.torque"])[0] != tau_saved or tau_saved == 0:
+        sys.exit("FAIL: %s: deserialised state's knee torque input %r, saved %r" % (mode, c.get(["knee_angle_r.torque"])[0], tau_saved))
     for k, u in enumerate(ins[k_saved + 1:k_saved + 51]):
         c.set(u)
         c.step(h)
