@@ -369,3 +369,26 @@ const double *msk_sim_floor_normal(const msk_sim *s)
 	static const double up[3] = { 0, 1, 0 };
 	return s->o.scene ? s->o.scene->n : up;
 }
+
+/* ---- the state (lib/sim_state.c): what the last step left that the
+ * outputs read (msk_sim_sphere, msk_sim_grf, msk_sim_torque): the applied
+ * torques and this step's contacts with their rows' feedback.  The next
+ * step reads none of it (sim_contact_forces starts from the bodies), so
+ * this is what makes the outputs of a restored state the saved ones. ---- */
+void sim_contact_state(msk_sim *s, void (*blk)(void *io, void *x, size_t n), void *io)
+{
+	struct sim_ct *c = ct(s);
+	size_t mc;
+	if (!c) return;
+	blk(io, c->tau, sizeof *c->tau * (size_t)s->m->ncoord);
+	if (!c->n) return;
+	mc = (size_t)c->n * MAXC;
+	blk(io, &c->nc, sizeof c->nc);
+	blk(io, c->csph, sizeof *c->csph * mc);
+	blk(io, c->cx, sizeof *c->cx * mc);
+	blk(io, c->cfe, sizeof *c->cfe * mc);
+	blk(io, c->cn, sizeof *c->cn * mc);
+	blk(io, c->cfn, sizeof *c->cfn * mc);
+	blk(io, c->cj, sizeof *c->cj * mc);
+	blk(io, c->fb, sizeof *c->fb * 3 * mc);
+}

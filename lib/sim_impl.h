@@ -152,5 +152,7 @@ void sim_fast_forces(msk_sim *s);
 int sim_contact_setup(msk_sim *s, msk_err *err);
 void sim_contact_free(msk_sim *s);
 void sim_contact_forces(msk_sim *s);
+/* the contact and torque part of the state bytes (sim_state.c's walker) */
+void sim_contact_state(msk_sim *s, void (*blk)(void *io, void *x, size_t n), void *io);
 
 #endif

@@ -8,8 +8,9 @@
  * exact evaluation), the fast mode's moment arms, generalised forces and
  * the fibre lengths of the two previous steps (BDF2), the re-aimed hinge
  * axes and the ball joints' dual bases, the driven bodies' pose
- * derivatives, the joint feedback of the last step (msk_sim_reaction), and
- * ODE's bodies: position, quaternion, rotation matrix, linear and angular
+ * derivatives, the joint feedback of the last step (msk_sim_reaction), the
+ * contacts and applied torques of the last step (their outputs:
+ * sim_contact_state), and ODE's bodies: position, quaternion, rotation matrix, linear and angular
  * velocity.  ODE's
  * dWorldStep keeps nothing else from one step to the next (no warm start:
  * the Dantzig LCP solver starts from zero; the force accumulators are
@@ -29,7 +30,7 @@
 #include <string.h>
 
 #define STATE_MAGIC 0x6d736b53u  /* "mskS" */
-#define STATE_VERSION 1u
+#define STATE_VERSION 2u
 
 struct hdr { uint32_t magic, version, nc, nmus, nlig, nbody, njoint, fast; uint64_t size; };
 
@@ -42,6 +43,8 @@ static void blk(struct io *io, void *x, size_t n)
 	else if (io->dir == 2) memcpy(x, io->p + io->n, n);
 	io->n += n;
 }
+
+static void blkv(void *io, void *x, size_t n) { blk(io, x, n); }
 
 static void walk(msk_sim *s, struct io *io)
 {
@@ -76,6 +79,7 @@ static void walk(msk_sim *s, struct io *io)
 		blk(io, &J->fb, sizeof J->fb);
 		blk(io, &J->fbm, sizeof J->fbm);
 	}
+	sim_contact_state(s, blkv, io);
 	for (b = 0; b < m->nbody; b++) {
 		sbody *B = &s->b[b];
 		double x[25];

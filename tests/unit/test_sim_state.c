@@ -1,10 +1,14 @@
 /* test_sim_state -- lib/sim_state.c: a saved simulation state restored
  * (into the same simulation after it has run on, and into a second one)
  * continues bit for bit as the original did, in the default and the fast
- * mode, with the free pelvis too; states of another mode, truncated or
- * damaged states and short buffers are refused with a message. */
+ * mode, with the free pelvis too, and with the feet on the ground (contact,
+ * ankle torques): there the ground reactions, sphere forces and applied
+ * torques read right after a restore are the saved ones, bit for bit;
+ * states of another mode, truncated or damaged states and short buffers
+ * are refused with a message. */
 #include "msk.h"
 #include "msk_sim.h"
+#include "msk_contact.h"
 #include "tap.h"
 
 #include <stdlib.h>
@@ -86,6 +90,109 @@ static void check_other_mode(const msk_model *m)
 	msk_sim_free(d); msk_sim_free(f);
 }
 
+/* the outputs of contact and torques after the last step: both feet's
+ * ground reactions, every sphere's force and point, the applied torques */
+static size_t ct_outputs(const msk_sim *s, const msk_model *m, double *o)
+{
+	size_t n = 0;
+	int i, side;
+	for (side = 0; side < 2; side++) {
+		double F[3], P[3], T;
+		msk_sim_grf(s, side ? 'l' : 'r', F, P, &T);
+		memcpy(o + n, F, sizeof F); memcpy(o + n + 3, P, sizeof P); o[n + 6] = T;
+		n += 7;
+	}
+	for (i = 0; i < msk_sim_nsphere(s); i++) {
+		double x[3], f[3], fn;
+		msk_sim_sphere(s, i, x, f, &fn);
+		memcpy(o + n, x, sizeof x); memcpy(o + n + 3, f, sizeof f); o[n + 6] = fn;
+		n += 7;
+	}
+	memcpy(o + n, msk_sim_torque(s), sizeof(double) * (size_t)m->ncoord);
+	return n + (size_t)m->ncoord;
+}
+
+/* standing: free pelvis on a level floor 1 cm below the spheres' lowest
+ * point, knees and ankles at 22 deg, every joint locked but the ankles,
+ * which a PD torque holds against their stops' and gravity's moments */
+static void check_contact(const msk_model *m0)
+{
+	msk_model *m = NULL;
+	msk_sim_opts o;
+	msk_sim *s = NULL;
+	msk_scene *sc = msk_scene_new();
+	msk_err e;
+	double *q0 = calloc((size_t)m0->ncoord, sizeof(double)), *u = calloc((size_t)m0->nmus, sizeof(double));
+	double *tau = calloc((size_t)m0->ncoord, sizeof(double)), low = 1e9, p0[3] = { 0, -1, 0 };
+	/* m0: the default model, for the sizes; m: this test's copy, its joints locked */
+	double oa[4096], ob[4096], *a, *b;
+	int i, c, ar = msk_model_coord(m0, "ankle_angle_r"), al = msk_model_coord(m0, "ankle_angle_l");
+	long k, n = 300;
+	size_t no = 0, N = 0, tn;
+	unsigned char *st = NULL;
+	if (msk_model_open("default", &m, &e) || !sc || !q0 || !u || !tau || ar < 0 || al < 0) { ok(0, "contact: set-up"); return; }
+	msk_model_default_q(m, q0);
+	for (c = 0; c < m->ncoord; c++) {
+		const char *nm = m->coord[c].name;
+		if (!strncmp(nm, "knee_angle_", 11) || !strncmp(nm, "ankle_angle_", 12)) q0[c] = 22 * MSK_RAD_PER_DEG;
+		if (m->coord[c].indep < 0 && c != ar && c != al) { m->coord[c].locked = 1; m->coord[c].def = q0[c]; }
+	}
+	msk_scene_set_floor(sc, p0, 0, 0);
+	msk_sim_opts_default(&o);
+	o.free_pelvis = 1; o.q0 = q0; o.scene = sc;
+	if (msk_sim_new(m, &o, &s, &e)) { ok(0, "contact: %s", e.msg); return; }
+	for (i = 0; i < msk_sim_nsphere(s); i++) {
+		double x[3], f[3], fn;
+		msk_sim_sphere(s, i, x, f, &fn);
+		if (x[1] < low) low = x[1];
+	}
+	msk_sim_free(s);
+	p0[1] = low - 0.01;
+	msk_scene_set_floor(sc, p0, 0, 0);
+	if (msk_sim_new(m, &o, &s, &e) || msk_sim_start(s, u, &e)) { ok(0, "contact: %s", e.msg); return; }
+	tn = (size_t)n * 2 * (size_t)m->ncoord;
+	a = malloc(sizeof(double) * tn); b = malloc(sizeof(double) * tn);
+	for (k = 0; k < 2 * n + 1; k++) {
+		if (k == n) {
+			N = msk_sim_state_size(s);
+			st = malloc(N);
+			ok(st && msk_sim_state_save(s, st, N, &e) == 0, "contact: state saved at %.3f s (%zu bytes)", msk_sim_time(s), N);
+			no = ct_outputs(s, m, oa);
+		}
+		if (k < 2 * n) {
+			for (c = 0; c < 2; c++) {
+				int q = c ? al : ar;
+				tau[q] = 300 * (22 * MSK_RAD_PER_DEG - msk_sim_q(s)[q]) - 20 * msk_sim_qd(s)[q];
+			}
+			msk_sim_set_torque(s, tau, &e);
+			msk_sim_step(s, &e);
+			if (k >= n) {
+				memcpy(a + (k - n) * 2 * m->ncoord, msk_sim_q(s), sizeof(double) * (size_t)m->ncoord);
+				memcpy(a + (k - n) * 2 * m->ncoord + m->ncoord, msk_sim_qd(s), sizeof(double) * (size_t)m->ncoord);
+			}
+		}
+	}
+	ok(msk_sim_state_restore(s, st, N, &e) == 0, "contact: restored after %ld more steps", n);
+	ok(ct_outputs(s, m, ob) == no && !memcmp(oa, ob, sizeof(double) * no) && oa[1] > 100 && oa[8] > 100,
+	   "contact: ground reactions (right %.6g N, left %.6g N vertical), %d spheres, torques right after the restore: the saved ones bit for bit",
+	   oa[1], oa[8], msk_sim_nsphere(s));
+	for (k = 0; k < n; k++) {
+		for (c = 0; c < 2; c++) {
+			int q = c ? al : ar;
+			tau[q] = 300 * (22 * MSK_RAD_PER_DEG - msk_sim_q(s)[q]) - 20 * msk_sim_qd(s)[q];
+		}
+		msk_sim_set_torque(s, tau, &e);
+		msk_sim_step(s, &e);
+		memcpy(b + k * 2 * m->ncoord, msk_sim_q(s), sizeof(double) * (size_t)m->ncoord);
+		memcpy(b + k * 2 * m->ncoord + m->ncoord, msk_sim_qd(s), sizeof(double) * (size_t)m->ncoord);
+	}
+	ok(!memcmp(a, b, sizeof(double) * tn), "contact: %ld steps after the restore bit for bit those after the save", n);
+	free(st); free(a); free(b); free(q0); free(u); free(tau);
+	msk_sim_free(s);
+	msk_scene_free(sc);
+	msk_model_free(m);
+}
+
 int main(void)
 {
 	msk_model *m = NULL;
@@ -95,6 +202,7 @@ int main(void)
 	check_mode(m, 1, 0);
 	check_mode(m, 0, 1);
 	check_other_mode(m);
+	check_contact(m);
 	msk_model_free(m);
 	return tap_done();
 }
