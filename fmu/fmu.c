@@ -409,7 +409,8 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 		if (fmu_causality(x->kind) == FC_PARAM) {
 			if (c->state != S_INST && c->state != S_INIT) return fail(c, "fmi2SetReal", "%s: a parameter is set before fmi2ExitInitializationMode", x->name);
 			if (x->kind == FV_STEP && !(v > 0 && v <= 0.1)) return fail(c, "fmi2SetReal", "step = %g s: must be in (0, 0.1]", v);
-			if (x->kind == FV_F0S && v < 0) return fail(c, "fmi2SetReal", "%s = %g: must be >= 0", x->name, v);
+			if (x->kind == FV_F0S && !(v >= 1e-9))
+				return fail(c, "fmi2SetReal", "%s = %g: must be >= 1e-9 (a fibre without force has no equilibrium; 1e-6 switches a muscle off)", x->name, v);
 			if (x->kind == FV_FLOOR && x->idx == 0 && fabs(v) > MSK_SIM_Q_MAX) return fail(c, "fmi2SetReal", "%s = %g m: beyond +-%g m", x->name, v, MSK_SIM_Q_MAX);
 			if (x->kind == FV_FLOOR && x->idx > 0 && !(fabs(v) < 1.5)) return fail(c, "fmi2SetReal", "%s = %g rad: a floor slope is within +-1.5 rad", x->name, v);
 		}

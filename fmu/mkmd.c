@@ -82,7 +82,7 @@ int main(int argc, char **argv)
 			fputs("<Real", fp);
 			if (v[i].unit) fprintf(fp, " unit=\"%s\"", v[i].unit);
 			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
-			if (v[i].kind == FV_F0S) fputs(" min=\"0\"", fp);
+			if (v[i].kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
 			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
 			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
 			fputs("/>", fp);

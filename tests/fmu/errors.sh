@@ -17,6 +17,7 @@ ft.expect_error(a, "unknown Boolean vr", lambda: a.f.getBoolean([77]), "unknown 
 ft.expect_error(a, "Integer vr", lambda: a.f.getInteger([0]), "unknown value reference 0")
 ft.expect_error(a, "step 0", lambda: a.set({"step": 0}), "must be in (0, 0.1]")
 ft.expect_error(a, "set an output", lambda: a.set({"hip_flexion_r": 0.1}), "is an output")
+ft.expect_error(a, "F0 scale 0", lambda: a.set({"bflh_r.F0_scale": 0.0}), "must be >= 1e-9")
 ft.expect_error(a, "torque NaN", lambda: a.set({"knee_angle_r.torque": math.nan}), "not a number")
 ft.expect_error(a, "torque inf", lambda: a.set({"knee_angle_r.torque": math.inf}), "not a number")
 ft.expect_error(a, "floor slope 2 rad", lambda: a.set({"floor_rz": 2.0}), "a floor slope is within")

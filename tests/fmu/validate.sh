@@ -18,7 +18,9 @@ v = {x.name: x for x in md.modelVariables}
 # the default model: 2 x 5 + ... coordinates, its muscles and Table 7 groups
 need = ["hip_flexion_r", "hip_flexion_r.speed", "knee_angle_r", "knee_angle_r.speed",
         "bflh_r.excitation", "bflh_r.activation", "bflh_r.fibre_length", "bflh_r.tendon_force",
-        "bflh_r.F0_scale", "hip_flexion_r.start", "step", "fast", "free_pelvis", "passive"]
+        "bflh_r.F0_scale", "hip_flexion_r.start", "step", "fast", "free_pelvis", "passive",
+        "knee_angle_r.torque", "ankle_angle_l.torque", "knee_angle_r.locked", "contact", "floor_height", "floor_rz", "floor_rx",
+        "r_ground_force_vy", "l_ground_force_pz", "r_ground_torque_y"]
 missing = [n for n in need if n not in v]
 if missing:
     sys.exit("FAIL: variables missing: %s" % missing)
@@ -28,6 +30,13 @@ if not groups:
 ligs = [n for n in v if n.endswith(".force") and v[n].causality == "output"]
 if not ligs:
     sys.exit("FAIL: no ligament force outputs")
+# torque inputs exactly on the coordinates that take one: not the locked
+# lumbar joint, not the patella's coupled coordinates
+tq = sorted(n[:-7] for n in v if n.endswith(".torque"))
+if any(n.startswith("lumbar") or n.startswith("patellofemoral") for n in tq) or len(tq) != 14:
+    sys.exit("FAIL: torque inputs on %s" % tq)
+if v["knee_angle_r.torque"].causality != "input" or v["r_ground_force_vy"].causality != "output" or v["contact"].causality != "parameter":
+    sys.exit("FAIL: causalities of the torque, ground reaction and contact variables")
 for n in ("hip_flexion_r", "bflh_r.tendon_force"):
     assert v[n].causality == "output", n
 assert v["bflh_r.excitation"].causality == "input" and v["step"].causality == "parameter"
