@@ -203,7 +203,7 @@ FMU_OBJ := $(FMU_LIB_C:%.c=$(FMU_DIR)/obj/%.o) $(LIB_CC:%.cc=$(FMU_DIR)/obj/%.o)
 FMU_PIC := -fPIC -fvisibility=hidden -ffunction-sections -fdata-sections
 FMU_LIBS := $(shell pkg-config --libs ode 2>/dev/null) -lstdc++ -lm -lpthread
 .PHONY: fmu
-fmu: $(FMU_DIR)/msk.fmu
+fmu: $(FMU_DIR)/msk.fmu $(FMU_DIR)/msk3.fmu
 FMI_INC = "$$(sh mk/fmpy.sh include)"
 $(FMU_DIR)/obj/lib/%.o: lib/%.c $(HDRS)
 	@mkdir -p $(@D)
@@ -218,8 +218,8 @@ $(FMU_DIR)/obj/fmu/%.o: fmu/%.c fmu/fmu_vars.h $(HDRS) mk/fmpy.sh
 	$(CC) $(CPPFLAGS) -Ifmu -I$(FMI_INC) $(CFLAGS) $(FMU_PIC) -c $< -o $@
 $(FMU_DIR)/mkmd: fmu/mkmd.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A)
 	$(CC) $(CPPFLAGS) -Ifmu $(CFLAGS) fmu/mkmd.c fmu/fmu_vars.c $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
-$(FMU_DIR)/msk.so: $(FMU_DIR)/obj/fmu/fmu.o $(FMU_DIR)/obj/fmu/fmu_vars.o $(FMU_DIR)/libmsk_pic.a
-	$(CC) -shared $(OPT) -o $@ $(FMU_DIR)/obj/fmu/fmu.o $(FMU_DIR)/obj/fmu/fmu_vars.o $(FMU_DIR)/libmsk_pic.a \
+$(FMU_DIR)/msk.so: $(FMU_DIR)/obj/fmu/fmu.o $(FMU_DIR)/obj/fmu/fmu3.o $(FMU_DIR)/obj/fmu/fmu_vars.o $(FMU_DIR)/libmsk_pic.a
+	$(CC) -shared $(OPT) -o $@ $(FMU_DIR)/obj/fmu/fmu.o $(FMU_DIR)/obj/fmu/fmu3.o $(FMU_DIR)/obj/fmu/fmu_vars.o $(FMU_DIR)/libmsk_pic.a \
 	  -Wl,--exclude-libs,ALL -Wl,--gc-sections -Wl,--no-undefined $(FMU_LIBS)
 $(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
 	rm -rf $(FMU_DIR)/pkg && mkdir -p $(FMU_DIR)/pkg/binaries/linux64 $(FMU_DIR)/pkg/resources
@@ -227,6 +227,14 @@ $(FMU_DIR)/msk.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
 	cp $(MODEL) $(FMU_DIR)/pkg/resources/model.msk
 	$(FMU_DIR)/mkmd $(FMU_DIR)/pkg/resources/model.msk $(FMU_DIR)/pkg/modelDescription.xml
 	rm -f $@.tmp && cd $(FMU_DIR)/pkg && python3 -c 'import zipfile,os,sys; z=zipfile.ZipFile(sys.argv[1],"w",zipfile.ZIP_DEFLATED); [z.write(os.path.join(d,f),os.path.relpath(os.path.join(d,f),".")) for d,_,fs in sorted(os.walk(".")) for f in sorted(fs)]; z.close()' ../msk.fmu.tmp
+	mv $@.tmp $@
+# the FMI 3.0 variant (fmu/fmu3.c in the same msk.so; FMI 3.0's platform folder)
+$(FMU_DIR)/msk3.fmu: $(FMU_DIR)/msk.so $(FMU_DIR)/mkmd $(MODEL)
+	rm -rf $(FMU_DIR)/pkg3 && mkdir -p $(FMU_DIR)/pkg3/binaries/x86_64-linux $(FMU_DIR)/pkg3/resources
+	cp $(FMU_DIR)/msk.so $(FMU_DIR)/pkg3/binaries/x86_64-linux/msk.so
+	cp $(MODEL) $(FMU_DIR)/pkg3/resources/model.msk
+	$(FMU_DIR)/mkmd -3 $(FMU_DIR)/pkg3/resources/model.msk $(FMU_DIR)/pkg3/modelDescription.xml
+	rm -f $@.tmp && cd $(FMU_DIR)/pkg3 && python3 -c 'import zipfile,os,sys; z=zipfile.ZipFile(sys.argv[1],"w",zipfile.ZIP_DEFLATED); [z.write(os.path.join(d,f),os.path.relpath(os.path.join(d,f),".")) for d,_,fs in sorted(os.walk(".")) for f in sorted(fs)]; z.close()' ../msk3.fmu.tmp
 	mv $@.tmp $@
 # the FMU's overhead per step (make bench): a small C host dlopen-ing msk.so
 $(BUILD)/bench/bench_fmu: bench/bench_fmu.c fmu/fmu_vars.c fmu/fmu_vars.h $(LIB_A) $(HDRS) $(FMU_DIR)/msk.fmu

@@ -208,6 +208,16 @@ nomem:
 
 void fmi2FreeInstance(fmi2Component comp) { inst_free(comp); }
 
+/* the numbers of Real and Boolean variables (fmu3.c numbers FMI 3.0's
+ * value references from them); not exported */
+int fmu_counts(fmi2Component comp, int *nr, int *nb)
+{
+	const inst *c = comp;
+	if (!c) return -1;
+	*nr = c->nr; *nb = c->nb;
+	return 0;
+}
+
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
 const char *fmi2GetVersion(void) { return fmi2Version; }
 

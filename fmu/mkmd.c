@@ -1,5 +1,7 @@
 /* mkmd.c -- writes the FMU's modelDescription.xml for a compiled model
- * (make fmu): mkmd MODEL.msk OUT.xml.  The variables come from fmu_vars(),
+ * (make fmu): mkmd [-3] MODEL.msk OUT.xml (-3: FMI 3.0, fmu/fmu3.c's value
+ * references: the Float64s as FMI 2.0's Reals, the Booleans after them,
+ * time last).  The variables come from fmu_vars(),
  * which the FMU itself reads, and the GUID from the model file's bytes,
  * which the FMU checks at fmi2Instantiate. */
 #include "fmu_vars.h"
@@ -31,9 +33,10 @@ int main(int argc, char **argv)
 	msk_err err;
 	fmu_var *v;
 	char guid[39], tmp[4096], num[64];
-	int n, i, k, no = 0;
+	int n, i, k, no = 0, v3 = 0, nr = 0, nb = 0;
 	FILE *fp;
-	if (argc != 3) { fprintf(stderr, "usage: mkmd MODEL.msk OUT.xml\n"); return 2; }
+	if (argc == 4 && !strcmp(argv[1], "-3")) { v3 = 1; argv++; argc--; }
+	if (argc != 3) { fprintf(stderr, "usage: mkmd [-3] MODEL.msk OUT.xml\n"); return 2; }
 	if (msk_model_load(argv[1], &m, &err)) {
 		char buf[600];
 		msk_err_format(&err, buf, sizeof buf);
@@ -43,15 +46,29 @@ int main(int argc, char **argv)
 	if (fmu_guid(argv[1], guid) || !(v = fmu_vars(m, &n))) { fprintf(stderr, "mkmd: %s: cannot read\n", argv[1]); return 1; }
 	snprintf(tmp, sizeof tmp, "%s.tmp", argv[2]);
 	if (!(fp = fopen(tmp, "w"))) { fprintf(stderr, "mkmd: %s: cannot write\n", tmp); return 1; }
+	for (i = 0; i < n; i++) {
+		if (v[i].type == FV_REAL) nr++;
+		else nb++;
+	}
 	fprintf(fp, "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-	        "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"msk_");
+	        "<fmiModelDescription fmiVersion=\"%s\" modelName=\"msk_", v3 ? "3.0" : "2.0");
 	xml_text(fp, m->name);
-	fprintf(fp, "\" guid=\"%s\"\n  description=\"msk: muscle-driven forward dynamics of the lower limb (ODE, Hill muscles, ligaments)\"\n"
-	        "  generationTool=\"msk %s (fmu/mkmd.c)\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n"
-	        "  <CoSimulation modelIdentifier=\"msk\" canHandleVariableCommunicationStepSize=\"true\"\n"
-	        "    canInterpolateInputs=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\"\n"
-	        "    canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
-	        "  <UnitDefinitions>\n"
+	if (v3)
+		fprintf(fp, "\" instantiationToken=\"%s\"\n  description=\"msk: muscle-driven forward dynamics of the lower limb (ODE, Hill muscles, ligaments)\"\n"
+		        "  generationTool=\"msk %s (fmu/mkmd.c)\" variableNamingConvention=\"flat\">\n"
+		        "  <CoSimulation modelIdentifier=\"msk\" canHandleVariableCommunicationStepSize=\"true\"\n"
+		        "    canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\"\n"
+		        "    providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" hasEventMode=\"false\"\n"
+		        "    canReturnEarlyAfterIntermediateUpdate=\"false\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\"/>\n",
+		        guid, MSK_VERSION);
+	else
+		fprintf(fp, "\" guid=\"%s\"\n  description=\"msk: muscle-driven forward dynamics of the lower limb (ODE, Hill muscles, ligaments)\"\n"
+		        "  generationTool=\"msk %s (fmu/mkmd.c)\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"0\">\n"
+		        "  <CoSimulation modelIdentifier=\"msk\" canHandleVariableCommunicationStepSize=\"true\"\n"
+		        "    canInterpolateInputs=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\"\n"
+		        "    canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n",
+		        guid, MSK_VERSION);
+	fprintf(fp, "  <UnitDefinitions>\n"
 	        "    <Unit name=\"s\"><BaseUnit s=\"1\"/></Unit>\n"
 	        "    <Unit name=\"m\"><BaseUnit m=\"1\"/></Unit>\n"
 	        "    <Unit name=\"m/s\"><BaseUnit m=\"1\" s=\"-1\"/></Unit>\n"
@@ -65,8 +82,31 @@ int main(int argc, char **argv)
 	        "    <Category name=\"logStatusWarning\" description=\"warnings\"/>\n"
 	        "  </LogCategories>\n"
 	        "  <DefaultExperiment startTime=\"0\" stopTime=\"1\" stepSize=\"%g\"/>\n"
-	        "  <ModelVariables>\n", guid, MSK_VERSION, FMU_STEP_DEFAULT);
-	for (i = 0; i < n; i++) {
+	        "  <ModelVariables>\n", FMU_STEP_DEFAULT);
+	if (v3)
+		fprintf(fp, "    <Float64 name=\"time\" valueReference=\"%d\" causality=\"independent\" variability=\"continuous\" unit=\"s\" description=\"simulation time\"/>\n", nr + nb);
+	for (i = 0; i < n && v3; i++) {
+		const char *c = causality(v[i].kind);
+		int par = fmu_causality(v[i].kind) == FC_PARAM;
+		fprintf(fp, "    <%s name=\"", v[i].type == FV_BOOL ? "Boolean" : "Float64");
+		xml_text(fp, v[i].name);
+		fprintf(fp, "\" valueReference=\"%u\" causality=\"%s\" variability=\"%s\"", v[i].type == FV_BOOL ? v[i].vr + (unsigned)nr : v[i].vr, c,
+		        par ? "fixed" : v[i].type == FV_BOOL ? "discrete" : "continuous");
+		if (par) fputs(" initial=\"exact\"", fp);
+		fputs(" description=\"", fp);
+		xml_text(fp, v[i].desc);
+		fputs("\"", fp);
+		if (v[i].type == FV_BOOL) fprintf(fp, " start=\"%s\"", v[i].start != 0 ? "true" : "false");
+		else {
+			if (v[i].unit) fprintf(fp, " unit=\"%s\"", v[i].unit);
+			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
+			if (v[i].kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
+			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
+			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
+		}
+		fputs("/>\n", fp);
+	}
+	for (i = 0; i < n && !v3; i++) {
 		const char *c = causality(v[i].kind);
 		int par = fmu_causality(v[i].kind) == FC_PARAM;
 		fprintf(fp, "    <!-- %d --><ScalarVariable name=\"", i + 1);
@@ -89,8 +129,13 @@ int main(int argc, char **argv)
 		}
 		fputs("</ScalarVariable>\n", fp);
 	}
-	fputs("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n", fp);
-	for (k = 0; k < 2; k++) {
+	if (v3) {
+		fputs("  </ModelVariables>\n  <ModelStructure>\n", fp);
+		for (k = 0; k < 2; k++)
+			for (i = 0; i < n; i++)
+				if (!strcmp(causality(v[i].kind), "output")) fprintf(fp, "    <%s valueReference=\"%u\"/>\n", k ? "InitialUnknown" : "Output", v[i].vr);
+	} else fputs("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n", fp);
+	for (k = 0; k < 2 && !v3; k++) {
 		for (i = 0; i < n; i++)
 			if (!strcmp(causality(v[i].kind), "output")) { fprintf(fp, "      <Unknown index=\"%d\"/>\n", i + 1); no++; }
 		fputs(k == 0 ? "    </Outputs>\n    <InitialUnknowns>\n" : "    </InitialUnknowns>\n", fp);

@@ -48,9 +48,14 @@ PY
 pass "FMPy validation and variables"
 # the shared object exports the FMI functions only and needs system libraries only
 SO=$(mktemp -d)/x; mkdir -p "$SO" && (cd "$SO" && "$PY" -c "import zipfile,sys; zipfile.ZipFile(sys.argv[1]).extractall('.')" "$MSK_FMU")
-n=$(nm -D --defined-only "$SO/binaries/linux64/msk.so" | awk '$2 == "T" || $2 == "D" || $2 == "B" {print $3}' | grep -vc '^fmi2')
-[ "$n" -eq 0 ] || die "msk.so exports $n symbols besides fmi2*: $(nm -D --defined-only "$SO/binaries/linux64/msk.so" | grep -v ' fmi2' | head -5)"
-pass "msk.so exports only fmi2* symbols"
+# (the FMI 2.0 and the FMI 3.0 functions: msk3.fmu carries the same msk.so)
+n=$(nm -D --defined-only "$SO/binaries/linux64/msk.so" | awk '$2 == "T" || $2 == "D" || $2 == "B" {print $3}' | grep -vc '^fmi[23]')
+[ "$n" -eq 0 ] || die "msk.so exports $n symbols besides fmi2*, fmi3*: $(nm -D --defined-only "$SO/binaries/linux64/msk.so" | grep -v ' fmi[23]' | head -5)"
+n2=$(nm -D --defined-only "$SO/binaries/linux64/msk.so" | grep -c ' T fmi2')
+n3=$(nm -D --defined-only "$SO/binaries/linux64/msk.so" | grep -c ' T fmi3')
+# every function of the FMI 2.0 co-simulation interface (34), of FMI 3.0 (75)
+[ "$n2" -eq 34 ] && [ "$n3" -eq 75 ] || die "msk.so exports $n2 fmi2* and $n3 fmi3* functions, want 34 and 75"
+pass "msk.so exports only fmi2* and fmi3* symbols ($n2 and $n3 functions)"
 ldd "$SO/binaries/linux64/msk.so" | grep -q 'not found' && die "msk.so: missing libraries: $(ldd "$SO/binaries/linux64/msk.so")"
 pass "msk.so's libraries are all found"
 rm -rf "$(dirname "$SO")"
