@@ -422,7 +422,7 @@ fmi2Status fmi2SetReal(fmi2Component comp, const fmi2ValueReference vr[], size_t
 			if (x->kind == FV_F0S && !(v >= 1e-9))
 				return fail(c, "fmi2SetReal", "%s = %g: must be >= 1e-9 (a fibre without force has no equilibrium; 1e-6 switches a muscle off)", x->name, v);
 			if (x->kind == FV_FLOOR && x->idx == 0 && fabs(v) > MSK_SIM_Q_MAX) return fail(c, "fmi2SetReal", "%s = %g m: beyond +-%g m", x->name, v, MSK_SIM_Q_MAX);
-			if (x->kind == FV_FLOOR && x->idx > 0 && !(fabs(v) < 1.5)) return fail(c, "fmi2SetReal", "%s = %g rad: a floor slope is within +-1.5 rad", x->name, v);
+			if (x->kind == FV_FLOOR && x->idx > 0 && !(fabs(v) <= 1.5)) return fail(c, "fmi2SetReal", "%s = %g rad: a floor slope is within +-1.5 rad", x->name, v);
 		}
 	}
 	for (i = 0; i < n; i++) {

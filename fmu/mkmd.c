@@ -102,6 +102,7 @@ int main(int argc, char **argv)
 			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
 			if (v[i].kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
 			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
+			if (v[i].kind == FV_FLOOR && v[i].idx > 0) fputs(" min=\"-1.5\" max=\"1.5\"", fp);
 			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
 		}
 		fputs("/>\n", fp);
@@ -124,6 +125,7 @@ int main(int argc, char **argv)
 			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
 			if (v[i].kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
 			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
+			if (v[i].kind == FV_FLOOR && v[i].idx > 0) fputs(" min=\"-1.5\" max=\"1.5\"", fp);
 			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
 			fputs("/>", fp);
 		}
