@@ -27,12 +27,25 @@ static void xml_text(FILE *fp, const char *s)
 	}
 }
 
+/* a Real (Float64) variable's unit, range and start: one writer for both
+ * versions */
+static void real_attrs(FILE *fp, const fmu_var *x)
+{
+	char num[64];
+	if (x->unit) fprintf(fp, " unit=\"%s\"", x->unit);
+	if (x->kind == FV_EXC || x->kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
+	if (x->kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
+	if (x->kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
+	if (x->kind == FV_FLOOR && x->idx > 0) fputs(" min=\"-1.5\" max=\"1.5\"", fp);
+	if (fmu_causality(x->kind) != FC_OUTPUT) { msk_fmt_num(num, sizeof num, x->start); fprintf(fp, " start=\"%s\"", num); }
+}
+
 int main(int argc, char **argv)
 {
 	msk_model *m = NULL;
 	msk_err err;
 	fmu_var *v;
-	char guid[39], tmp[4096], num[64];
+	char guid[39], tmp[4096];
 	int n, i, k, no = 0, v3 = 0, nr = 0, nb = 0;
 	FILE *fp;
 	if (argc == 4 && !strcmp(argv[1], "-3")) { v3 = 1; argv++; argc--; }
@@ -98,12 +111,7 @@ int main(int argc, char **argv)
 		fputs("\"", fp);
 		if (v[i].type == FV_BOOL) fprintf(fp, " start=\"%s\"", v[i].start != 0 ? "true" : "false");
 		else {
-			if (v[i].unit) fprintf(fp, " unit=\"%s\"", v[i].unit);
-			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
-			if (v[i].kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
-			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
-			if (v[i].kind == FV_FLOOR && v[i].idx > 0) fputs(" min=\"-1.5\" max=\"1.5\"", fp);
-			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
+			real_attrs(fp, &v[i]);
 		}
 		fputs("/>\n", fp);
 	}
@@ -121,12 +129,7 @@ int main(int argc, char **argv)
 		if (v[i].type == FV_BOOL) fprintf(fp, "<Boolean start=\"%s\"/>", v[i].start != 0 ? "true" : "false");
 		else {
 			fputs("<Real", fp);
-			if (v[i].unit) fprintf(fp, " unit=\"%s\"", v[i].unit);
-			if (v[i].kind == FV_EXC || v[i].kind == FV_GEXC) fputs(" min=\"0\" max=\"1\"", fp);
-			if (v[i].kind == FV_F0S) fputs(" min=\"1e-09\"", fp);
-			if (v[i].kind == FV_STEP) fputs(" min=\"1e-06\" max=\"0.1\"", fp);
-			if (v[i].kind == FV_FLOOR && v[i].idx > 0) fputs(" min=\"-1.5\" max=\"1.5\"", fp);
-			if (strcmp(c, "output")) { msk_fmt_num(num, sizeof num, v[i].start); fprintf(fp, " start=\"%s\"", num); }
+			real_attrs(fp, &v[i]);
 			fputs("/>", fp);
 		}
 		fputs("</ScalarVariable>\n", fp);
