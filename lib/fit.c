@@ -40,9 +40,9 @@
 static int kkt_solve_dense(int nf, int nd, int na, const double *A, const double *b,
                            const double *w, const unsigned char *fr, double *x, double *lam, msk_err *err)
 {
-	double S[16 * 16], amax = 0, delta;
+	double S[32 * 32], amax = 0, delta;
 	int f, i, j, k;
-	if (nd > 16) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "static optimisation: more than 16 dofs");
+	if (nd > 32) return msk_err_set(err, MSK_EINVAL, "", 0, 0, "static optimisation: more than 32 dofs");
 	for (i = 0; i < nf * nd * na; i++) if (fabs(A[i]) > amax) amax = fabs(A[i]);
 	delta = 1e-12 * (amax * amax > 1 ? amax * amax : 1);
 	for (f = 0; f < nf; f++) {
@@ -213,22 +213,8 @@ static void say(const msk_fit *F, const char *fmt, ...)
 	F->o.progress(F->o.ctx, line);
 }
 
-/* deep copy through the compiled-model text format (exact: %.17g) */
-static int model_copy(const msk_model *m, msk_model **out, msk_err *err)
-{
-	char *buf = NULL;
-	size_t len = 0;
-	FILE *fp = open_memstream(&buf, &len);
-	int rc;
-	if (!fp) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
-	rc = msk_model_write(m, fp);
-	if (fclose(fp) || rc) { free(buf); return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "cannot copy the model"); }
-	if (!(fp = fmemopen(buf, len, "r"))) { free(buf); return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory"); }
-	rc = msk_model_read(fp, m->name, out, err);
-	fclose(fp);
-	free(buf);
-	return rc;
-}
+/* deep copy: msk_model_copy */
+static int model_copy(const msk_model *m, msk_model **out, msk_err *err) { return msk_model_copy(m, out, err); }
 
 /* angular velocity from R(+e) and R(-e) (world frame) */
 static void omega_fd(const double Ra[9], const double Rb[9], double e, double w[3])

@@ -794,3 +794,20 @@ int msk_model_open(const char *arg, msk_model **out, msk_err *err)
 	}
 	return rc;
 }
+
+/* deep copy through the compiled-model text format (exact: %.17g) */
+int msk_model_copy(const msk_model *m, msk_model **out, msk_err *err)
+{
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *fp = open_memstream(&buf, &len);
+	int rc;
+	if (!fp) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
+	rc = msk_model_write(m, fp);
+	if (fclose(fp) || rc) { free(buf); return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "cannot copy the model"); }
+	if (!(fp = fmemopen(buf, len, "r"))) { free(buf); return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory"); }
+	rc = msk_model_read(fp, m->name, out, err);
+	fclose(fp);
+	free(buf);
+	return rc;
+}

@@ -108,6 +108,7 @@ const char *msk_progress_line(msk_progress *p, double done);
 #include "msk_invdyn.h"
 #include "msk_surrogate.h"
 #include "msk_fit.h"
+#include "msk_track.h"
 #include "msk_ik.h"
 #include "msk_scale.h"
 

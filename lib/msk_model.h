@@ -269,6 +269,8 @@ int msk_model_write(const msk_model *m, FILE *fp);
 int msk_model_save(const msk_model *m, const char *path, msk_err *err);
 int msk_model_read(FILE *fp, const char *name, msk_model **out, msk_err *err);
 int msk_model_load(const char *path, msk_model **out, msk_err *err);
+/* A deep copy of m (through the compiled-model text, exact: %.17g).  0 or MSK_E*. */
+int msk_model_copy(const msk_model *m, msk_model **out, msk_err *err);
 /* Resolve a model argument: a name without '/' is looked up as
  * $MSK_SHAREDIR/models/<name>.msk (default MSK_SHAREDIR set at build time). */
 int msk_model_resolve(const char *arg, char *path, size_t n);

@@ -208,6 +208,17 @@ int msk_sim_body_free(const msk_sim *s, int b);
 
 /* z-x-y body-fixed angles (OpenSim pelvis tilt, list, rotation) of R. */
 void msk_sim_angles_zxy(const double R[9], double a[3]);
+/* x-y-z body-fixed angles (msk_rot_xyz's, a joint frame's orientation) of R. */
+void msk_sim_angles_xyz(const double R[9], double a[3]);
+/* Angular velocity w (rad/s) of body b and velocity v (m/s) of the ground
+ * point x moving with it, ground axes, at the current state (ODE's body
+ * velocities: after a step, the half-step ones of the leapfrog scheme). */
+void msk_sim_body_vel(const msk_sim *s, int b, const double x[3], double v[3], double w[3]);
+/* An external wrench on the free root body for the next step only (a
+ * residual actuator): force f (N) at the ground point x plus a torque t
+ * (N m), ground axes.  0, or MSK_EINVAL when the simulation has no free
+ * root. */
+int msk_sim_add_root_wrench(msk_sim *s, const double f[3], const double x[3], const double t[3], msk_err *err);
 
 /* ---- ground contact and external joint torques (lib/sim_contact.c) ----
  * Contact: every contact sphere of the model (msk_model.sphere) against

@@ -566,3 +566,30 @@ int msk_sim_body_free(const msk_sim *s, int b)
 	int j = s->m->body[b].joint;
 	return b > 0 && j >= 0 && s->j[j].kind == J_FREE;
 }
+
+void msk_sim_body_vel(const msk_sim *s, int b, const double x[3], double v[3], double w[3])
+{
+	const sbody *B = &s->b[b];
+	int i;
+	if (B->host == 0) { for (i = 0; i < 3; i++) v[i] = w[i] = 0; return; }
+	{
+		dVector3 r;
+		const dReal *wa = dBodyGetAngularVel(s->b[B->host].id);
+		dBodyGetPointVel(s->b[B->host].id, x[0], x[1], x[2], r);
+		for (i = 0; i < 3; i++) { v[i] = r[i]; w[i] = wa[i]; }
+	}
+}
+
+int msk_sim_add_root_wrench(msk_sim *s, const double f[3], const double x[3], const double t[3], msk_err *err)
+{
+	const msk_model *m = s->m;
+	int b;
+	for (b = 1; b < m->nbody; b++)
+		if (msk_sim_body_free(s, b)) {
+			dBodyID id = s->b[s->b[b].host].id;
+			dBodyAddForceAtPos(id, f[0], f[1], f[2], x[0], x[1], x[2]);
+			dBodyAddTorque(id, t[0], t[1], t[2]);
+			return 0;
+		}
+	return msk_err_set(err, MSK_EINVAL, "", 0, 0, "no free root body (free_pelvis off)");
+}

@@ -72,6 +72,8 @@ static void angles_xyz(const double R[9], double a[3])
 	a[2] = atan2(-R[1], R[0]);
 }
 
+void msk_sim_angles_xyz(const double R[9], double a[3]) { angles_xyz(R, a); }
+
 static double unwrap(double v, double ref)
 {
 	while (v - ref > MSK_PI) v -= 2 * MSK_PI;

@@ -58,6 +58,10 @@ struct opts {
 	double accept_deg;
 	int zero;
 	msk_fit_opts fo;
+	/* walking mode (-W) */
+	int walk;
+	const char *grf, *prefix, *model_out;
+	double wstep, ulo, uhi;
 };
 
 static void usage(FILE *fp)
@@ -148,6 +152,28 @@ static int same_file(const char *a, const char *b)
 	return stat(a, &sa) == 0 && stat(b, &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+/* -W: the options that apply, the outputs distinct */
+static int walk_check(struct opts *o, int nfit)
+{
+	const char *outs[4], opt[4] = { 'o', 'c', 'M', 'O' };
+	int a, b;
+	if (o->fit) { fprintf(stderr, PROG ": give either -F or -W\n"); usage(stderr); return 2; }
+	if (!o->ref) { fprintf(stderr, PROG ": -W needs a reference (-r REF)\n"); usage(stderr); return 2; }
+	if (!o->out) { fprintf(stderr, PROG ": -W needs -o FILE for the fitted excitation table\n"); usage(stderr); return 2; }
+	if (o->nsim) { fprintf(stderr, PROG ": -W takes no SIM operands\n"); usage(stderr); return 2; }
+	if (nfit && !strchr("cStA", nfit)) { fprintf(stderr, PROG ": -%c does not apply to -W\n", nfit); usage(stderr); return 2; }
+	if (o->hs_sim || o->band || o->hs_col || o->table10 || o->init || o->groups) { fprintf(stderr, PROG ": -e, -b, -H, -T, -i and -g do not apply to -W\n"); usage(stderr); return 2; }
+	o->wstep = o->fo.step == 0.002 ? 0 : o->fo.step;   /* -S given: the walking step [0.0005] */
+	outs[0] = o->out; outs[1] = o->curves_out; outs[2] = o->model_out; outs[3] = o->prefix;
+	for (a = 0; a < 4; a++)
+		for (b = a + 1; b < 4; b++)
+			if (outs[a] && outs[b] && same_file(outs[a], outs[b])) {
+				fprintf(stderr, PROG ": -%c and -%c name the same file (%s)\n", opt[a], opt[b], outs[b]);
+				usage(stderr); return 2;
+			}
+	return 0;
+}
+
 static int parse(int argc, char **argv, struct opts *o)
 {
 	int ch, r = 0, nfit = 0;
@@ -161,7 +187,8 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->thr = 20;
 	o->k = 1;
 	o->nmse = MSK_NMSE_VAR;
-	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vqhVx:")) != -1) {
+	o->uhi = 1;
+	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vqhVx:Wy:O:M:U:")) != -1) {
 		if (strchr("cizCSgKBwanGstAR", ch)) nfit = ch;
 		switch (ch) {
 		case 'c': o->curves_out = optarg; break;
@@ -221,6 +248,16 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'X': o->flip = optarg; break;
 		case 'o': o->out = optarg; break;
 		case 'F': o->fit = 1; break;
+		case 'W': o->walk = 1; break;
+		case 'y': o->grf = optarg; break;
+		case 'O': o->prefix = optarg; break;
+		case 'M': o->model_out = optarg; break;
+		case 'U':
+			if (sscanf(optarg, "%lf:%lf", &o->ulo, &o->uhi) != 2 || !isfinite(o->ulo) || !isfinite(o->uhi)) {
+				fprintf(stderr, PROG ": -U: expected LO:HI, found '%s'\n", optarg);
+				r = 2;
+			}
+			break;
 		case 'm': o->model = optarg; break;
 		case 'x': o->gfile = optarg; break;
 		case 'v': o->verbose = 1; break;
@@ -245,6 +282,7 @@ static int parse(int argc, char **argv, struct opts *o)
 			}
 		}
 	}
+	if (o->walk) return walk_check(o, nfit);
 	if (o->fit) {
 		if (!o->ref && !o->table10) { fprintf(stderr, PROG ": -F needs a reference (-r REF or -T CASE)\n"); usage(stderr); return 2; }
 		if (!o->out) { fprintf(stderr, PROG ": -F needs -o FILE for the fitted excitation table\n"); usage(stderr); return 2; }
@@ -1063,6 +1101,303 @@ out:
 	return ret;
 }
 
+/* ---- walking mode (-W): both legs, free pelvis, foot contact (lib/track.c) ---- */
+
+static void walk_progress(void *ctx, double done, double total)
+{
+	const struct opts *o = ctx;
+	static msk_progress p;
+	static int started;
+	const char *l;
+	if (o->quiet || !isatty(2)) return;
+	if (!started) { msk_progress_start(&p, PROG, "s", total, 0.5); started = 1; }
+	if ((l = msk_progress_line(&p, done))) { fprintf(stderr, "\r%s  ", l); prog_shown = 1; }
+}
+
+/* a TSV table of frames: time plus ncol columns from get(f, k) */
+typedef double (*walk_get)(const msk_track_res *r, int f, int k, const void *ctx);
+static int walk_write(const char *path, const char *what, int ncol, const char *const *names, const msk_track_res *r,
+                      walk_get get, const void *ctx, const char *state, msk_afile *af, int *opened)
+{
+	msk_err e;
+	msk_wr *w;
+	double *row = malloc(sizeof(double) * (size_t)(ncol + 1));
+	const char **lab = malloc(sizeof(char *) * (size_t)(ncol + 1));
+	int f, k, rc = 1;
+	memset(&e, 0, sizeof e);
+	if (!row || !lab) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (msk_afile_open(af, path, &e)) { err_out(&e); goto out; }
+	*opened = 1;
+	lab[0] = "time[s]";
+	for (k = 0; k < ncol; k++) lab[k + 1] = names[k];
+	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), ncol + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	msk_wr_comment(w, what);
+	if (state) msk_wr_comment(w, state);
+	for (f = 0; f < r->nfr; f++) {
+		row[0] = r->t[f];
+		for (k = 0; k < ncol; k++) row[k + 1] = get(r, f, k, ctx);
+		if (msk_wr_row(w, row)) { msk_wr_close(w); fprintf(stderr, PROG ": %s: write error\n", path); goto out; }
+	}
+	if (msk_wr_close(w) || fflush(af->fp) || ferror(af->fp)) { fprintf(stderr, PROG ": %s: write error\n", path); goto out; }
+	rc = 0;
+out:
+	free(row); free(lab);
+	return rc;
+}
+
+struct wcol { int kind, idx; double scale; };   /* kind: 0 q, 1 qref, 2 a, 3 f, 4 grf, 5 grf_ref, 6 res, 7 rsv, 8 tau, 9 u */
+static double walk_cell(const msk_track_res *r, int f, int k, const void *ctx)
+{
+	const struct wcol *c = (const struct wcol *)ctx + k;
+	size_t nc = (size_t)r->nc, nm = (size_t)r->nm;
+	switch (c->kind) {
+	case 0: return r->q[f * nc + c->idx] * c->scale;
+	case 1: return r->qref[f * nc + c->idx] * c->scale;
+	case 2: return r->a[f * nm + c->idx];
+	case 3: return r->f[f * nm + c->idx];
+	case 4: return r->grf[6 * f + c->idx];
+	case 5: return r->grf_ref[6 * f + c->idx];
+	case 6: return r->res[6 * f + c->idx];
+	case 7: return r->rsv[f * nc + c->idx];
+	case 8: return r->tau[f * nc + c->idx];
+	default: return r->u[f * nm + c->idx];
+	}
+}
+
+/* the excitation table simulate re-runs: the initial activations at t0, then
+ * each control interval's excitation at its first and last step midpoints
+ * (simulate holds the input at the step midpoint, linear between rows) */
+static int walk_excitation(const char *path, const msk_track_res *r, double step, int sub, const char *state, msk_afile *af, int *opened)
+{
+	const msk_model *m = r->sim;
+	msk_err e;
+	msk_wr *w;
+	int nm = r->nm, i, f, rc = 1;
+	char (*nm_)[MSK_NAME + 16] = malloc(sizeof *nm_ * (size_t)nm);
+	const char **lab = malloc(sizeof(char *) * (size_t)(nm + 1));
+	double *row = malloc(sizeof(double) * (size_t)(nm + 1));
+	memset(&e, 0, sizeof e);
+	if (!nm_ || !lab || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	lab[0] = "time[s]";
+	for (i = 0; i < nm; i++) { snprintf(nm_[i], sizeof nm_[i], "%s.excitation", m->mus[i].name); lab[i + 1] = nm_[i]; }
+	if (msk_afile_open(af, path, &e)) { err_out(&e); goto out; }
+	*opened = 1;
+	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), nm + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	msk_wr_comment(w, "gaitfit -W: fitted excitations of the whole cycle (computed muscle control, lib/track.c); "
+	               "re-run: simulate -m MODEL -F -r -f -G FLOOR this.tsv (MODEL: the model gaitfit -M wrote, FLOOR: a level floor at y = 0)");
+	if (state) msk_wr_comment(w, state);
+	row[0] = r->t[0];
+	for (i = 0; i < nm; i++) row[i + 1] = r->u0[i < 512 ? i : 0];
+	if (msk_wr_row(w, row)) goto werr;
+	for (f = 0; f + 1 < r->nfr; f++) {
+		int pass;
+		for (pass = 0; pass < 2; pass++) {
+			row[0] = r->t[f] + (pass ? sub - 0.5 : 0.5) * step;
+			for (i = 0; i < nm; i++) row[i + 1] = r->u[(size_t)f * nm + i];
+			if (msk_wr_row(w, row)) goto werr;
+		}
+	}
+	if (msk_wr_close(w) || fflush(af->fp) || ferror(af->fp)) { fprintf(stderr, PROG ": %s: write error\n", path); goto out; }
+	rc = 0;
+	goto out;
+werr:
+	msk_wr_close(w);
+	fprintf(stderr, PROG ": %s: write error\n", path);
+out:
+	free(nm_); free(lab); free(row);
+	return rc;
+}
+
+/* the summary against the bounds of issue 10 on stdout */
+static void walk_report(const msk_track_res *r, const struct opts *o)
+{
+	const msk_model *s = r->skel;
+	int c;
+	double fb = 0.02 * r->fext, mb = 0.01 * r->com_h * r->fext;
+	printf("# quantity\tvalue\tunit\tbound\tmet\n");
+	printf("## gaitfit -W: cycle %.6g..%.6g s, %d frames, %.3g s wall time; body weight %.6g N (mass x %.4g), "
+	       "reference pelvis height %+.4g m (RMS %.3g m about that)\n", r->t0, r->t1, r->nfr, r->seconds, r->bw, r->mass_scale, r->ty_offset, r->ty_dev);
+	for (c = 0; c < r->nc && c < 64; c++) {
+		const msk_coord *cd = &s->coord[c];
+		int rot = cd->type == MSK_COORD_ROT, sag = strstr(cd->name, "flexion") || strstr(cd->name, "knee") || strstr(cd->name, "ankle") || strstr(cd->name, "tilt");
+		double v = rot ? r->rmse[c] * DEG_PER_RAD : r->rmse[c], b = rot ? (sag ? 1 : 2) : 0.01;
+		if (!r->free[c]) continue;
+		printf("rmse.%s\t%.4g\t%s\t%g\t%s\n", cd->name, v, rot ? "deg" : "m", b, v <= b ? "yes" : "no");
+	}
+	if (r->fext > 0) {
+		printf("grf_rmse.fore_aft\t%.4g\t%%BW\t5\t%s\n", r->grf_rmse[0], r->grf_rmse[0] <= 5 ? "yes" : "no");
+		printf("grf_rmse.vertical\t%.4g\t%%BW\t10\t%s\n", r->grf_rmse[1], r->grf_rmse[1] <= 10 ? "yes" : "no");
+		printf("grf_rmse.medio_lateral\t%.4g\t%%BW\t-\t-\n", r->grf_rmse[2]);
+		printf("residual_force.rms\t%.4g\tN\t%.4g\t%s\n", r->res_f_rms, fb, r->res_f_rms <= fb ? "yes" : "no");
+		printf("residual_force.peak\t%.4g\tN\t%.4g\t%s\n", r->res_f_peak, 2.5 * fb, r->res_f_peak <= 2.5 * fb ? "yes" : "no");
+		printf("residual_moment.rms\t%.4g\tN*m\t%.4g\t%s\n", r->res_m_rms, mb, r->res_m_rms <= mb ? "yes" : "no");
+		printf("residual_moment.peak\t%.4g\tN*m\t-\t-\n", r->res_m_peak);
+	} else {
+		printf("residual_force.rms\t%.4g\tN\t-\t-\n", r->res_f_rms);
+		printf("residual_moment.rms\t%.4g\tN*m\t-\t-\n", r->res_m_rms);
+	}
+	printf("reserve.peak_ratio\t%.4g\t%%\t10\t%s\n", 100 * r->rsv_ratio, r->rsv_ratio <= 0.1 ? "yes" : "no");
+	if (r->rsv_worst >= 0) printf("## largest reserve share at %s\n", s->coord[r->rsv_worst].name);
+	printf("seconds\t%.4g\ts\t60\t%s\n", r->seconds, r->seconds <= 60 ? "yes" : "no");
+	(void)o;
+}
+
+/* "msk-state:" for simulate: step and the joints' initial coordinates and speeds */
+static char *walk_state(const msk_track_res *r, double step)
+{
+	const msk_model *m = r->sim;
+	size_t cap = 4096, len;
+	char *s = malloc(cap);
+	int pass, c, first;
+	if (!s) return NULL;
+	len = (size_t)snprintf(s, cap, MSK_CLI_STATE " -k %.17g -d %.17g", step, step);
+	for (pass = 0; pass < 2; pass++) {
+		first = 1;
+		for (c = 0; c < m->ncoord && c < 64; c++) {
+			double u = m->coord[c].type == MSK_COORD_ROT ? DEG_PER_RAD : 1;
+			if (m->coord[c].indep >= 0 || m->coord[c].locked) continue;
+			if (len + 128 > cap) { char *p = realloc(s, cap *= 2); if (!p) { free(s); return NULL; } s = p; }
+			len += (size_t)snprintf(s + len, cap - len, "%s%s=%.17g", first ? (pass ? " -w " : " -p ") : ",", m->coord[c].name,
+			                        (pass ? r->qd0[c] : r->q0[c]) * u);
+			first = 0;
+		}
+	}
+	return s;
+}
+
+static int walk_main(struct opts *o, const double *hs, int nhs)
+{
+	msk_model *m = NULL, *sk = NULL;
+	msk_motion *mo = NULL;
+	msk_invdyn_loads *L = NULL;
+	msk_track *T = NULL;
+	msk_track_opts to;
+	msk_err e;
+	msk_msgs warn;
+	char path[1100], *state = NULL;
+	int rc, ret = 1, i, k, c, nout = 0, opened[8] = { 0 };
+	msk_afile af[8];
+	const msk_track_res *r;
+	struct wcol *cols = NULL;
+	char (*names)[MSK_NAME + 24] = NULL;
+	const char **np = NULL;
+
+	memset(&e, 0, sizeof e);
+	memset(&warn, 0, sizeof warn);
+	if ((rc = msk_model_open(o->model, &m, &e))) { err_out(&e); return 1; }
+	if ((rc = msk_track_skeleton(m, &sk, &e))) { err_out(&e); goto out; }
+	ref_path(o->ref, path, sizeof path);
+	if ((rc = msk_motion_read(path, sk, MSK_MOTION_ALL, &mo, &warn, &e))) { err_out(&e); goto out; }
+	if (o->flip) {
+		char **fl = NULL;
+		int nfl = 0;
+		if (split(o->flip, &fl, &nfl)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+		for (i = 0; i < nfl; i++) {
+			c = msk_model_coord(sk, fl[i]);
+			if (c < 0 || msk_motion_negate(mo, sk, c)) { fprintf(stderr, PROG ": -X: '%s' is not an independent coordinate of model %s\n", fl[i], m->name); free_split(fl, nfl); ret = 2; goto out; }
+		}
+		free_split(fl, nfl);
+	}
+	if (o->grf) {
+		size_t n = strlen(o->grf);
+		rc = n > 4 && !strcmp(o->grf + n - 4, ".xml") ? msk_invdyn_loads_xml(o->grf, NULL, sk, &L, &e)
+		                                               : msk_invdyn_loads_table(o->grf, NULL, sk, &L, &e);
+		if (rc) { err_out(&e); goto out; }
+	}
+	msk_track_opts_default(&to);
+	if (nhs >= 2) { to.t0 = hs[0]; to.t1 = hs[1]; }
+	else if (!L) { fprintf(stderr, PROG ": -W without ground reactions (-y) needs the cycle's start and end (-E T0,T1)\n"); ret = 2; goto out; }
+	if (o->wstep > 0) to.step = o->wstep;
+	to.maxtime = o->fo.maxtime;
+	to.accept = o->accept_deg * MSK_RAD_PER_DEG;
+	to.umin = o->ulo;
+	to.umax = o->uhi;
+	to.progress = walk_progress;
+	to.ctx = o;
+	if ((rc = msk_track_new(m, mo, L, &to, &T, &e))) { err_out(&e); goto out; }
+	rc = msk_track_run(T, &e);
+	if (prog_shown) fputc('\n', stderr);
+	r = msk_track_result(T);
+	if (rc && rc != MSK_ECONVERGE) { err_out(&e); goto out; }
+	if (rc) err_out(&e);
+	/* outputs: all written before any is committed */
+	state = walk_state(r, to.step);
+	if (!state) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (walk_excitation(o->out, r, to.step, to.sub, state, &af[nout], &opened[nout])) goto out;
+	nout++;
+	cols = malloc(sizeof *cols * (size_t)(2 * r->nc + 2 * r->nm + 32));
+	names = malloc(sizeof *names * (size_t)(2 * r->nc + 2 * r->nm + 32));
+	np = malloc(sizeof *np * (size_t)(2 * r->nc + 2 * r->nm + 32));
+	if (!cols || !names || !np) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	for (i = 0; i < 2 * r->nc + 2 * r->nm + 32; i++) np[i] = names[i];
+	if (o->curves_out) {
+		/* states: coordinates and activations */
+		int n = 0;
+		for (c = 0; c < r->nc; c++) {
+			const msk_coord *cd = &r->skel->coord[c];
+			cols[n] = (struct wcol){ 0, c, cd->type == MSK_COORD_ROT ? DEG_PER_RAD : 1 };
+			snprintf(names[n++], sizeof names[0], "%s[%s]", cd->name, cd->type == MSK_COORD_ROT ? "deg" : "m");
+		}
+		for (i = 0; i < r->nm; i++) { cols[n] = (struct wcol){ 2, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.activation", r->sim->mus[i].name); }
+		if (walk_write(o->curves_out, "gaitfit -W: the tracked simulation's states", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
+		nout++;
+	}
+	if (o->prefix) {
+		static const char *gn[6] = { "ground_force_vx[N]", "ground_force_vy[N]", "ground_force_vz[N]", "1_ground_force_vx[N]", "1_ground_force_vy[N]", "1_ground_force_vz[N]" };
+		static const char *rn[6] = { "tilt_moment[N*m]", "list_moment[N*m]", "rotation_moment[N*m]", "tx_force[N]", "ty_force[N]", "tz_force[N]" };
+		char p2[1100];
+		int n = 0;
+		/* reference (adjusted, filtered) */
+		for (c = 0; c < r->nc; c++) {
+			const msk_coord *cd = &r->skel->coord[c];
+			cols[n] = (struct wcol){ 1, c, cd->type == MSK_COORD_ROT ? DEG_PER_RAD : 1 };
+			snprintf(names[n++], sizeof names[0], "%s[%s]", cd->name, cd->type == MSK_COORD_ROT ? "deg" : "m");
+		}
+		snprintf(p2, sizeof p2, "%s.ref.tsv", o->prefix);
+		if (walk_write(p2, "gaitfit -W: the reference the fit tracked (low-pass filtered, pelvis height shifted)", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
+		nout++;
+		n = 0;
+		for (i = 0; i < r->nm; i++) { cols[n] = (struct wcol){ 3, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.force[N]", r->sim->mus[i].name); }
+		for (i = 0; i < r->nm; i++) { cols[n] = (struct wcol){ 9, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.excitation", r->sim->mus[i].name); }
+		snprintf(p2, sizeof p2, "%s.muscles.tsv", o->prefix);
+		if (walk_write(p2, "gaitfit -W: tendon forces and excitations per frame", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
+		nout++;
+		n = 0;
+		for (k = 0; k < 6; k++) { cols[n] = (struct wcol){ 4, k, 1 }; snprintf(names[n++], sizeof names[0], "%s", gn[k]); }
+		for (k = 0; k < 6; k++) { cols[n] = (struct wcol){ 5, k, 1 }; snprintf(names[n++], sizeof names[0], "plate_%s", gn[k]); }
+		snprintf(p2, sizeof p2, "%s.grf.tsv", o->prefix);
+		if (walk_write(p2, "gaitfit -W: ground reactions, ground axes: the model's contact (right, 1_ left) and the force plates (plate_)", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
+		nout++;
+		n = 0;
+		for (k = 0; k < 6; k++) { cols[n] = (struct wcol){ 6, k, 1 }; snprintf(names[n++], sizeof names[0], "%s_%s", r->skel->body[r->skel->joint[r->skel->coord[r->nc - 6].joint].child].name, rn[k]); }
+		for (c = 0; c < r->nc - 6; c++) {
+			if (!r->free[c]) continue;
+			cols[n] = (struct wcol){ 7, c, 1 }; snprintf(names[n++], sizeof names[0], "%s_reserve[N*m]", r->skel->coord[c].name);
+			cols[n] = (struct wcol){ 8, c, 1 }; snprintf(names[n++], sizeof names[0], "%s_moment[N*m]", r->skel->coord[c].name);
+		}
+		snprintf(p2, sizeof p2, "%s.residuals.tsv", o->prefix);
+		if (walk_write(p2, "gaitfit -W: pelvis residuals (generalised forces), joint reserves and net joint moments per frame", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
+		nout++;
+	}
+	if (o->model_out && msk_model_save(r->sim, o->model_out, &e)) { err_out(&e); goto out; }
+	for (i = 0; i < nout; i++) {
+		opened[i] = 0;
+		if (msk_afile_commit(&af[i], &e)) { err_out(&e); goto out; }
+	}
+	walk_report(r, o);
+	ret = rc ? 1 : 0;
+out:
+	for (i = 0; i < nout + 1 && i < 8; i++) if (opened[i]) msk_afile_abort(&af[i]);
+	free(state); free(cols); free(names); free(np);
+	msk_track_free(T);
+	msk_invdyn_loads_free(L);
+	msk_motion_free(mo);
+	msk_model_free(sk);
+	msk_model_free(m);
+	msk_msgs_clear(&warn);
+	return ret;
+}
+
 int main(int argc, char **argv)
 {
 	struct opts o;
@@ -1087,6 +1422,7 @@ int main(int argc, char **argv)
 	if (split(o.joints, &joint, &nj) || !nj) { fprintf(stderr, PROG ": -j: no joints\n"); usage(stderr); return 2; }
 	if (o.table10 && t10_load(&o)) goto out;
 	if (o.fit) { ret = fit_main(&o, joint, nj, hs_ref, nhs_ref); goto out; }
+	if (o.walk) { ret = walk_main(&o, hs_ref, nhs_ref); goto out; }
 	if (o.flip && split(o.flip, &flip, &nflip)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	for (i = 0; i < nflip; i++)
 		if (!in_list(joint, nj, flip[i])) {
