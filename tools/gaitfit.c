@@ -1172,28 +1172,30 @@ static int walk_excitation(const char *path, const msk_track_res *r, double step
 	const msk_model *m = r->sim;
 	msk_err e;
 	msk_wr *w;
-	int nm = r->nm, i, f, rc = 1;
+	int nm = r->nm, i, f, k, nu, rc = 1;
 	char (*nm_)[MSK_NAME + 16] = malloc(sizeof *nm_ * (size_t)nm);
+	int *idx = malloc(sizeof(int) * (size_t)(nm + 1));
 	const char **lab = malloc(sizeof(char *) * (size_t)(nm + 1));
 	double *row = malloc(sizeof(double) * (size_t)(nm + 1));
 	memset(&e, 0, sizeof e);
-	if (!nm_ || !lab || !row) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (!nm_ || !lab || !row || !idx) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	lab[0] = "time[s]";
-	for (i = 0; i < nm; i++) { snprintf(nm_[i], sizeof nm_[i], "%s.excitation", m->mus[i].name); lab[i + 1] = nm_[i]; }
+	for (i = 0, k = 0; i < nm; i++) if (!m->mus[i].placeholder) { snprintf(nm_[k], sizeof nm_[k], "%s.excitation", m->mus[i].name); lab[k + 1] = nm_[k]; idx[k++] = i; }
+	nu = k;
 	if (msk_afile_open(af, path, &e)) { err_out(&e); goto out; }
 	*opened = 1;
-	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), nm + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), nu + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	msk_wr_comment(w, "gaitfit -W: fitted excitations of the whole cycle (computed muscle control, lib/track.c); "
 	               "re-run: simulate -m MODEL -F -r -f -G FLOOR this.tsv (MODEL: the model gaitfit -M wrote, FLOOR: a level floor at y = 0)");
 	if (state) msk_wr_comment(w, state);
 	row[0] = r->t[0];
-	for (i = 0; i < nm; i++) row[i + 1] = r->u0[i < 512 ? i : 0];
+	for (k = 0; k < nu; k++) row[k + 1] = idx[k] < 512 ? r->u0[idx[k]] : 0;
 	if (msk_wr_row(w, row)) goto werr;
 	for (f = 0; f + 1 < r->nfr; f++) {
 		int pass;
 		for (pass = 0; pass < 2; pass++) {
 			row[0] = r->t[f] + (pass ? sub - 0.5 : 0.5) * step;
-			for (i = 0; i < nm; i++) row[i + 1] = r->u[(size_t)f * nm + i];
+			for (k = 0; k < nu; k++) row[k + 1] = r->u[(size_t)f * nm + idx[k]];
 			if (msk_wr_row(w, row)) goto werr;
 		}
 	}
@@ -1204,7 +1206,7 @@ werr:
 	msk_wr_close(w);
 	fprintf(stderr, PROG ": %s: write error\n", path);
 out:
-	free(nm_); free(lab); free(row);
+	free(nm_); free(lab); free(row); free(idx);
 	return rc;
 }
 
@@ -1338,7 +1340,7 @@ static int walk_main(struct opts *o, const double *hs, int nhs)
 			cols[n] = (struct wcol){ 0, c, cd->type == MSK_COORD_ROT ? DEG_PER_RAD : 1 };
 			snprintf(names[n++], sizeof names[0], "%s[%s]", cd->name, cd->type == MSK_COORD_ROT ? "deg" : "m");
 		}
-		for (i = 0; i < r->nm; i++) { cols[n] = (struct wcol){ 2, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.activation", r->sim->mus[i].name); }
+		for (i = 0; i < r->nm; i++) if (!r->sim->mus[i].placeholder) { cols[n] = (struct wcol){ 2, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.activation", r->sim->mus[i].name); }
 		if (walk_write(o->curves_out, "gaitfit -W: the tracked simulation's states", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
 		nout++;
 	}
@@ -1357,8 +1359,8 @@ static int walk_main(struct opts *o, const double *hs, int nhs)
 		if (walk_write(p2, "gaitfit -W: the reference the fit tracked (low-pass filtered, pelvis height shifted)", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
 		nout++;
 		n = 0;
-		for (i = 0; i < r->nm; i++) { cols[n] = (struct wcol){ 3, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.force[N]", r->sim->mus[i].name); }
-		for (i = 0; i < r->nm; i++) { cols[n] = (struct wcol){ 9, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.excitation", r->sim->mus[i].name); }
+		for (i = 0; i < r->nm; i++) if (!r->sim->mus[i].placeholder) { cols[n] = (struct wcol){ 3, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.force[N]", r->sim->mus[i].name); }
+		for (i = 0; i < r->nm; i++) if (!r->sim->mus[i].placeholder) { cols[n] = (struct wcol){ 9, i, 1 }; snprintf(names[n++], sizeof names[0], "%s.excitation", r->sim->mus[i].name); }
 		snprintf(p2, sizeof p2, "%s.muscles.tsv", o->prefix);
 		if (walk_write(p2, "gaitfit -W: tendon forces and excitations per frame", n, np, r, walk_cell, cols, NULL, &af[nout], &opened[nout])) goto out;
 		nout++;
