@@ -70,7 +70,9 @@ static void usage(FILE *fp)
 	      "               [-b FILE] [-k K] [-X LIST] [-o FILE] [SIM ...]\n"
 	      "       gaitfit -F [-m MODEL] -r REF|-T CASE -o FILE [-c FILE] [-i FILE] [-z] [-C CYCLE] [-S STEP]\n"
 	      "               [-g LIST] [-K N] [-B BOUND] [-w W,W,W] [-a EFFORT] [-n MAXEVAL] [-G N] [-s N]\n"
-	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v] [-q]\n", fp);
+	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v] [-q]\n"
+	      "       gaitfit -W [-m MODEL] -r REF [-y GRF] [-E T0,T1] [-X LIST] -o FILE [-c FILE] [-O PREFIX]\n"
+	      "               [-M FILE] [-S STEP] [-U LO:HI] [-t SECONDS] [-A DEG] [-q]\n", fp);
 }
 
 static void help(void)
@@ -114,6 +116,14 @@ static void help(void)
 	      "  -t SECONDS wall-time limit [none];  -R SEED  random seed [1]\n"
 	      "  -A DEG     accept as converged at a weighted RMS error <= DEG when the evaluations run out [2]\n"
 	      "  -q         no progress line (on stderr when it is a terminal: simulations done of -n, time left)\n\n"
+	      "walking mode (-W): excitations of all muscles that make the model with a free pelvis and\n"
+	      "foot contact track every free coordinate of REF (computed muscle control, lib/track.c)\n"
+	      "  -y GRF     ground reactions: OpenSim ExternalLoads .xml or a foot-force table\n"
+	      "  -E T0,T1   the cycle [the first two right heel strikes of GRF]\n"
+	      "  -X LIST    negate these reference coordinates (gait2392's knee_angle_r,knee_angle_l)\n"
+	      "  -o FILE    excitation table [required];  -c FILE  states;  -M FILE  the simulated model\n"
+	      "  -O PREFIX  PREFIX.ref.tsv, .muscles.tsv, .grf.tsv, .residuals.tsv\n"
+	      "  -S STEP    integration step [0.0005];  -U LO:HI  excitation bounds [0:1]\n\n"
 	      "examples:\n  gaitfit -r normal -e 0.62,1.85,3.08 sim.tsv\n"
 	      "  gaitfit -F -v -r normal -o fit_excitation.tsv -c fit_angles.tsv > fit_report.tsv\n", stdout);
 }
