@@ -25,3 +25,25 @@ verdict=$(awk -v h="$h" -v k="$k" -v a="$a" -v ms="$ms" 'BEGIN {
 	v = v ", " (ms < 30000 ? "time ok" : "SLOW"); print v }')
 printf 'gaitfit -F -r normal: rmse hip %s, knee %s, ankle %s deg (paper 2.22, 2.79, 0.96; target <= 2); %s simulations, %.1f s wall (target < 30 s)%s: %s; exit %d; load %s -> %s (cores %s)\n' \
 	"$h" "$k" "$a" "$sims" "$(echo "$ms" | awk '{ print $1 / 1000 }')" "${one:+, one core}" "$verdict" "$rc" "$load0" "$load1" "$(nproc)"
+
+# The whole-cycle walking fit beside it (`gaitfit -W`: both legs, free pelvis,
+# foot contact; subject01 walk1 from ../shared; skipped without it): wall and
+# CPU time (target one cycle <= 60 s on one core), the worst joint RMSE,
+# ground reactions, residuals and reserves against the bounds of issue 10.
+O=$(cd "$(dirname "$0")/../.." 2>/dev/null && pwd)/shared/reference/opensim
+if [ -f "$O/subject01_walk1_ik.mot" ]; then
+	load0=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)
+	t0=$(date +%s%N)
+	$one "$B/gaitfit" -W -q -r "$O/subject01_walk1_ik.mot" -X knee_angle_r,knee_angle_l \
+		-y "$O/gait2392_pipeline/subject01_walk1_grf.xml" -o "$tmp/wexc.tsv" > "$tmp/wrep.tsv" 2> "$tmp/werr.txt"
+	rc=$?
+	t1=$(date +%s%N)
+	load1=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)
+	w() { awk -F'\t' -v j="$1" '$1 == j { print $2 }' "$tmp/wrep.tsv"; }
+	worst=$(awk -F'\t' '$1 ~ /^rmse\./ && $3 == "deg" && $2 > m { m = $2; n = $1 } END { printf "%s %.3g", n, m }' "$tmp/wrep.tsv")
+	printf 'gaitfit -W (whole cycle, subject01 walk1): %.1f s wall, %s s of the fit; worst angle RMSE %s deg; GRF RMSE vertical %s, fore-aft %s %%BW; residual force RMS %s N, moment RMS %s N*m; peak reserve %s %% of the net moment; exit %d; load %s -> %s\n' \
+		"$(echo $(( (t1 - t0) / 1000000 )) | awk '{ print $1 / 1000 }')" "$(w seconds)" "$worst" "$(w grf_rmse.vertical)" "$(w grf_rmse.fore_aft)" \
+		"$(w residual_force.rms)" "$(w residual_moment.rms)" "$(w reserve.peak_ratio)" "$rc" "$load0" "$load1"
+else
+	echo "gaitfit -W: skipped (no ../shared/reference/opensim)"
+fi
