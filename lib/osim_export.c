@@ -684,12 +684,19 @@ static void muscle(wctx *c, const msk_muscle *u)
 		num_el(c, "tendon_slack_length", u->lts);
 		num_el(c, "pennation_angle_at_optimal", u->alpha0);
 		num_el(c, "max_contraction_velocity", u->vmax);
-		num_el(c, "FmaxTendonStrain", 0.033);
-		num_el(c, "FmaxMuscleStrain", 0.6);
-		num_el(c, "KshapeActive", 0.5);
-		num_el(c, "KshapePassive", 4);
-		num_el(c, "Af", 0.3);
-		num_el(c, "Flen", 1.8);
+		{
+			/* a Thelen-family muscle (imported) writes its own constants
+			 * (msk_model.h: par[] = KshapeActive, KshapePassive,
+			 * FmaxMuscleStrain, FmaxTendonStrain, Af, Flen); every other
+			 * muscle the paper law's, which are Thelen's with these */
+			const double *p = u->cv.family == MSK_CURVES_THELEN ? u->cv.par : NULL;
+			num_el(c, "FmaxTendonStrain", p ? p[3] : 0.033);
+			num_el(c, "FmaxMuscleStrain", p ? p[2] : 0.6);
+			num_el(c, "KshapeActive", p ? p[0] : 0.5);
+			num_el(c, "KshapePassive", p ? p[1] : 4);
+			num_el(c, "Af", p ? p[4] : 0.3);
+			num_el(c, "Flen", p ? p[5] : 1.8);
+		}
 		num_el(c, "fv_linear_extrap_threshold", 0.95);
 		num_el(c, "activation_time_constant", u->tau_act);
 		num_el(c, "deactivation_time_constant", u->tau_deact);
@@ -754,6 +761,18 @@ static void forces(wctx *c)
 	double damp = 0;
 	open_set(c, "ForceSet", "forceset");
 	for (i = 0; i < m->nmus; i++) muscle(c, &m->mus[i]);
+	{
+		/* the curve families the one exported class cannot carry: reported,
+		 * not dropped silently (their curves are msk's eq. 1-3 in the file) */
+		static const char *fam[MSK_CURVES_N] = { NULL, NULL, "Schutte1993Muscle splines",
+			"Millard2012EquilibriumMuscle curves", "DeGrooteFregly2016Muscle curves" };
+		int k, nf[MSK_CURVES_N] = { 0 };
+		for (i = 0; i < m->nmus; i++)
+			if (m->mus[i].cv.family > 0 && m->mus[i].cv.family < MSK_CURVES_N) nf[m->mus[i].cv.family]++;
+		for (k = 0; k < MSK_CURVES_N; k++)
+			if (fam[k] && nf[k])
+				report(c, "%d muscles' own %s (written as Thelen2003Muscle with the paper law's constants)", nf[k], fam[k]);
+	}
 	for (i = 0; i < m->nlig; i++) ligament(c, &m->lig[i]);
 	contact_forces(c);
 	close_el(c);            /* objects */
