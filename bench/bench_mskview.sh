@@ -31,7 +31,7 @@ echo "  events to one client: $(grep -c '^data:' "$d/sse.txt")"
 "$B/mskview" -F -o "$d/f32.html" "$d/run.tsv" || exit 1
 echo "mskview page size: packed $(wc -c < "$d/run.html") bytes, float32 points (-F) $(wc -c < "$d/f32.html") bytes, ratio $(awk -v a="$(wc -c < "$d/run.html")" -v b="$(wc -c < "$d/f32.html")" 'BEGIN { printf "%.3f", a / b }'), decode error bound $(grep -o 'pk:{step:[^,]*,err:[^,]*' "$d/run.html" | sed 's/.*err://') m"
 # Browser side, live: simulate -R publishes the full model at 1 kHz over
-# LCM tcpq:// (a hub on 127.0.0.1, tests/mskview/tcpq_hub.py), mskview -l
+# LCM tcpq:// (a hub on 127.0.0.1, tests/tcpq_hub.py), mskview -l
 # thins it to 60 Hz and serves headless Chromium (driven over the DevTools
 # protocol, real time); the page notes, per drawn state, the time from the
 # msk_state_t's utime (publication) to the end of its drawing and to its
@@ -39,7 +39,7 @@ echo "mskview page size: packed $(wc -c < "$d/run.html") bytes, float32 points (
 BR=$(command -v chromium-headless-shell || command -v chromium || true)
 if [ -z "$BR" ] || ! command -v python3 > /dev/null; then echo "mskview browser latency: skipped (no headless Chromium or python3)"; exit 0; fi
 T=$(cd "$(dirname "$0")/../tests/mskview" && pwd)
-python3 "$T/tcpq_hub.py" "$d/hub" 200 &
+python3 "$T/../tcpq_hub.py" -l "$d/hub.lat" "$d/hub" 200 &
 hub=$!
 i=0; until [ -s "$d/hub" ]; do i=$((i + 1)); [ $i -lt 100 ] || { echo "bench_mskview: no hub"; exit 1; }; sleep 0.05; done
 hp=$(cat "$d/hub")

@@ -2,7 +2,7 @@
 # queue (tcpq://127.0.0.1:PORT): simulate publishes its state (-L) and
 # takes joint torques (-E) in lockstep from a PD controller in another
 # process (tests/simulate/tcpq.py pd), through the tcpq hub LCM's C library
-# needs (tcpq.py relay: LCM ships one only in Java and .NET).  The plant is
+# needs (tests/tcpq_hub.py: LCM ships one only in Java and .NET).  The plant is
 # the hanging right knee alone (every other coordinate locked, the default
 # model without muscles and ligaments, no passive moments or damping),
 # started at 40 deg with the set point 30 deg, KP 100 N m/rad, KD 5 N m s/rad.
@@ -13,7 +13,7 @@
 # inertia: the steady-state error within 2 %, the 90-10 % rise time of the
 # step within 10 % of that system's (the 2 ms zero-order hold and the
 # linearisation over a 13 deg step are the differences).  Bounded: the
-# relay and the controller end after 60 s at most, every wait is counted.
+# hub and the controller end after 60 s at most, every wait is counted.
 . "$TESTDIR/../lib.sh"
 command -v python3 > /dev/null || skip "no python3 (the controller and the tcpq hub)"
 PY="python3 $TESTDIR/tcpq.py"
@@ -46,9 +46,9 @@ EOF2
 echo "## closed form: q_ss $QS deg (tau_g $TG N m, dtau_g/dq $DTG N m/rad), J $J kg m^2, wn $WN rad/s, zeta $ZETA, rise time $TR s"
 # the three processes
 printf '# time[s]\n0\n%s\n' $TEND > zero.tsv
-$PY relay port.txt 3 60 & RELAY=$!
+python3 "$TESTDIR/../tcpq_hub.py" -n 3 port.txt 60 & RELAY=$!
 for i in $(seq 100); do [ -s port.txt ] && break; sleep 0.1; done
-[ -s port.txt ] || { kill $RELAY; die "the tcpq relay did not start"; }
+[ -s port.txt ] || { kill $RELAY; die "the tcpq hub did not start"; }
 URL=tcpq://127.0.0.1:$(cat port.txt)
 $PY pd "$(cat port.txt)" $KP $KD $QT knee_angle_r ready 60 2> pd.err & PD=$!
 for i in $(seq 100); do [ -f ready ] && break; sleep 0.1; done
