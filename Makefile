@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # msk -- muscle-driven simulation of the human lower limb.
 #   make            build lib + tools (installs missing Debian packages first)
 #   make check      build, then run every test, then again under ASan+UBSan

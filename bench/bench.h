@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench.h -- what the benchmarks share (one copy each): their clocks, the
  * machine's load, and the excitation they drive the model with.  Header
  * only: each benchmark is one program. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench_contact -- the cost of ground contact per step: the full default
  * model under the pulse trains of bench_simulate (each muscle 0.5 s period,
  * 40 % duty, excitation 0.5, phases staggered by 10 ms per muscle), in the

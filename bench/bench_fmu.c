@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench_fmu -- the FMU's overhead per step: build/fmu/msk.fmu's msk.so
  * (dlopen, a minimal FMI 2.0 co-simulation host) beside msk_sim's own loop
  * on the same model (resources/model.msk), inputs and step, in the same

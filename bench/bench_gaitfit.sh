@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # bench_gaitfit.sh -- the default gait fit (`gaitfit -F -r normal`: static
 # optimisation first guess, GN_DIRECT_L then LN_BOBYQA, 800 simulations of one
 # 1.234 s cycle) on one core: RMSE of hip, knee and ankle flexion against the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench_invdyn.c -- inverse dynamics speed on the default model with a free
  * pelvis: one msk_invdyn_solve (recursive Newton-Euler with the jets of the
  * coupled knee and patella) against a baseline in the same process, the

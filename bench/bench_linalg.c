@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench_linalg.c -- the dense solves of lib/linalg.cc (Eigen) against the
  * hand-written Cholesky that lib/imu.c and lib/fit.c carried before, at
  * the sizes the library uses them: n = 1..6 (an IMU chain's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench_load.c -- time to load the compiled default model (target < 5 ms),
  * against a baseline in the same process: reading the same bytes with fread. */
 #include "msk.h"

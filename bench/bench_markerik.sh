@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # bench_markerik.sh -- marker IK frames per second, whole process (read the
 # model and the .trc, solve every frame warm-started, write the .mot): best of
 # 3, goal >= 2000 frames/s.  Cases: the default model with its 39 markers on a

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # bench_momentarm.sh -- wall time of `momentarm -A` (the 88 muscles over every free
 # coordinate they cross, 1 deg grid) for the whole process: best of 5, target < 50 ms;
 # beside it, in the same run and alternating with it, the baseline of one moment arm

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # bench_mskview.sh -- the viewer: page writing speed and size for 10 s of the
 # full default model at 100 Hz, and the live server's cost per shown state
 # (receipt of msk_state_t to the event queued: kinematics, 110 paths, JSON)

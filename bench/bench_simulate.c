@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* bench_simulate -- real-time factor of the full default model: 10 s of
  * forward dynamics (88 elastic-tendon MTUs, 20 ligaments, pelvis fixed)
  * under pulse-train excitations (each muscle 0.5 s period, 40 % duty,

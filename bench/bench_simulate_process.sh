@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # bench_simulate_process.sh -- `simulate -f` over 1 s of the Fig. 15 run as a
 # whole process (start, model, fitted paths from the cache, 1 s of
 # simulation, output), best of 5 with a warm cache (target < 50 ms), beside

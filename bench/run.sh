@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # run.sh -- the benchmarks (make bench).  Each prints its figures; this
 # script notes the machine's load before each one.
 cd "$(dirname "$0")/.." || exit 1

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-2-Clause
 """fmu_pd.py -- a co-simulation loop over msk's FMU (make fmu) in FMPy:
 a PD controller at 100 Hz commands the right knee's external torque
 (knee_angle_r.torque) and holds the knee at 30 deg of flexion with every

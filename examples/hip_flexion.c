@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* hip_flexion.c -- an msk library example: the paper's Fig. 15 experiment
  * (the Table 7 hip-flexion group of the right leg fully excited, pelvis
  * fixed) for 0.5 s in the fast mode, printing the hip flexion angle every

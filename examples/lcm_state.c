@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* lcm_state.c -- an msk library example: the LCM message simulate -L
  * publishes (msk_state_t, share/msk/lcm/msk_state_t.lcm), encoded and decoded
  * with the generated C type installed beside msk.h; prints what it decoded.

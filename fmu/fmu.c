@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fmu.c -- the model as an FMI 2.0 co-simulation FMU (make fmu; man/msk-fmu.7).
  *
  * An edge module compiled only into build/fmu/msk.fmu's

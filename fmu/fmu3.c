@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fmu3.c -- the FMI 3.0 co-simulation interface of the FMU (make fmu:
  * build/fmu/msk3.fmu; man/msk-fmu.7), over the FMI 2.0 functions of
  * fmu.c in the same msk.so: one implementation, two interfaces.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fmu_vars.c -- the FMU's variables from the model (fmu_vars.h). */
 #include "fmu_vars.h"
 #include "msk_sim.h"

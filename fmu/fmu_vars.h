@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fmu_vars.h -- the FMU's variables (fmu/fmu_vars.c): one table built from
  * the model, read by the modelDescription.xml writer (fmu/mkmd.c) and by
  * the FMU (fmu/fmu.c), so that value references cannot disagree. */

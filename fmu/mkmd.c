@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* mkmd.c -- writes the FMU's modelDescription.xml for a compiled model
  * (make fmu): mkmd [-3] MODEL.msk OUT.xml (-3: FMI 3.0, fmu/fmu3.c's value
  * references: the Float64s as FMI 2.0's Reals, the Booleans after them,

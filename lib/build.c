@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* build.c -- a model from plain tables (man/msk-tables.5), and model checks.
  *
  * The tables describe the right leg and the unsided segments; every element

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* cli.c -- parsing helpers for the options the tools share (-p posture,
  * -r range), so that every tool reads them the same way. */
 #include "msk.h"

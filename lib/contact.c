@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* contact.c -- foot-ground contact: the smooth sphere/half-space force of
  * OpenSim (msk_contact.h gives the equations and their source), the ground
  * scene (a floor plane and boxes) and the sphere contacts with it.

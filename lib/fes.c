@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fes.c -- pulse trains, gait-cycle profiles, muscle recruitment, and the
  * LCM excitation publisher (msk_fes.h; equations in man/fesgen.1). */
 #include "msk.h"

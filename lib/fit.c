@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fit.c -- swing-leg inverse dynamics, static optimisation (a dense KKT
  * solve per frame), and the muscle-driven gait fit with NLopt (definitions
  * in msk_fit.h).

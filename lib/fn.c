@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fn.c -- functions of one variable: constant, linear, polynomial, natural
  * cubic spline, OpenSim's SimmSpline, piecewise linear.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* gait.c -- gait-cycle normalisation, goodness-of-fit indices, mean +- SD
  * bands (definitions in msk_gait.h). */
 #include "msk.h"

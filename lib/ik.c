@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* ik.c -- marker-based inverse kinematics (msk_ik.h). */
 #include "msk.h"
 

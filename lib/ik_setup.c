@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* ik_setup.c -- OpenSim InverseKinematicsTool and ScaleTool set-up files
  * (msk_ik.h, msk_scale.h), read with libxml2 (no network; its errors are
  * caught, never printed). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* imu.c -- inertial sensors: quaternions, the Madgwick MARG filter,
  * sensor-to-segment calibration, joint angles on the model, heel strikes
  * and synthetic sensor signals.  Declarations and conventions: msk_imu.h. */

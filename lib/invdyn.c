@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* invdyn.c -- inverse dynamics by recursive Newton-Euler (msk_invdyn.h), and
  * the processing of sampled coordinates that OpenSim's inverse dynamics
  * tool applies (low-pass filter, quintic spline). */

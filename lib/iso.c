@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* iso.c -- maximum isometric joint moments: fibre-tendon equilibrium
  * (msk_mtu_isometric) times the moment arm of the path's force
  * (msk_path_eval_ma: the moment a unit tension applied at the path points

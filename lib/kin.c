@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* kin.c -- rigid-body kinematics: joint transforms and body poses.
  * Conventions follow OpenSim so that imported models give the same poses:
  * orientations are xyz body-fixed angles, CustomJoint rotations are a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* lcmio.c -- LCM at the edge: checked decoders of share/lcm's messages, the
  * msk_state_t publisher, a receiver of one channel (see msk_lcmio.h).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 // linalg.cc -- dense linear algebra on Eigen behind the C interface of
 // msk_linalg.h.  Maps the caller's row-major arrays (no copies of A where
 // Eigen can factor in place of a copy it makes anyway).

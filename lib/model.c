@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* model.c -- the in-memory model: creation, growth, look-up, couplers. */
 #define _GNU_SOURCE
 #include "msk.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* modelio.c -- the compiled model file (man/msk-model.5).
  *
  * A versioned, line-oriented text file: the first line is "msk-model 1";

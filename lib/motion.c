@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* motion.c -- a kinematics table (msk or OpenSim 3/4 columns) mapped onto a
  * model's coordinates, speeds and activations: msk_motion.h. */
 #include "msk.h"

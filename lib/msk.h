@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * msk.h -- the one public header of libmsk, the library behind the msk tools.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_contact.h -- foot-ground contact forces (lib/contact.c; mechanics layer,
  * included by msk.h).
  *

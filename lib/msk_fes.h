@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_fes.h -- stimulation patterns and muscle recruitment (lib/fes.c),
  * included by msk.h.  The equations are written out in man/fesgen.1.
  *

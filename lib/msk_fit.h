@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_fit.h -- swing-leg inverse dynamics, static optimisation and the
  * muscle-driven gait fit (lib/fit.c).  Include after msk.h and msk_sim.h
  * (to be included by msk.h).

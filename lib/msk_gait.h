@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_gait.h -- gait-cycle normalisation, goodness of fit, bands (lib/gait.c).
  *
  * Curves are joint angles in any unit (the tools use degrees).  A gait cycle

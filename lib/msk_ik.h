@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_ik.h -- marker-based inverse kinematics (included by msk.h only).
  *
  * Per frame, the weighted least squares OpenSim's InverseKinematicsTool

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_imu.h -- inertial sensors to joint angles (included by msk.h; until it
  * is, include it after msk.h).  Tool: imu2angles(1).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_invdyn.h -- inverse dynamics (lib/invdyn.c; included by msk.h only).
  *
  * Recursive Newton-Euler on the model's tree.  The forward pass carries each

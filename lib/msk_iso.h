@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_iso.h -- maximum isometric joint moments (included by msk.h only).
  *
  * The isometric moment of muscle i about coordinate c at posture q and

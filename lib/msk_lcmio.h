@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * msk_lcmio.h -- the edge between msk and LCM (lib/lcmio.c): checked
  * decoders of the messages in share/lcm/, the one msk_state_t publisher, and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_linalg.h -- dense linear algebra on Eigen behind a C interface
  * (lib/linalg.cc; included by msk.h).  Base layer: no model types.
  *

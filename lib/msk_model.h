@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_model.h -- the in-memory model (included by msk.h only).
  *
  * The model follows OpenSim's structure so that the shipped default model and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_motion.h -- kinematics tables mapped onto a model (included by msk.h only).
  *
  * One place where a table of kinematics, as msk and OpenSim write them, is

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_muscle.h -- Hill-type muscle-tendon unit and ligament laws (included by msk.h only).
  *
  * Muscle-tendon unit (MTU), paper eq. 1-3:

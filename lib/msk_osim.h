@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_osim.h -- OpenSim .osim import (included by msk.h only). */
 #ifndef MSK_OSIM_H
 #define MSK_OSIM_H

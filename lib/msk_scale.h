@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_scale.h -- scaling a model to a subject (included by msk.h only).
  *
  * OpenSim's ScaleTool, step by step:

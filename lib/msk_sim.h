@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_sim.h -- forward dynamics of a model on ODE (lib/sim*.c).
  *
  * Include after msk.h.  (To be included by msk.h.)

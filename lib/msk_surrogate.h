@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_surrogate.h -- fitted MTU and ligament lengths and moment arms as
  * functions of the joint coordinates (lib/surrogate.c).
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_table.h -- tables (included by msk.h only).  Format: man/msk-tables.5.
  *
  * TSV: exactly one '#' header line naming the columns, each with its unit in

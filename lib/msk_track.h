@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_track.h -- muscle-driven tracking of a whole gait cycle of both legs
  * with a free pelvis and foot-ground contact (lib/track.c; estimation
  * layer, included by msk.h).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_util.h -- base layer: the constants and 3-vector helpers every layer
  * shares (one definition each).  Included by msk.h. */
 #ifndef MSK_UTIL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * msk_view.h -- the viewer's edge module (lib/view.c, lib/view_srv.c): the
  * frames of a motion as the library's kinematics puts them (body transforms,

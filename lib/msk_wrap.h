@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* msk_wrap.h -- wrap-surface geometry (included by msk.h only).
  *
  * One straight path segment P-S may be forced around a wrap surface

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* muscle.c -- the Hill-type muscle-tendon unit (paper eq. 1-3) and the knee
  * ligament law (paper eq. 4-5), each law written once.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* osim.c -- import an OpenSim model (.osim, XML) into an msk_model.
  *
  * Two layouts are read, told apart by their structure, not by the Version:

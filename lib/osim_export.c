@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* osim_export.c -- write an msk_model as an OpenSim 4 model (.osim, XML,
  * OpenSimDocument Version 40000), through libxml2's text writer.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* path.c -- muscle and ligament paths: points in ground, wrapping, length,
  * moment arms.
  *

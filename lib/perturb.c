@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* perturb.c -- model I/O layer: seeded perturbation of the muscle parameters
  * for Monte Carlo studies (msk_model_perturb, msk_model.h says the rule). */
 #include "msk.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* scale.c -- scaling a model to a subject (msk_scale.h). */
 #include "msk.h"
 

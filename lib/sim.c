@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim.c -- forward dynamics of a model on ODE, driven by muscle excitations
  * (msk_sim.h): the public API and the step.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_build.c -- the ODE world of a simulation built from the model
  * (lib/sim.c): joint kinds, body hosts, composite masses, ODE joints. */
 #include "sim_impl.h"

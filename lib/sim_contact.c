@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_contact.c -- the loads from outside the body in the step: foot-ground
  * contact (the model's contact spheres against a scene, msk_contact.h) and
  * external joint torques (an exoskeleton's actuators, msk_sim_set_torque).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_fast.c -- fast mode of the simulation (lib/sim.c, msk_sim.h): fitted
  * lengths and moment arms, forces as joint torques. */
 #include "sim_impl.h"

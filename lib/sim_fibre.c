@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_fibre.c -- fibre-length states of the simulation's muscles (lib/sim.c):
  * one implicit step of the fibre length per muscle, by Newton on the force
  * balance with a safeguarded fallback. */

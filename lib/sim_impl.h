@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_impl.h -- private to the simulation (lib/sim*.c): the state of a
  * simulation and the functions its files share.  Not part of the public
  * interface (msk.h does not include it).

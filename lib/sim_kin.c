@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_kin.c -- the model's coordinates and ODE's bodies (lib/sim.c):
  * body poses at q, ODE bodies set from (q, qd), hinge axes re-aimed,
  * (q, qd) read back after a step (hinge angle increments, ball joints by

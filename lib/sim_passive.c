@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_passive.c -- passive joint moments and joint stops of the
  * simulation as ODE motor rows (lib/sim.c). */
 #include "sim_impl.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_path.c -- muscle and ligament paths in the simulation (lib/sim.c):
  * forces at the path points, paths held on their bodies between exact
  * evaluations, and the default mode's forces of the current state.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* sim_state.c -- the state of a simulation as bytes (msk_sim.h:
  * msk_sim_state_size/save/restore), for hosts that roll back or restart
  * from a saved state (the FMU's fmi2GetFMUstate and fmi2SerializeFMUstate).

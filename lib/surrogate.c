@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* surrogate.c -- MTU and ligament lengths as tensor-product cubic B-splines
  * of the coordinates they cross (msk_surrogate.h).
  *

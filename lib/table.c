@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* table.c -- data tables: TSV and OpenSim .mot/.sto, read whole (msk_tab),
  * read as a numeric stream (msk_rd), written (msk_wr), and atomic output
  * files (msk_afile).  Format: man/msk-tables.5.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* track.c -- muscle-driven tracking of a gait cycle with a free pelvis and
  * foot contact: computed muscle control on the forward simulation
  * (msk_track.h). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* util.c -- error codes and messages, number formatting. */
 #include "msk.h"
 

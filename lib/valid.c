@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* valid.c -- the rules every model element obeys, whatever its source.
  *
  * One function per element kind; the table builder (build.c), the compiled

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* view.c -- the viewer's frames and page (msk_view.h): body transforms and
  * resolved paths from the library's kinematics, written into one HTML file
  * with three.js and the player (view_page.h) inside it. */

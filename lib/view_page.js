@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-2-Clause
 // view_page.js -- the player of mskview's page (embedded by lib/view.c after
 // three.js and the data object MSK).  It draws what MSK holds: body
 // transforms, path points, contact spheres, the ground scene and the feet's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* view_srv.c -- the viewer's live server (msk_view.h): GNU libmicrohttpd
  * serving the page at /, Server-Sent Events at /stream and the newest state
  * at /state (the page's pull: one state per drawn frame), nothing else.

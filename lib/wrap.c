@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * wrap.c -- a straight path segment over a wrap surface (sphere, cylinder,
  * ellipsoid), with OpenSim's decisions and closed-form geometry.

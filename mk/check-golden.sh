@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # check-golden.sh FIGURES [GOLDEN] -- compare the figures mk/validate.sh wrote
 # (figure<TAB>value) with their golden values and tolerances
 # (share/data/validation_golden.tsv): one line per figure, "ok" or "MOVED";

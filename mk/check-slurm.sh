@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # check-slurm.sh -- `make check-slurm`: the FES sweep of
 # examples/experiments/fes-sweep through a real single-node Slurm: munged,
 # slurmctld and slurmd started here on 127.0.0.1 with a generated slurm.conf

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # deps.sh -- install the Debian packages msk needs, only those missing.
 # Run by `make`, `make check` and `make report` before anything else (never
 # by `make install`); it does nothing (and needs no network) when everything

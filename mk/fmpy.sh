@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # mk/fmpy.sh [include|python] -- FMPy (PyPI) in a virtual environment under
 # build/venv, made when missing (make fmu, make check).  "include" prints the
 # folder of the FMI 2.0 headers that FMPy's package carries (the FMU is

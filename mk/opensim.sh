@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # mk/opensim.sh -- the Python interpreter of a virtual environment with
 # OpenSim 4 (PyPI's opensim wheel) under build/venv-opensim, made when
 # missing.  tests/mkmodel/opensim.sh loads msk's exported .osim files in

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # report.sh -- the main job (`make report`), ready for cron: the default
 # model, its summary and checks, then the paper's validations (mk/report.d/*.sh,
 # text to stdout, tables and plots into report/), then the validation figures

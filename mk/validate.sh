@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # validate.sh -- the validation figures of `make report`, computed by the
 # tools, one per line: "figure<TAB>value".  mk/check-golden.sh compares them
 # with share/data/validation_golden.tsv; make check (tests/report) and make

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # lcmlog.sh -- write LCM logs and messages byte by byte in the tool tests
 # (source it after lib.sh).  The log format is LCM's lcm/eventlog.c: each
 # event is the sync word 0xEDA1DA01, the event number and a timestamp in us

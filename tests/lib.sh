@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # lib.sh -- helpers for the tool tests; source it: . "$TESTDIR/../lib.sh"
 # Each test runs in a fresh temporary directory (its cwd).
 set -u

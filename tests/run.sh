@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # run.sh -- run every unit test (TAP) and every tool test (tests/<tool>/*.sh).
 # Needs MSK_BIN (tool binaries), MSK_UNIT (unit-test binaries), MSK_SHAREDIR.
 # Prints one line per test and closes with "N passed, N failed".

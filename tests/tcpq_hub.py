@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 """tcpq_hub.py -- the hub of LCM's tcpq:// provider, and the protocol's one
 description for the tests' and benches' Python processes (standard library
 only).  LCM's C library needs this hub to connect to but ships one only in

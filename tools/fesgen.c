@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * fesgen -- muscle excitation signals: FES pulse trains, gait-cycle
  * profiles (normal or pathological), and the recruitment model.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * gaitfit -- compare simulated joint angles with reference gait kinematics.
  *

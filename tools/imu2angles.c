@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * imu2angles -- inertial sensors to joint angles of the model.
  *

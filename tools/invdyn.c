@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * invdyn -- net joint moments and powers from a motion and its ground
  * reactions (inverse dynamics), and what an actuator must deliver (-S).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * isometric -- maximum isometric joint moment versus joint angle for a muscle
  * group (or a list of muscles) at a given activation and posture.

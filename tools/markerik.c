@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * markerik -- joint angles from marker trajectories (inverse kinematics).
  *

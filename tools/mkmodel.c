@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * mkmodel -- build and check an msk model from plain tables (or import an
  * OpenSim .osim file) and write the compiled model file.

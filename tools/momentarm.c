@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * momentarm -- muscle moment arms (and MTU lengths) versus a joint coordinate.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * mskview -- see the model move: a motion as one self-contained HTML page
  * (three.js inside), a still image of one frame through headless Chromium,

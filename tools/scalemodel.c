@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * scalemodel -- a model scaled to a subject, markers placed on a static trial.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /*
  * simulate -- muscle-driven forward dynamics of the model on ODE.
  *

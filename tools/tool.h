@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* tool.h -- what the tools share on the printing side (the library never
  * prints): warnings, the -p/-w option.  Include after msk.h and after
  * defining PROG. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # peak.awk -- the largest value of one column of an msk table and the time
 # (first column) it is reached at, as they are written (no reformatting):
 #   awk -v col=hip_flexion_r -f peak.awk run.tsv      ->  85.42<TAB>0.62

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # stats.awk -- n, mean, SD (n - 1), min and max of every numeric column of
 # an msk table but the first (the run's key), one row per column, beside
 # the value of the row whose key is "nominal" (excluded from the statistics):

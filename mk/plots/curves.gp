@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # curves.gp -- msk curves with literature peak points as markers (report step
 # mk/report.d/20-validation.sh).  Variables (gnuplot -e):
 #   data   TSV, '#' lines ignored: x y1 y2 ... (one msk curve per column)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # gait.gp -- Figs 18-20 style (report step mk/report.d/30-gait.sh): for each of
 # hip, knee and ankle flexion, the reference band (mean +- SD), the reference
 # mean and the fitted simulation; below, the absolute error of each joint.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu.gp -- the real IMU trial (report step mk/report.d/40-imu.sh): top,
 # hip, knee and ankle flexion of both legs over 10.5-17 s; bottom, every
 # cycle of each leg against % gait cycle.

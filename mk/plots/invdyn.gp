@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # invdyn.gp -- joint moments and powers per kg over the gait cycle (report
 # step mk/report.d/40-invdyn.sh), with Winter's (2009) approximate normative
 # peak ranges as grey bands at the phases where the peaks occur.

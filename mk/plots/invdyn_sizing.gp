@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # invdyn_sizing.gp -- torque-speed operating points of an actuator at hip,
 # knee and ankle over a gait cycle (from the invdyn -S -O table; report step
 # mk/report.d/40-invdyn.sh).  Variables (gnuplot -e): n, out,

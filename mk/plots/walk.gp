@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # walk.gp -- the walking fit (mk/report.d/45-walk.sh): both legs' sagittal
 # angles (simulated, tracked reference, shipped normal mean +- 1 SD) and the
 # summed vertical and fore-aft ground reactions (contact vs force plates).

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # OpenSim models imported with mkmodel -i, and the Arnold 2010 knee moment
 # arms beside OpenSim 4.6's (needs ../shared/reference beside the clone).
 B=${MSK_BIN:?}

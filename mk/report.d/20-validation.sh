@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # 20-validation.sh -- report step: the paper's static validations (Tables 8 and 9,
 # Figs 9-14 and 16) with msk's momentarm and isometric, side by side with the
 # paper's model, Arnold 2010 and the experiments as the paper quotes them

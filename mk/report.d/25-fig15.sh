@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # The paper's hip flexion experiment (Fig. 15): the Table 7 hip-flexion group
 # of the right leg excited for 1 s by fesgen's default train, pelvis fixed;
 # peak hip flexion against the paper's 73 deg, and a plot of the angles and

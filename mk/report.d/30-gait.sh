@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # 30-gait.sh -- report step: the gait fit (paper section III, Table 10, Figs
 # 18-20).  Normal gait: the shipped full fit share/data/fit_normal_excitation.tsv
 # (made by `gaitfit -F -r normal`, 800 simulations; provenance in its '##'

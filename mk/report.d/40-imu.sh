@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # 40-imu.sh -- report step: a real IMU trial (OpenSense's Xsens walking data,
 # ../shared/reference/imu/, read in place) through imu2angles set up as
 # OpenSense's imuPlacer_Setup.xml: calibration file, torso heading, -90 deg

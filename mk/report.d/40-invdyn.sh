@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # 40-invdyn.sh -- report step: inverse dynamics of subject01 walk1 (joint
 # moments and powers per kg over the right gait cycle beside approximate
 # normative ranges of Winter 2009, pelvis residuals) and actuator sizing for

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # 45-walk.sh -- report step: the muscle-driven walking fit (gaitfit -W: both
 # legs, free pelvis, foot contact) of subject01 walk1, one right gait cycle:
 # its figures against issue 10's bounds, both legs' sagittal angles against

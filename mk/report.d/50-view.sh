@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # The paper's Fig. 15 run seen in the browser (mskview): its page
 # (report/view/fig15.html, plays offline) and its final posture as an image
 # (the paper's Fig. 15d) through headless Chromium when present.

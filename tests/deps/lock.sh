@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mk/deps.sh with stand-ins for dpkg-query, fuser, apt-get and sudo on PATH:
 # nothing missing -> no apt at all; a required package missing while another
 # process holds the dpkg lock -> a bounded wait, a message, exit 1 and no apt

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Every example in the README and in each tool's man page (section 1,
 # EXAMPLES) runs as written: the README's build/bin/... lines from a folder
 # where build/ is this build and MSK_SHAREDIR is unset (the tools find the

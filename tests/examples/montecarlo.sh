@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # examples/experiments/montecarlo: the Monte Carlo Makefile at reduced size
 # (3 seeds, knee at 5-degree steps).  Same seeds: byte-identical tables
 # under -j3 and -j1; other seeds: other draws; SD 0: every draw is the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # examples/experiments/fes-sweep: the FES sweep Makefile at reduced size.
 # make -j4 and make -j1 write byte-identical summaries, as does the GNU
 # parallel recipe; a row equals the hand-run pipeline (all 88 muscles, no

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # -G (a profile) with the train-only options -i, -S or the curves option -K:
 # refused with a usage message (exit 2) and nothing on stdout, not ignored.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Bad input: exit code and message; no output file left behind; /dev/full.
 . "$TESTDIR/../lib.sh"
 expect_fail 1 "unknown muscle or group 'nosuch'" fesgen -g nosuch

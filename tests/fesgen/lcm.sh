@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # -L publishes msk_excitation_t on LCM instead of stdout (file:// log; the unit
 # test test_fes reads such a log back with the LCM C API and checks the fields).
 . "$TESTDIR/../lib.sh"

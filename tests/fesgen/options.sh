@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The letters fesgen gave up for msk's common meanings (-p posture, -q quiet,
 # -c LCM channel): -P PERIOD, -b US (pulse width), -n N (cycles); the old
 # spellings still give the same table, byte for byte, with a note on stderr

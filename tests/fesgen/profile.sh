@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Gait profiles: the shipped normal table, cycles, and the pathological modifiers.
 . "$TESTDIR/../lib.sh"
 tab="$MSK_SHAREDIR/data/gait_excitation_normal.tsv"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Recruitment curves (-K) and -k on a train; default model: slow_frac and u_rec of the model tables.
 . "$TESTDIR/../lib.sh"
 at() { awk -F'\t' -v t="$2" -v c="$3" '/^# /{ for (i=1;i<=NF;i++) { h=$i; sub(/^# /,"",h); sub(/\[.*/,"",h); if (h==c) k=i }; next } /^#/{next} ($1-t)^2 < 1e-12 { print $k }' "$1"; }

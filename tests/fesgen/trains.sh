@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Pulse trains: the paper's Fig 15 default, agonist/antagonist delay, ramps, and a
 # streamed run checked row by row against the train formula computed here in awk.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Ground contact through the FMU (contact, floor_height, floor_rz with the
 # free pelvis): the feet's ground reactions, centres of pressure and free
 # moments as outputs, the same as simulate -G's OpenSim columns (r_ground_*,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Bad input to the FMU: an FMI error status and a logged message, never a
 # crash; the instance stays usable where the standard allows.
 . "$TESTDIR/../lib.sh"

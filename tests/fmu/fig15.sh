@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The paper's Fig. 15 stimulation (fesgen -g hip-flexion_r) through the
 # FMU's inputs gives simulate's hip-flexion curve for the same excitations
 # and step, within 1e-9 rad over 1 s, in the default and the fast mode.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The FMI 3.0 variant (build/fmu/msk3.fmu, fmu/fmu3.c over the FMI 2.0
 # functions in the same msk.so): FMPy's validation; the Fig. 15 run with a
 # knee torque and a lock through FMI 3.0 bit for bit FMI 2.0's (the same

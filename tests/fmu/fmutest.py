@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 """fmutest.py -- helpers of the FMU tests (tests/fmu/*.sh): load build's
 msk.fmu through FMPy with a logger that keeps the messages."""
 import math

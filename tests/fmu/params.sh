@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The FMU's parameters against simulate's options on the same input
 # (within the 1e-9 rad of simulate's printed digits): passive = false is
 # -P, hip_flexion_r.start and knee_angle_r.start are -p, free_pelvis is -F,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # External joint torques through the FMU (knee_angle_r.torque), closed loop
 # at 100 Hz in FMPy.
 # 1. The README's loop (examples/fmu_pd.py): PD holds the hanging knee at

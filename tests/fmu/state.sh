@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # FMU state: saved at 0.5 s, run on to 1 s, restored, run again: every
 # output bit for bit the same (excitations and a knee torque as inputs; the
 # inputs are part of the state) (in memory and through serialise /

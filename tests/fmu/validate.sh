@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # FMPy's validation of the FMU (model description against the schema and
 # FMPy's rules) and its modelDescription.xml against the model.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_lcm.c -- libFuzzer harness of the checked LCM decoders (lib/lcmio.c).
  * Byte 0 % 4 picks the type (0 msk_imu_t, 1 msk_excitation_t, 2 msk_state_t,
  * 3 msk_torque_t);

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_lcmlog.c -- libFuzzer harness of the LCM log check (lib/lcmio.c,
  * msk_lcmio_check_log), which stands between a file:// log and LCM's own
  * reader.  The input is the log file.  A log the check accepts must read

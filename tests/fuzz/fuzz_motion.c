@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_motion.c -- the kinematics mapping (msk_motion_from_tab) and the
  * foot-force table reader of inverse dynamics (msk_invdyn_loads_table) on
  * arbitrary table text, over a small model built here (no files needed):

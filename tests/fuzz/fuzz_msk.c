@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_msk.c -- libFuzzer harness for the compiled-model reader
  * (lib/modelio.c) followed by a simulation start: a model the reader
  * accepts must build an ODE world and take a few steps without a crash, a

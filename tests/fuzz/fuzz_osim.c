@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_osim.c -- libFuzzer harness for the OpenSim importer (lib/osim.c,
  * libxml2 underneath): any document must import or be refused cleanly; an
  * imported model then goes through the model checks and the compiled

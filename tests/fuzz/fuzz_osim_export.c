@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_osim_export.c -- libFuzzer harness for the OpenSim exporter
  * (lib/osim_export.c) through the importer (lib/osim.c): any document the
  * importer takes and the element rules accept must export, and the export

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_scene.c -- the ground scene reader (msk_scene_read_fp) on arbitrary
  * bytes, and a sphere query on whatever it accepts (ODE's sphere-box
  * collision included). */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_table.c -- libFuzzer harness for the table readers (lib/table.c):
  * the whole-table reader with every cell parsed as a number and as an
  * integer, a unit kind declared on a column, and the streaming reader row by

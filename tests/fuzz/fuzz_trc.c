@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* fuzz_trc.c -- the .trc reader (msk_trc_read_fp) and the frame helpers on
  * whatever it accepts; libFuzzer entry point (tests/fuzz convention). */
 #include "msk.h"

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # run.sh check|fuzz FUZZ_BUILD SECONDS -- run every harness FUZZ_BUILD/fuzz/fuzz_*
 # (built by `make fuzz-bins`), one after another on one core:
 #   check: replay each seed file once (a harness that crashes on its own seeds

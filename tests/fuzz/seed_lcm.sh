@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_lcm.sh OUTDIR -- seed corpus of fuzz_lcm: valid messages of the three
 # types (byte 0 picks the type: 0 msk_imu_t, 1 msk_excitation_t, 2 msk_state_t,
 # 3 msk_torque_t;

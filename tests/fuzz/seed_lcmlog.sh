@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_lcmlog.sh OUTDIR -- seed corpus of fuzz_lcmlog: small LCM logs with
 # events on MSK_IMU (the harness's channel) and on another channel, their
 # data the valid messages of seed_lcm.sh.

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_motion.sh [OUTDIR] -- seed corpus for fuzz_motion: kinematics tables as
 # msk and OpenSim 3/4 write them, and foot-force tables, built here.
 set -eu

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_msk.sh OUTDIR -- seed corpus for fuzz_msk: the compiled default model
 # (share/models/default.msk, made by make build), a small imported model
 # (tests/data/osim/leg4x.osim through mkmodel -i when MSK_BIN has mkmodel),

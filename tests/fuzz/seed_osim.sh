@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_osim.sh OUTDIR -- seed corpus for fuzz_osim: the OpenSim test models
 # in tests/data/osim (2.x and 4.x formats) and a minimal document.
 set -eu

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_osim_export.sh OUTDIR -- seed corpus for fuzz_osim_export: the
 # importer's seeds (tests/data/osim models, a minimal document).
 set -eu

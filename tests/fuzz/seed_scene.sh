@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_scene.sh OUTDIR -- seed corpus of the scene reader (fuzz_scene.c).
 # Run without OUTDIR (as tests/run.sh does) it checks the seeds: simulate -G
 # reads the good ones and refuses bad.tsv with its line.

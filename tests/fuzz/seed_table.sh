@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_table.sh OUTDIR -- seed corpus for fuzz_table: the default model's
 # tables and the data tables in share/, plus small TSV and .sto cases built
 # here (units, NaN, CRLF, comments, an OpenSim header).

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # seed_trc.sh OUTDIR -- seed corpus for fuzz_trc: a generated .trc of the
 # default model (markerik -G), variants with gaps, other units, a short line,
 # and a header alone.  Needs MSK_BIN and MSK_SHAREDIR.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Bands: N offset copies give mean + mean offset and the sample SD of the
 # (numbers are printed with %.10g: tolerances of 1e-7 deg are the print resolution)
 # offsets; several cycles of one file; -b next to a report.

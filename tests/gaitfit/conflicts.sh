@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # -X (joints whose sign is flipped) naming a joint that is not compared (-j):
 # refused with a usage message (exit 2), not ignored.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Bad input: exit codes and messages with file:line:col.
 . "$TESTDIR/../lib.sh"
 mk() { awk -v OFMT=%.15g -v n=$1 'BEGIN { print "# time[s]\thip_flexion_r[deg]\tknee_angle_r[deg]\tankle_angle_r[deg]"

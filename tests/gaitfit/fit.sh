@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Fit mode: the excitation table reproduces the fit's simulation (-i round
 # trip), the report agrees with report mode on the fitted angles, exit 1 and
 # the best result written when the fit does not converge, bad input.

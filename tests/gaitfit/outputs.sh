@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Several outputs: two options naming one file are refused (exit 2, nothing
 # written), and a run writes all its outputs or none (a write error on one
 # leaves the others uncommitted).

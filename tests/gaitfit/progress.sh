@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # gaitfit -F shows progress (simulations done of -n, the time left) on stderr
 # when it is a terminal (script(1) gives a pseudo-terminal); -q silences it;
 # not a terminal: nothing.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Report numbers against closed forms: identical tables, a constant offset,
 # (numbers are printed with %.10g: tolerances of 1e-7 deg are the print resolution)
 # a phase-shifted sine (RMSE = A sqrt(1 - cos phi)), cycle normalisation

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Walking mode (-W): a reduced fit (0.08 s of subject01 walk1 from the right
 # heel strike: 80 control intervals, seconds) tracks every free coordinate of
 # both legs and the free pelvis; bad input: missing coordinate, ground

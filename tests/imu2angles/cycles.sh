@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu2angles -n: heel strikes from the shank's sagittal angular velocity and
 # 101 rows per cycle.  World = ground (-w y); the shank sensor turns about z
 # by 20 sin(2 pi (t - 1)) deg after a still second: its angular velocity

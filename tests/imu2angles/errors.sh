@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu2angles: bad input and usage: exit codes and messages with the place.
 . "$TESTDIR/../lib.sh"
 mk() {   # mk FILE [awk edit] -> a still two-sensor quaternion table, 2 s at 100 Hz

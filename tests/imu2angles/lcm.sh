@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu2angles -l: msk_imu_t messages from LCM (file:// logs written by -P,
 # memq:// for the idle timeout), against the same input as a table; the
 # clean ends (end of the log, -t END, -W idle) and bad logs.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu2angles -l: damaged msk_imu_t messages (written here byte by byte) end
 # the run with a message naming the channel, the message, the field and its
 # byte, exit 1 and no output file; a damaged log too.

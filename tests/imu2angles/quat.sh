@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu2angles: quaternion input in closed form.  World = ground (-w y); the
 # pelvis sensor stays at identity; the femur sensor turns about z by
 # theta(t) = 30 sin(2 pi t / 1.1) deg after a still second, then about

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # imu2angles: raw 9-axis input, closed form.  Both sensors lie flat
 # (accelerometer (0,0,g), x to magnetic north); the thigh sensor turns about
 # the vertical at 0.5 rad/s between 1.2 and 2.2 s (after the still first second that calibrates) (gyroscope 0.5 rad/s about z,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # A real IMU trial: OpenSense's Xsens walking data (../shared/reference/imu/,
 # read in place, never copied) through imu2angles the way OpenSense sets it
 # up (imuPlacer_Setup.xml): calibration from placement_orientations.sto,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # A usage error is found before anything is written: -H with a bad axis or a
 # sensor the input does not have exits 2 with nothing on stdout (no header).
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # make install into a temporary DESTDIR and PREFIX, then build examples/*.c
 # against the installed tree with `pkg-config --cflags --libs msk` only and
 # run them: the shared library (with its soname) finds its data relative to

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # basic.sh -- invdyn on the default model with synthetic motions whose
 # residuals have closed forms: a body at rest weighs M g, a pelvis
 # accelerated at a needs M a, ground forces of M g cancel the weight; the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # errors.sh -- invdyn: usage errors (exit 2) and bad input (exit 1, with
 # file:line or the option, and no output file): loads that do not cover the
 # motion, an ExternalLoads body the model lacks, a cut-off above Nyquist,

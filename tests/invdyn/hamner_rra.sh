@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # hamner_rra.sh -- invdyn against OpenSim's own generalised forces: the
 # Hamner running pipeline in ../shared ships RRA's result for subject02
 # (RRA-adjusted model, RRA's kinematics, the actuators' forces): RRA's

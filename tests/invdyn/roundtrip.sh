@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # roundtrip.sh -- invdyn -> simulate: the joint moments inverse dynamics
 # computes from a motion, fed back to the forward simulation as external
 # joint torques (<coord>.torque[N*m] columns), give the motion back.  Two

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # subject01.sh -- invdyn on OpenSim's tutorial trial subject01 walk1 (IK,
 # ground reactions and ExternalLoads from ../shared; skipped without them):
 # imported gait2392 with OpenSim's own ID set-up (0.4-1.6 s, 6 Hz) and the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # options.sh -- isometric: options, groups, errors, clipping, /dev/full, atomic -o.
 . "$TESTDIR/../lib.sh"
 isometric -h > h.txt && grep -q "^usage: isometric" h.txt && grep -q "example" h.txt || die "-h"

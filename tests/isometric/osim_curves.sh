@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # isometric on imported OpenSim models uses each muscle class's own curves
 # (lib/muscle.c): the same model with its 'curves' records removed is the
 # paper's Hill law, so the two tables show what the curves change.  Expected,

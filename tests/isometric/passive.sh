@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # passive.sh -- passive hip flexion moment (paper Fig. 16: -a 0, every muscle crossing
 # the hip).  The paper does not give its set-up beyond "passive hip flexion moment,
 # Simulink model"; here knee 0 and knee 60 deg.  Expected shape (Riener & Edrich 1999,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # table9.sh -- the paper's Table 9: peak maximum isometric joint moments.
 # Expected values: share/data/validation_paper.tsv (paper's model and Arnold 2010,
 # as the paper prints them).  Pass: within 15 % and 12 deg of either.

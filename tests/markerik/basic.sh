@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # markerik on markers generated from a known motion of the default model
 # (markerik -G): the motion comes back; .mot output with OpenSim's columns;
 # the marker-error table; warm start over frames.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # markerik on bad input: clear messages with file:line, exit 1 where the
 # result would be wrong, 2 for bad usage; no half-written output.
 . "$TESTDIR/../lib.sh"

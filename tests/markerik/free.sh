@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # markerik -F: the default model's ground_pelvis weld becomes a 6-DoF joint
 # (pelvis_tilt, _list, _rotation, _tx, _ty, _tz, OpenSim's names), so a trial
 # that walks through the room is fitted; the pelvis-fixed model cannot follow

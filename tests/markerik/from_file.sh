@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # markerik: IKCoordinateTasks with value_type from_file take their values from
 # the set-up's <coordinate_file>, through the natural quintic spline OpenSim's
 # GCVSplineSet(5, ..., 0) builds, at each frame's time.  The default model

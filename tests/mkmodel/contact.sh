@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # contact.tsv: the 12 spheres in the compiled model (6 per foot, the left
 # mirrored), and its errors: file:line:col, exit 1, no output file.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The .msk 'curves' and 'curve' records (msk-model(5)): added to the default
 # model's .msk, good ones load and change what isometric computes (and the
 # Thelen family with the paper law's own constants changes nothing); bad

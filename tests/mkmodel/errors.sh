@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Malformed tables: each gives a message with file:line[:col] and exit 1, and
 # leaves no output file behind.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mkmodel -x writes an OpenSim 4 model: the default model exported and
 # imported back gives the same moment arms (momentarm, to the last digit
 # printed) and the same summary; the Arnold 2010 file imported, exported and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Hostile or corrupt compiled models (.msk): every tool refuses them with
 # exit 1 and a message naming the file and line -- never a crash (this test
 # also runs under ASan/UBSan in make check) and never a hang (timeout 20).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The compiled-model reader applies every rule the table builder does, with
 # file:line: each case edits one field of the default model's .msk and
 # expects `mkmodel -c` (and a tool that loads the model) to refuse it with

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Markers: markers.tsv is compiled into the model (right side mirrored to the
 # left, z -> -z), survives the .msk round trip, and its errors name file:line:col.
 . "$TESTDIR/../lib.sh"

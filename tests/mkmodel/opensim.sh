@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The exported .osim loaded by OpenSim itself (OpenSim 4.6 from PyPI's
 # opensim wheel, in build/venv-opensim: mk/opensim.sh; skipped when it cannot
 # be installed):

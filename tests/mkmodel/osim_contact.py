@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # osim_contact.py MODEL.osim -- per SmoothSphereHalfSpaceForce of MODEL.osim,
 # computed by OpenSim itself at the default state: the sphere's name, its
 # radius, its centre's height above ground (m) and the force on it in ground

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Muscle groups of an imported model: the file's own force-set groups
 # (ObjectGroup), a groups table given to fesgen/gaitfit with -x FILE, and the
 # paper's Table 7 groups mapped by name when the model has every muscle they

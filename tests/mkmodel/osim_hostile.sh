@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Hostile .osim files for mkmodel -i, generated from tests/data/osim/leg4x.osim:
 # DTD entities (a quadratic blow-up: 2 GB from a 227 kB file before; XXE),
 # names with a space (written to a .msk no tool read back) or longer than

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # osim_ma.py MODEL.osim COORD LO:HI:STEP MUSCLES [C=V,...] -- moment arms [cm]
 # computed by OpenSim itself (Muscle::computeMomentArm) on MODEL.osim: COORD
 # swept LO..HI degrees, the other coordinates at their defaults or at the

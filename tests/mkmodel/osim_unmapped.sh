@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mkmodel -i lists on stderr, by kind and count, everything it does not map
 # (a silent drop is a defect): a small .osim generated from
 # tests/data/osim/leg4x.osim with one element of each kind the importer

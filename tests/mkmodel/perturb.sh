@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mkmodel -P/-R: seeded perturbation of F0, lopt, lts (Monte Carlo): the same
 # seed gives the same model file byte for byte, another seed another; the
 # factors against the unperturbed summary stay within 1 -+ 3 SD and both legs

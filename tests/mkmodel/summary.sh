@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The default model as the paper specifies it: 14 bodies with Table 3 masses,
 # 88 muscle-tendon units with Table 4 forces (after the documented FDL
 # correction), 20 ligament bundles.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Units in the model tables and in time columns: a unit of the kind a column
 # holds is converted, a unit of another kind is refused with
 # file:line:column.  Before: mass[cm], f0[kg] and lopt[ms] were accepted as

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # -A (every coordinate at its default range) with -L or -D, which belong to one
 # coordinate's sweep (-c): refused with a usage message (exit 2), not ignored.
 . "$TESTDIR/../lib.sh"

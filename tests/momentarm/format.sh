@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The output format follows the -o name by one rule in every tool
 # (msk_table_format_for_name): .mot/.sto in any case -> OpenSim storage,
 # anything else TSV; a table with text columns refuses an OpenSim name.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # momentarm -A over coordinate ranges no sweep can cover (issue 13, item 4):
 # +-1e308 rad exited 1 without a word, +-1e5 rad ran for minutes.
 . "$TESTDIR/../lib.sh"

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The Arnold 2010 file imported with mkmodel -i gives OpenSim 4.6's knee
 # moment arms (reference/opensim-results: Muscle::computeMomentArm, hip 0,
 # ankle 0, patella coupled).  Needs ../shared beside the clone: skipped

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # options.sh -- momentarm: option handling, -L lengths vs moment arms, -p, errors,
 # range clipping, /dev/full, atomic -o.
 . "$TESTDIR/../lib.sh"

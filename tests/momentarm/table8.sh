@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # table8.sh -- the paper's Table 8: peak knee-flexion moment arm and its angle,
 # muscles BFSH BFLH GasLat GasMed Gracilis Sartorius Semimembranosus Semitendinosus.
 # Expected: share/data/validation_paper.tsv ("paper" = the paper's MSMS model, "arnold" =

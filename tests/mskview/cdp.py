@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # cdp.py -- a small client of Chromium's DevTools protocol (standard library
 # only), shared by the mskview tests and bench/bench_mskview.sh: it starts
 # headless Chromium with --remote-debugging-port on 127.0.0.1, talks to the

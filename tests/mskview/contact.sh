@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mskview -G: a free-pelvis standing run on a floor (simulate -F -G, as
 # tests/simulate/contact.sh) drawn in headless Chromium: the page's scene
 # graph holds the model's 12 contact spheres, the floor and the scene's box

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mskview: bad input and bad usage (no browser needed): a motion whose
 # columns are not the model's is refused with every such column named, exit 1;
 # nothing half-written is left behind.

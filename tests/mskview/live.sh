@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mskview -l: a simulate run's file:// LCM log replayed (?speed=0.25) to headless
 # Chromium: the page got the states in order and its last pose is the log's
 # last state (positions against msk_kin_poses, mskview -b, to 1e-6 m); a client

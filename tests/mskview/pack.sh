@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mskview's packed path points (lib/view.c msk_view_pack_points, decoded by
 # view_page.js): the page's data is at most half its size with float32
 # points (-F), and the points the browser decodes (headless Chromium over

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mskview: the page in a real browser (headless Chromium) shows what the
 # library's kinematics computed: counts, and the pelvis, knee (tibia origin)
 # and toe positions at two frames against mskview -b (msk_kin_poses in double

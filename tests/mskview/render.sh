@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mskview -l in a browser running in real time (headless Chromium driven
 # over the DevTools protocol by cdp.py; no virtual-time budget): while a
 # simulate log is replayed slowly, the page draws successive states: the

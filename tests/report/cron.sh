@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # mk/report.sh as cron runs it (quick mode: the summary and the validation
 # figures): a dated folder with an HTML index, the figures within their
 # golden bounds (exit 0), the second run compared with the first, a figure

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The validation figures of make report (mk/validate.sh: Tables 8, 9, 10 and
 # Fig. 15) against their golden values (share/data/validation_golden.tsv,
 # earlier verified output with stated tolerances): a change that moves one

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # scalemodel on the default model: a subject made by manual factors, its
 # static trial generated (markerik -G), then a ScaleTool set-up measures the
 # factors back; masses to the subject's mass both ways; marker placement.

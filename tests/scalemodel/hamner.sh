@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # OpenSim's own pipeline on a running subject (../shared/reference/opensim/
 # hamner_pipeline, read its README): scalemodel with OpenSim's ScaleTool
 # set-up against OpenSim's scaled and registered models, then markerik on the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # simulate: streaming table in/out, column selection, .sto output, LCM output,
 # and the numbers of a short run against its own physics (activation dynamics).
 . "$TESTDIR/../lib.sh"

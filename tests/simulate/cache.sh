@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # The fitted paths of simulate -f are built once per model and then read
 # from the cache ($XDG_CACHE_HOME/msk): a cold and a warm run give the same
 # table; a damaged cache file is rebuilt (and says so with -v); two cold runs

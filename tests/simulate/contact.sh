@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Ground contact (-G): the default model, joints locked (-K) at knees and
 # ankles 22 deg, free pelvis (-F), dropped 1 cm onto a level floor: after
 # 3 s the feet carry body weight within 0.5 %, the centre of pressure lies

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Range messages print the value with all the digits that matter (through
 # msk_num, as msk_fmt_num prints numbers): 1.0000001 is not "1" (before:
 # "excitation 1 outside [0, 1]", a message that contradicts itself).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # simulate: bad input and bad usage, each with its exit status and message.
 . "$TESTDIR/../lib.sh"
 printf '# time[s]\tpsoas_r.excitation\n0\t1\n0.02\t1\n' > ok.tsv

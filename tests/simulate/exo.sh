@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # External joint torques: <coord>.torque[N*m] input columns, the actuator
 # bounds (-U), the applied torque and power columns, torques from an LCM log
 # (-E file://), and their errors.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # exo_tcpq.sh -- the exoskeleton loop between processes over LCM's TCP
 # queue (tcpq://127.0.0.1:PORT): simulate publishes its state (-L) and
 # takes joint torques (-E) in lockstep from a PD controller in another

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # simulate: absurd numbers and models that reached ODE's abort() or ran
 # without end (issue 13, items 3 and 4); every input is made here.
 . "$TESTDIR/../lib.sh"

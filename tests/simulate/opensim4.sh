@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # OpenSim 4 states files (Moco, the 4.x tools): state-path columns
 # (/jointset/<joint>/<coord>/value and .../speed, /forceset/<muscle>/activation
 # and .../fiber_length), radians, an .sto header with inDegrees=no.  gaitfit

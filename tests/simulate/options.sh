@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # simulate: passive joint moments (-P, -j), exact paths (-x), the fast mode
 # (-f), LCM input (-l), wall-clock pacing (-R) and the free pelvis (-F)
 # against independent numbers.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # simulate and fesgen on imported OpenSim models (../shared/reference/opensim;
 # skipped without it), each with its muscle classes' own curves: Arnold 2010
 # (pelvis fixed in the file; its left hip's adduction and rotation are

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Long runs show progress with an estimate of the time left on stderr when it
 # is a terminal (a pseudo-terminal from script(1) here); -q silences it; not
 # a terminal (a pipe, a file): nothing, so logs and pipelines stay clean.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # Seams between the tools (issue 12): simulate -f with its defaults, -h and
 # the man page agreeing with the step the tool uses; gaitfit -F's excitation
 # table reproducing the fitted motion in simulate by itself (its msk-state

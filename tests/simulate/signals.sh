@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # SIGTERM, SIGINT, SIGHUP during a run: the temporary output file
 # (out.tsv.tmpXXXXXX) is removed and out.tsv is never made (msk-tables(5):
 # no half-written file); the tool dies of the signal.  A background job of

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # simulate: initial speeds (-w) and locked coordinates (-K), the options that
 # let a run start from a fitted state (gaitfit) with the same coordinates held.
 . "$TESTDIR/../lib.sh"

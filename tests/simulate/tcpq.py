@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 """tcpq.py -- the PD controller of the exoskeleton loop over LCM's TCP
 queue provider (tcpq://), for tests/simulate/exo_tcpq.sh; no LCM Python
 bindings needed (the hub and the tcpq protocol are tests/tcpq_hub.py's, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* tap.h -- a tiny TAP producer for the lib unit tests. */
 #ifndef TAP_H
 #define TAP_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_cli.c -- the option parsers the tools share (lib/cli.c):
  * msk_cli_num (every numeric option) and msk_cli_range. */
 #include "msk.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_contact.c -- the smooth sphere/half-space contact (lib/contact.c)
  * against an independent writing of OpenSim's formula, the Hunt-Crossley
  * restitution closed form, Coulomb sliding, the sphere-box geometry of ODE's

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_curves.c -- the imported muscle classes' own curves (lib/muscle.c,
  * msk_mtu_curve_*): each family against numbers computed here from the
  * published closed forms and OpenSim's documented curve properties, the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_exo.c -- external joint torques (lib/sim_contact.c): the actuator
  * bounds against their closed forms, torques refused where a coordinate
  * cannot take one, a torque balancing gravity exactly, and the closed loop

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_fes.c -- pulse trains, gait profiles, recruitment, LCM publisher (lib/fes.c). */
 #include "msk.h"
 #include "msk_fes.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_fmt.c -- msk_fmt_num against snprintf("%.10g"), byte for byte, on
  * random doubles (bit patterns, log-uniform magnitudes), values next to the
  * decimal rounding boundaries, exact decimal ties (printf rounds them to

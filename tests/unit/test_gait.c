@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_gait.c -- gait-cycle normalisation, fit indices, bands (lib/gait.c),
  * the shipped reference tables share/data/gait_normal.tsv, gait_ms.tsv, and
  * the gait fit (lib/fit.c): static optimisation on closed forms and on the

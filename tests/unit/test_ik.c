@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_ik.c -- marker IK (lib/ik.c): exact recovery of a known motion, the
  * noise the linearised problem predicts, bounds, locked coordinates, gaps,
  * coordinate tasks, sparse-body flags. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_imu.c -- quaternions, the Madgwick filter, calibration, joint angles
  * from sensor orientations, heel strikes; sensors synthesised from known
  * joint trajectories through the default model's forward kinematics; the

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_invdyn.c -- inverse dynamics against closed forms (pendulum, double
  * pendulum, a coupled joint), the residuals of a free model against the
  * rate of change of its momentum, OpenSim's coordinate processing (filter,

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_kin.c -- body poses: msk_kin_joint (which skips factors that are
  * exactly the identity) against the full product X_PF X_FM inv(X_CM)
  * written out here, and msk_kin_poses_c (recomputes only the bodies a

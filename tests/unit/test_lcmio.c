@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_lcmio.c -- checked LCM decoders, the msk_state_t publisher and the
  * receiver (lib/lcmio.c), against messages made here with lcm-gen's encoder
  * and then damaged byte by byte: every truncation, negative, zero and huge

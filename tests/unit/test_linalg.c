@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_linalg.c -- lib/linalg.cc: the dense solves against closed forms and
  * residuals, at the small sizes (hand-written kernel) and the large ones
  * (Eigen), and the refusals. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_model.c -- functions, model container, compiled model file,
  * kinematics and left/right mirroring of the default model. */
 #include "msk.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_motion.c -- the one reading of kinematics column names (lib/motion.c):
  * OpenSim 4 state paths beside msk's plain columns, fibre lengths, the
  * model-less msk_motion_find of gaitfit, and the refusals with their place. */

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_muscle.c -- Hill-type MTU curves, equilibrium, dynamics, activation
  * and the Blankevoort ligament law (lib/muscle.c). */
 #include "msk.h"

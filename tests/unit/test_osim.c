@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_osim.c -- OpenSim .osim import (lib/osim.c).
  *
  * Reads the two small models in tests/data/osim (2.x and 4.x layouts, made up

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_osim_export.c -- OpenSim 4 export (lib/osim_export.c), checked by the
  * round trip through the importer (lib/osim.c):
  * 1. the default model (share/models/default): exported, the document is an

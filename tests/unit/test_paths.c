@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_paths.c -- muscle paths, moment arms and isometric moments against
  * closed forms, and a continuity sweep of every muscle of the default model.
  *

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_perturb.c -- the seeded stream (msk_rng, lib/util.c) and the muscle
  * parameter perturbation of Monte Carlo studies (msk_model_perturb,
  * lib/perturb.c): reference values of splitmix64, the moments of the normal

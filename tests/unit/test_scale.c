@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_scale.c -- scaling (lib/scale.c): factors recovered from markers on a
  * model scaled by known factors, what moves with a body, masses with and
  * without the mass distribution, inertias, MTU lengths, marker placement. */

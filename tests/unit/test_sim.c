@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_sim.c -- forward dynamics on ODE (lib/sim.c) against closed forms:
  * pendulum periods (small angle and the exact elliptic-integral period),
  * energy of a passive 3-D chain, exact coupled-knee kinematics, a muscle at

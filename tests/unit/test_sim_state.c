@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_sim_state -- lib/sim_state.c: a saved simulation state restored
  * (into the same simulation after it has run on, and into a second one)
  * continues bit for bit as the original did, in the default and the fast

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_surrogate.c -- the fit cache (msk_surr_cached, lib/surrogate.c): a
  * cold start stores, a warm one loads a fit identical to a fresh build (every
  * element, every bit, at random postures); a damaged file (a flipped byte, a

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_table.c -- lib/table.c: TSV and .mot/.sto reading and writing,
  * streaming reader, write errors, atomic files.  Runs in a temp dir. */
 #include "msk.h"

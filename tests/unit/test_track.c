@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_track.c -- the simulation hooks the walking fit (lib/track.c) stands
  * on: the free root's velocity (msk_sim_body_vel against differenced poses)
  * and its external wrench (msk_sim_add_root_wrench: the weight held at the

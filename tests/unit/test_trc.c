@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_trc.c -- .trc marker files (lib/table.c): header, units, gaps, errors;
  * and markers of OpenSim <MarkerSet> files (lib/osim.c). */
 #include "msk.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_view.c -- the viewer's frames (lib/view.c): what the page draws is the
  * library's kinematics (msk_kin_poses, msk_path_eval) to float precision,
  * frame by frame, and its live JSON holds the same numbers; the column check

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: BSD-2-Clause */
 /* test_wrap.c -- wrap surfaces against closed forms, independent
  * constructions (brute-force polygon hulls, numerical minimisation,
  * a discretised geodesic) and finite differences. */

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # An FES parameter sweep as a Makefile: pulse current x pulse frequency of
 # the stimulation of a muscle group (fesgen -i -f, through the FES
 # recruitment model), each run simulated (the paper's Fig. 15 set-up:

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # parallel.sh -- the sweep on one many-core machine with GNU parallel: every
 # run target (make list) in its own make, N at a time, then the summary.
 # The same targets and files as `make -j N`, so the same summary bytes.

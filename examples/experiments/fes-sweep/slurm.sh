@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-2-Clause
 # slurm.sh -- the sweep as a Slurm job array: one array task per run target
 # (make list), submitted with sbatch --wait, then the summary gathered on
 # the submitting host once the array has ended.  The same targets and files

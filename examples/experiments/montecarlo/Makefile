@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-2-Clause
 # A Monte Carlo study of Table 4's uncertainty as a Makefile: one model per
 # seed with every muscle's F0, lopt and lts perturbed by the relative SDs SD
 # (mkmodel -P SD -R SEED: reproducible, mkmodel(1)), each run through
