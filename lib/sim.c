@@ -368,6 +368,40 @@ int msk_sim_step(msk_sim *s, msk_err *err)
 	return ode_guarded(sim_step, s, NULL, err);
 }
 
+/* Euler's gyroscopic torque -w x (I w) of every body (ODE's own
+ * gyroscopic mode is off, sim_build.c).  ODE's velocity is the leapfrog
+ * half-step one, w_{n-1/2} (the start in sim_step); the term belongs at
+ * w_n, which the last step's change gives to second order:
+ * w_n = w_{n-1/2} + (w_{n-1/2} - w_{n-3/2}) / 2 (every torque and
+ * constraint in it, not only the free rotation's).  Each body's w before
+ * the step is kept in B->wp for the next. */
+static void sim_gyro(msk_sim *s)
+{
+	const msk_model *m = s->m;
+	int b, i, k;
+	for (b = 1; b < m->nbody; b++) {
+		sbody *B = &s->b[b];
+		const dReal *w, *R;
+		double wl[3], wh[3], Iw[3], t[3], L[3];
+		dMass dm;
+		if (B->kind != B_DYN) continue;
+		w = dBodyGetAngularVel(B->id);
+		R = dBodyGetRotation(B->id);
+		for (i = 0; i < 3; i++) {
+			wh[i] = w[i];
+			if (s->nstep > 0) wh[i] += 0.5 * (w[i] - B->wp[i]);
+			B->wp[i] = w[i];
+		}
+		dBodyGetMass(B->id, &dm);
+		/* body frame */
+		for (i = 0; i < 3; i++) wl[i] = R[i] * wh[0] + R[4 + i] * wh[1] + R[8 + i] * wh[2];
+		for (i = 0; i < 3; i++) Iw[i] = dm.I[4 * i] * wl[0] + dm.I[4 * i + 1] * wl[1] + dm.I[4 * i + 2] * wl[2];
+		msk_v3_cross(wl, Iw, t);
+		for (i = 0; i < 3; i++) { L[i] = 0; for (k = 0; k < 3; k++) L[i] -= R[4 * i + k] * t[k]; }
+		dBodyAddTorque(B->id, L[0], L[1], L[2]);
+	}
+}
+
 static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 {
 	const msk_model *m = s->m;
@@ -403,6 +437,7 @@ static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 		}
 	}
 	sim_pas_apply(s);
+	sim_gyro(s);
 	memcpy(qd0, s->qd, sizeof(double) * (size_t)m->ncoord);
 	if ((rc = check_before_step(s, err))) return rc;
 	dWorldStep(s->w, s->h);

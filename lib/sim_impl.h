@@ -34,6 +34,7 @@ typedef struct sbody {
 	dBodyID id;             /* B_DYN */
 	double c[3];            /* B_DYN: composite centre of mass in the body frame */
 	double mass;            /* B_DYN: composite mass */
+	double wp[3];           /* B_DYN: angular velocity (world) before the last step */
 	/* B_DRIVEN: derivative of the pose in the parent wrt the driving coordinate */
 	double dR[9], dp[3];
 } sbody;

@@ -29,7 +29,7 @@
 #include <string.h>
 
 #define STATE_MAGIC 0x6d736b53u  /* "mskS" */
-#define STATE_VERSION 1u
+#define STATE_VERSION 2u  /* 2: the bodies' w before the last step (sim_gyro) */
 
 struct hdr { uint32_t magic, version, nc, nmus, nlig, nbody, njoint, fast; uint64_t size; };
 
@@ -91,6 +91,7 @@ static void walk(msk_sim *s, struct io *io)
 			for (k = 0; k < 12; k++) x[13 + k] = R[k];
 		}
 		blk(io, x, sizeof x);
+		blk(io, B->wp, sizeof B->wp);
 		if (io->dir == 2) {
 			dQuaternion q;
 			for (k = 0; k < 4; k++) q[k] = x[3 + k];
