@@ -1,6 +1,7 @@
 /* test_sim.c -- forward dynamics on ODE (lib/sim.c) against closed forms:
  * pendulum periods (small angle and the exact elliptic-integral period),
- * energy of a passive 3-D chain, exact coupled-knee kinematics, a muscle at
+ * energy of a passive 3-D chain, a free rigid body's energy and angular
+ * momentum, exact coupled-knee kinematics, a muscle at
  * locked posture reaching its isometric force, and step convergence of the
  * full default model; the fast mode: its fit (lib/surrogate.c) against the
  * exact paths, its step convergence and its distance to the default mode. */
@@ -295,6 +296,89 @@ static void test_energy(void)
 	}
 	msk_model_free(m);
 	msk_model_free(mc);
+}
+
+/* A free rigid body: a ball joint at its centre of mass, no gravity, the
+ * body spinning mostly about its largest principal axis with a wobble, so
+ * w is not along a principal axis and Euler's gyroscopic torque
+ * -w x (I w) turns it (lib/sim.c, sim_gyro).  Closed form: the kinetic
+ * energy and the angular momentum in the world frame stay constant.  The
+ * momentum is read from the poses: w_{n-1/2} from R_n R_{n-1}^T, the
+ * inertia at the mid-step rotation.  The errors over 2 s at h and h/2 show
+ * the order: measured at 1 ms 5.6e-7 (K) and 1.6e-5 (L), at 0.5 ms
+ * 1.4e-7 and 3.9e-6: ratios 3.9 and 4.0, second order (w_n from the last
+ * step's change, sim_gyro).  Without the term (ODE's gyroscopic mode off,
+ * as before) K stays to 1e-15 but L turns by 30 % of itself in 2 s, at
+ * any step.  Bounds: both errors at 1 ms below 1e-4, and the 1 ms / 0.5 ms
+ * ratios > 3 (second order gives 4, first order 2). */
+static void test_free_body(void)
+{
+	double I[3] = { 0.05, 0.08, 0.12 }, err_k[2], err_l[2];
+	int r;
+	for (r = 0; r < 2; r++) {
+		msk_model *m = msk_model_new();
+		msk_joint j;
+		msk_sim_opts o;
+		msk_sim *s = NULL;
+		msk_err err;
+		msk_pose X;
+		double q0[3] = { 0, 0, 0 }, qd0[3] = { 6.0, 1.5, -1.0 }, h = r ? 0.5e-3 : 1e-3;
+		double Rp[9], K0 = 0, L0[3] = { 0, 0, 0 }, dK = 0, dL = 0, nL = 0;
+		int i, k, b = add_body(m, "top", 2.0, 0, I[0], I[1], I[2]), n = (int)(2.0 / h + 0.5), rc = 0;
+		memset(&j, 0, sizeof j);
+		snprintf(j.name, sizeof j.name, "ball");
+		j.parent = 0; j.child = b;
+		j.p_loc[1] = 1.0;
+		taxis(&j.ax[0], 0, 0, 1, 0, 1);
+		taxis(&j.ax[1], 1, 0, 0, 1, 1);
+		taxis(&j.ax[2], 0, 1, 0, 2, 1);
+		taxis(&j.ax[3], 1, 0, 0, -1, 0);
+		taxis(&j.ax[4], 0, 1, 0, -1, 0);
+		taxis(&j.ax[5], 0, 0, 1, -1, 0);
+		msk_model_add_joint(m, &j);
+		clear_joint(&j);
+		add_coord(m, "r1", 0, -4 * PI, 4 * PI, 0);
+		add_coord(m, "r2", 0, -4 * PI, 4 * PI, 0);
+		add_coord(m, "r3", 0, -4 * PI, 4 * PI, 0);
+		m->gravity[0] = m->gravity[1] = m->gravity[2] = 0;
+		msk_sim_opts_default(&o);
+		o.q0 = q0; o.qd0 = qd0; o.step = h;
+		o.no_passive = 1;
+		o.damping = 0;
+		if ((rc = msk_sim_new(m, &o, &s, &err))) { ok(0, "free body: %s", err.msg); msk_model_free(m); return; }
+		msk_sim_body_pose(s, b, &X);
+		memcpy(Rp, X.R, sizeof Rp);
+		for (i = 0; i < n && !rc; i++) {
+			double dR[9], w[3], th, Rh[9], Rm[9], wb[3], L[3], K;
+			if ((rc = msk_sim_step(s, &err))) break;
+			msk_sim_body_pose(s, b, &X);
+			/* dR = R_n R_{n-1}^T = rotation by h w_{n-1/2} */
+			for (k = 0; k < 9; k++) dR[k] = 0;
+			for (k = 0; k < 3; k++) { int a, c; for (a = 0; a < 3; a++) for (c = 0; c < 3; c++) dR[3 * a + c] += X.R[3 * a + k] * Rp[3 * c + k]; }
+			w[0] = 0.5 * (dR[7] - dR[5]); w[1] = 0.5 * (dR[2] - dR[6]); w[2] = 0.5 * (dR[3] - dR[1]);
+			th = msk_v3_norm(w);
+			if (th > 0) { double f = asin(fmin(1, th)) / th / h; for (k = 0; k < 3; k++) w[k] *= f; }
+			msk_rot_axis(w, 0.5 * h * msk_v3_norm(w), Rh);
+			msk_m3_mul(Rh, Rp, Rm);
+			msk_m3_tvec(Rm, w, wb);
+			for (k = 0; k < 3; k++) wb[k] *= I[k];
+			msk_m3_vec(Rm, wb, L);
+			msk_sim_energy(s, &K, NULL);
+			memcpy(Rp, X.R, sizeof Rp);
+			if (i == 0) { K0 = K; memcpy(L0, L, sizeof L0); nL = msk_v3_norm(L); continue; }
+			if (fabs(K - K0) / K0 > dK) dK = fabs(K - K0) / K0;
+			for (k = 0; k < 3; k++) L[k] -= L0[k];
+			if (msk_v3_norm(L) / nL > dL) dL = msk_v3_norm(L) / nL;
+		}
+		ok(rc == 0, "free body: 2 s at h = %g ms (%s)", h * 1e3, rc ? err.msg : "ok");
+		err_k[r] = dK; err_l[r] = dL;
+		printf("# free body, h = %g ms: kinetic energy within %.3g, world angular momentum within %.3g (relative, over 2 s)\n", h * 1e3, dK, dL);
+		msk_sim_free(s);
+		msk_model_free(m);
+	}
+	ok(err_k[0] < 1e-4 && err_l[0] < 1e-4, "free rigid body, h = 1 ms: kinetic energy (%.3g) and world angular momentum (%.3g) constant within 1e-4 over 2 s", err_k[0], err_l[0]);
+	ok(err_k[1] * 3 < err_k[0] && err_l[1] * 3 < err_l[0], "free rigid body: second order in h: errors at 1 ms / 0.5 ms = %.2f (energy), %.2f (momentum) > 3",
+	   err_k[0] / err_k[1], err_l[0] / err_l[1]);
 }
 
 /* a joint stop holds: the pendulum released at 60 deg with stops at +-30 deg */
@@ -1087,6 +1171,7 @@ int main(void)
 	test_fast_ball_stop();
 	test_passive();
 	test_energy();
+	test_free_body();
 	test_divergence();
 	test_hostile();
 	if ((m = default_model())) {
