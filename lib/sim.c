@@ -7,7 +7,8 @@
  *   1. the forces of the current state: muscles and ligaments at their path
  *      points (sim_path.c) or, in fast mode, as joint torques (sim_fast.c);
  *   2. hinges re-aimed at their joint's screw axis at q_n (sim_kin.c), the
- *      passive and stop rows set, dWorldStep(h);
+ *      passive and stop rows set, the gyroscopic torques (sim_gyro),
+ *      dWorldStep(h);
  *   3. q_{n+1}, qd_{n+1} read back from the bodies (sim_kin.c);
  *   4. the bodies below a coupled hinge (the knee) projected onto the exact
  *      coupled pose of the new coordinate, so the knee does not drift;

@@ -15,9 +15,10 @@
 # step but the two models), the largest 1.37 deg in hip rotation at 0.5 s,
 # a coordinate with no restoring moment that a small moment difference
 # drifts.  Where the difference comes from (measured on the 3-D variant of
-# this motion, every coordinate moving): simulate leaves the gyroscopic
-# term w x I w out (ODE's gyroscopic mode off, lib/sim_build.c): 5.3 deg
-# after 0.5 s without it, 0.38 deg with ODE's term on; the patella's mass
+# this motion, every coordinate moving): simulate left the gyroscopic
+# term w x I w out until lib/sim.c's sim_gyro (ODE's gyroscopic mode off,
+# lib/sim_build.c): 5.3 deg after 0.5 s without it, 0.38 deg with ODE's
+# term on (the 3-D case at the end of this test); the patella's mass
 # lumped into the femur at the start pose: 5.7 vs 5.3 deg with a massless
 # patella.  Bounds: RMS < 0.5 deg over 0.5 s, every coordinate within
 # 0.25 deg over the first 0.1 s (the pipeline: columns, units, signs,
