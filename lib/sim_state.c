@@ -31,7 +31,7 @@
 #include <string.h>
 
 #define STATE_MAGIC 0x6d736b53u  /* "mskS" */
-#define STATE_VERSION 2u
+#define STATE_VERSION 3u  /* 2: the last step's contacts and applied torques; 3: also the bodies' w before the last step (sim_gyro) */
 
 struct hdr { uint32_t magic, version, nc, nmus, nlig, nbody, njoint, fast; uint64_t size; };
 
@@ -96,6 +96,7 @@ static void walk(msk_sim *s, struct io *io)
 			for (k = 0; k < 12; k++) x[13 + k] = R[k];
 		}
 		blk(io, x, sizeof x);
+		blk(io, B->wp, sizeof B->wp);
 		if (io->dir == 2) {
 			dQuaternion q;
 			for (k = 0; k < 4; k++) q[k] = x[3 + k];
