@@ -10,6 +10,7 @@
 . "$TESTDIR/browser.shlib"
 br_find
 command -v curl > /dev/null || skip "no curl"
+command -v python3 > /dev/null || skip "no python3 (the DevTools client)"
 fesgen -g hip-flexion > exc.tsv 2> err.txt || die "fesgen: $(cat err.txt)"
 simulate -d 0.01 -t 0.6 -L "file://$PWD/run.lcm?mode=w" < exc.tsv > run.tsv 2> err.txt || die "simulate: $(cat err.txt)"
 nf=$(grep -vc '^#' run.tsv)
@@ -34,7 +35,26 @@ pass "the stream's states in order, thinned: messages $(tr '\n' ' ' < seq.txt)"
 kill -0 $srv 2> /dev/null || die "the server ended when a client left: $(cat srv.txt)"
 pass "a client leaving mid-stream leaves the server running"
 for who in first second; do
-	br "http://127.0.0.1:$port/" dom.html --virtual-time-budget=5000 --dump-dom || { kill -0 $srv || { wait $srv; echo "server exit $?: $(cat srv.txt)"; }; die "$who browser: exit $?: $(grep -v dbus dom.html.log | tail -2)"; }
+	# in real time over the DevTools protocol (cdp.py, as render.sh): under a
+	# virtual-time budget an idle page's clock runs ahead of the replay, and
+	# the page pulls its states only once its first frame is drawn, so the
+	# dump could come before any state (it did, on an idle machine); bounded
+	timeout 150 python3 - "$BR" "http://127.0.0.1:$port/" "$nf" "$TESTDIR" > dom.html 2> dom.html.log <<'PY' || { kill -0 $srv || { wait $srv; echo "server exit $?: $(cat srv.txt)"; }; die "$who browser: $(tail -2 dom.html.log)"; }
+import json, sys
+sys.path.insert(0, sys.argv[4])
+import cdp
+b = cdp.Browser(sys.argv[1])
+try:
+    b.goto(sys.argv[2])
+    # the page has shown the log's last state, or the end of the stream
+    b.wait("(function () { var e = document.getElementById('status'); var s = e && e.textContent ? JSON.parse(e.textContent) : {};"
+           " return s.ended || s.seq >= %d; })()" % int(sys.argv[3]), 120)
+    print('<pre id="status">' + json.dumps(b.status(), separators=(",", ":")) + "</pre>")
+    for e in b.console_errors():
+        sys.stderr.write("Uncaught (console) %s\n" % e)
+finally:
+    b.close()
+PY
 	s=$(status dom.html)
 	grep -q Uncaught dom.html.log && die "JavaScript error: $(grep Uncaught dom.html.log | head -3)"
 	case $s in *'"inorder":true'*) ;; *) die "$who: states out of order: $s" ;; esac
