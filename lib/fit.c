@@ -171,12 +171,6 @@ struct msk_fit {
 	int npts, cappts;
 };
 
-static double wall(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 void msk_fit_opts_default(msk_fit_opts *o)
 {
@@ -818,10 +812,10 @@ static double objective(unsigned n, const double *x, double *grad, void *data)
 		if (F->ndof >= 3)
 			say(F, "eval %d [%s] cost %.5g: rmse %s %.3f, %s %.3f, %s %.3f deg%s (%.1f s)", F->nev, F->stage, c,
 			    F->m->coord[F->dof[0]].name, rm[0], F->m->coord[F->dof[1]].name, rm[1], F->m->coord[F->dof[2]].name, rm[2],
-			    failed ? " (diverged)" : "", wall() - F->t0);
+			    failed ? " (diverged)" : "", msk_wall_s() - F->t0);
 		else
 			say(F, "eval %d [%s] cost %.5g: rmse %s %.3f deg%s (%.1f s)", F->nev, F->stage, c,
-			    F->m->coord[F->dof[0]].name, rm[0], failed ? " (diverged)" : "", wall() - F->t0);
+			    F->m->coord[F->dof[0]].name, rm[0], failed ? " (diverged)" : "", msk_wall_s() - F->t0);
 	}
 	return c;
 }
@@ -858,7 +852,7 @@ static int stage(msk_fit *F, nlopt_algorithm alg, double *x, int maxeval, int *r
 	nlopt_set_upper_bounds(opt, ub);
 	nlopt_set_min_objective(opt, objective, F);
 	nlopt_set_maxeval(opt, maxeval);
-	if (F->deadline > 0) nlopt_set_maxtime(opt, F->deadline - wall() > 0.01 ? F->deadline - wall() : 0.01);
+	if (F->deadline > 0) nlopt_set_maxtime(opt, F->deadline - msk_wall_s() > 0.01 ? F->deadline - msk_wall_s() : 0.01);
 	if (F->o.stopval > 0) nlopt_set_stopval(opt, F->o.stopval);
 	if (alg != NLOPT_GN_DIRECT_L) {
 		nlopt_set_ftol_rel(opt, F->o.ftol);
@@ -890,7 +884,7 @@ int msk_fit_run(msk_fit *F, double *x, msk_fit_result *res, msk_err *err)
 	F->npts = 0;
 	xl0 = F->pts + (size_t)n * (size_t)F->cappts;
 	if (!F->bx || !F->xs || !F->pts || !F->pcost) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
-	F->t0 = wall();
+	F->t0 = msk_wall_s();
 	F->deadline = F->o.maxtime > 0 ? F->t0 + F->o.maxtime : 0;
 	F->nev = 0;
 	F->opt = NULL;
@@ -926,7 +920,7 @@ int msk_fit_run(msk_fit *F, double *x, msk_fit_result *res, msk_err *err)
 		for (s = 0; s < nstart; s++) {
 			double *xl = F->xs;
 			left = F->o.maxeval - F->nev;
-			if (left <= 0 || (F->deadline > 0 && wall() >= F->deadline)) {
+			if (left <= 0 || (F->deadline > 0 && msk_wall_s() >= F->deadline)) {
 				if (s == 0) r = left <= 0 ? NLOPT_MAXEVAL_REACHED : NLOPT_MAXTIME_REACHED;
 				break;
 			}
@@ -962,7 +956,7 @@ int msk_fit_run(msk_fit *F, double *x, msk_fit_result *res, msk_err *err)
 	R.nevals = F->nev;
 	R.converged = conv && !failed;
 	R.stop = r;
-	R.seconds = wall() - F->t0;
+	R.seconds = msk_wall_s() - F->t0;
 	if (res) *res = R;
 	if (!R.converged)
 		return msk_err_set(err, MSK_ECONVERGE, "", 0, 0, "the fit did not converge (%s after %d evaluations, %.1f s): best cost %.5g",

@@ -56,4 +56,7 @@ unsigned long long msk_rng_next(msk_rng *r);
 double msk_rng_uniform(msk_rng *r);
 double msk_rng_normal(msk_rng *r);
 
+/* seconds on the monotonic clock (wall time; for elapsed times and deadlines) */
+double msk_wall_s(void);
+
 #endif

@@ -53,12 +53,6 @@ void msk_surr_opts_default(msk_surr_opts *o)
 	o->margin = MSK_SURR_MARGIN;
 }
 
-static double now(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* the fitted coordinates of element (kind, i) */
 static int cross_set(const msk_model *m, int kind, int i, int c[MSK_SURR_MAXD + 1])
@@ -215,7 +209,7 @@ int msk_surr_new(const msk_model *m, const msk_surr_opts *o, msk_surr **out, msk
 	msk_surr_opts od;
 	int ne = m->nmus + m->nlig, e, k, rc = 0;
 	int (*sets)[MSK_SURR_MAXD + 2];
-	double t0 = now();
+	double t0 = msk_wall_s();
 	*out = NULL;
 	if (!o) { msk_surr_opts_default(&od); o = &od; }
 	if (!(s = calloc(1, sizeof *s))) return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
@@ -265,7 +259,7 @@ int msk_surr_new(const msk_model *m, const msk_surr_opts *o, msk_surr **out, msk
 		msk_surr_free(s);
 		return rc;
 	}
-	s->build_s = now() - t0;
+	s->build_s = msk_wall_s() - t0;
 	*out = s;
 	return 0;
 }

@@ -56,12 +56,6 @@ void msk_track_opts_default(msk_track_opts *o)
 	o->accept = 5 * MSK_RAD_PER_DEG;
 }
 
-static double wall(void)
-{
-	struct timespec ts;
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 int msk_track_skeleton(const msk_model *m, msk_model **out, msk_err *err)
 {
@@ -661,7 +655,7 @@ int msk_track_run(msk_track *T, msk_err *err)
 	int nc = T->nc, nm = T->nm, nf = T->nf, na = nm + 2 * nf, rc = 0, i, j, k, it;
 	so_ws W;
 	double *q = NULL, *qd = NULL, *q1 = NULL, *qd1 = NULL, *qdd0 = NULL, *a0 = NULL, *abar = NULL, *u = NULL, *rr = NULL, *tau = NULL, *tq = NULL, *qr = NULL;
-	double h = T->o.step, Tint = h * T->o.sub, tstart = wall();
+	double h = T->o.step, Tint = h * T->o.sub, tstart = msk_wall_s();
 	long n;
 	msk_track_res *R = &T->r;
 	memset(&W, 0, sizeof W);
@@ -736,13 +730,13 @@ int msk_track_run(msk_track *T, msk_err *err)
 		if (T->o.progress) T->o.progress(T->o.ctx, n * Tint, T->t1 - T->t0);
 		if (n == T->nint) break;
 		if ((rc = advance(T, u, rr, q, tq, err))) goto out;
-		if (T->o.maxtime > 0 && wall() - tstart > T->o.maxtime) {
+		if (T->o.maxtime > 0 && msk_wall_s() - tstart > T->o.maxtime) {
 			rc = msk_err_set(err, MSK_ECONVERGE, "", 0, 0, "wall-time limit %g s reached at %.4g s of the cycle", T->o.maxtime, t + Tint - T->t0);
 			break;
 		}
 	}
 out:
-	R->seconds = wall() - tstart;
+	R->seconds = msk_wall_s() - tstart;
 	if (R->nfr > 0) {
 		/* summary */
 		int f, nfr = R->nfr, c;

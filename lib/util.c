@@ -226,8 +226,8 @@ void msk_prov_set(int argc, char *const *argv)
 	snprintf(s + k, n - k, "  # msk %s", MSK_VERSION);
 }
 
-/* ---- progress ---- */
-static double wall_s(void)
+/* ---- clocks and progress ---- */
+double msk_wall_s(void)
 {
 	struct timespec ts;
 	clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -241,12 +241,12 @@ void msk_progress_start(msk_progress *p, const char *what, const char *unit, dou
 	snprintf(p->unit, sizeof p->unit, "%s", unit ? unit : "");
 	p->total = isfinite(total) && total > 0 ? total : 0;
 	p->every = every > 0 ? every : 0.5;
-	p->t0 = p->last = wall_s();
+	p->t0 = p->last = msk_wall_s();
 }
 
 const char *msk_progress_line(msk_progress *p, double done)
 {
-	double now = wall_s(), el = now - p->t0;
+	double now = msk_wall_s(), el = now - p->t0;
 	int end = p->total > 0 && done >= p->total;
 	if (!end && now - p->last < p->every) return NULL;
 	p->last = now;
