@@ -25,7 +25,7 @@ struct msk_ik {
 	msk_pose *pose;
 	double *q, *qt, *H, *g, *A, *dz, *z, *zt;
 	double (*rw)[6];    /* per pair: angular rate in ground, linear rate in ground */
-	double cscale;      /* coordinate task weights times this: 2 x the frame's total marker weight */
+	double cscale;      /* coordinate task weights times this: the frame's total marker weight W */
 	int *bodycnt, *bodyhas;
 };
 
@@ -250,7 +250,7 @@ int msk_ik_solve(msk_ik *ik, const double *x, double *q, double *err, msk_ik_fra
 	fr.worst = -1; fr.sparse_body = -1;
 	for (i = 0; i < m->ncoord; i++) if (!isfinite(q[i])) return MSK_EINVAL;
 	ik->cscale = 0;
-	for (k = 0; k < m->nmark; k++) if (ik->wm[k] > 0 && !isnan(x[3 * k])) { nused++; ik->cscale += 2 * ik->wm[k]; }
+	for (k = 0; k < m->nmark; k++) if (ik->wm[k] > 0 && !isnan(x[3 * k])) { nused++; ik->cscale += ik->wm[k]; }
 	if (!nused) return MSK_EINVAL;
 	/* bodies that carry marker tasks and have few of them present */
 	memset(ik->bodycnt, 0, sizeof *ik->bodycnt * (size_t)m->nbody);

@@ -3,10 +3,11 @@
  *
  * Per frame, the weighted least squares OpenSim's InverseKinematicsTool
  * solves.  Simbody's Assembler, which OpenSim's IK drives, minimises
- *     sum_k w_k |p_k(q) - x_k|^2 / (2 W)  +  sum_c w_c (q_c - v_c)^2,
- * W = sum_k w_k over the markers present in the frame (its Markers goal is a
- * weighted mean, its QValue goals are not); msk minimises 2 W times it,
- *     sum_k w_k |p_k(q) - x_k|^2  +  2 W sum_c w_c (q_c - v_c)^2,
+ *     sum_k w_k |p_k(q) - x_k|^2 / (2 W)  +  sum_c w_c (q_c - v_c)^2 / 2,
+ * W = sum_k w_k over the markers present in the frame (its Markers goal is
+ * half the weighted mean square, each QValue goal (q - v)^2 / 2 adopted with
+ * the task's weight); msk minimises 2 W times it,
+ *     sum_k w_k |p_k(q) - x_k|^2  +  W sum_c w_c (q_c - v_c)^2,
  * over the model's free coordinates (neither locked nor coupled; coupled
  * coordinates follow the one they depend on, locked ones keep their value),
  * with the range of every clamped coordinate as a bound.  p_k is model
@@ -85,7 +86,7 @@ typedef struct msk_ik_task {
 	int apply;
 	double weight;
 	int value_type;     /* coordinate tasks: 0 default_value, 1 manual_value, 2 from_file */
-	double value;       /* manual value, in the model's units as written (deg for rotations) */
+	double value;       /* manual value as written: rad or m (OpenSim uses it as the coordinate's q) */
 	long line;
 } msk_ik_task;
 

@@ -272,7 +272,7 @@ int main(int argc, char **argv)
 		have_ae = 1;
 		ef = ae.fp;
 		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tcost[m^2]\tflag\n", ef);
-		fprintf(ef, "## markerik: %s on %s; cost: sum of w |error|^2 + 2 W sum of w_c (q - v)^2; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", tpath, mpath);
+		fprintf(ef, "## markerik: %s on %s; cost: sum of w |error|^2 + W sum of w_c (q - v)^2; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", tpath, mpath);
 	}
 	names = malloc(sizeof *names * (size_t)(m->ncoord + 1));
 	lab = malloc(sizeof *lab * (size_t)(m->ncoord + 1));

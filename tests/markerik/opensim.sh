@@ -12,7 +12,14 @@
 # 3. OpenSim's objective, computed by OpenSim, is no lower at its converged
 #    pose than at msk's, and higher at the shipped IK result (accuracy 1e-4),
 #    which is off the converged pose by more than 1 deg: the reason msk's
-#    IK differs from the shipped result (markerik(1)).
+#    IK differs from the shipped result (markerik(1));
+# 4. coordinate tasks (the IKTaskSet of Setup_Scale.xml's MarkerPlacer:
+#    default and manual values, weight 1, against marker weights 1-50) on
+#    the static trial with OpenSim's scaled model: OpenSim at accuracy 1e-8
+#    and markerik agree, and the tasks pull as hard in both (the Assembler's
+#    QValue goal is (q - v)^2 / 2 beside the markers' sum w r^2 / (2 W):
+#    with the tasks weighted 2 W, as msk had it, pelvis tilt and list stayed
+#    half as far from their task value 0 as OpenSim's).
 . "$TESTDIR/../lib.sh"
 [ "${MSK_SAN:-0}" = 1 ] && skip "OpenSim runs in Python: tested in the plain build's pass"
 H=$SHARED/reference/opensim/hamner_pipeline
@@ -65,3 +72,21 @@ set -- $(awk '{ n++; if ($2 <= $3 * (1 + 1e-7)) a++; if ($4 > $2 * (1 + 1e-3)) b
 pass "OpenSim's objective at msk's pose no higher than at its own converged pose in 4/4 frames (mean $4 vs $5 m^2)"
 [ "$3" -eq 4 ] || die "the shipped result's objective not above msk's: $(cat cost.tsv)"
 pass "... and higher at the shipped IK result in 4/4 frames (mean $6 m^2)"
+
+# 4
+awk '/<IKTaskSet/ { p = 1 } p { print } /<\/IKTaskSet>/ { p = 0 }' "$H/Setup_Scale.xml" > scale_tasks.xml
+[ "$(grep -c '<IKCoordinateTask' scale_tasks.xml)" -eq 19 ] || die "Setup_Scale.xml's IKTaskSet: $(grep -c '<IKCoordinateTask' scale_tasks.xml) coordinate tasks, 19 expected"
+os ik "$H/outputReference/subject02_scaled.osim" "$H/subject02_static.trc" scale_tasks.xml 0.5 0.55 1e-8 st_os8.mot > st_ik.log 2>&1 \
+	|| die "OpenSim IK on the static trial: $(tail -3 st_ik.log)"
+markerik -q -m "$H/outputReference/subject02_scaled.osim" -k scale_tasks.xml -r 0.5:0.55 -o st_msk.mot "$H/subject02_static.trc" 2>err.txt \
+	|| die "markerik on the static trial: $(cat err.txt)"
+set -- $(modiff st_msk.mot st_os8.mot)
+[ "$1" -eq 4 ] && [ "$2" -eq 4 ] && [ "$3" -eq 0 ] || die "static: frames msk $1, OpenSim $2, coordinates msk lacks $3"
+near "$4" 0 0.002 "static trial, 19 coordinate tasks: OpenSim at accuracy 1e-8 vs markerik, every rotation within 0.002 deg (largest [deg], $6)"
+# the pull of a task: distance from the task value 0 of pelvis_tilt and pelvis_list, msk / OpenSim
+r=$(awk 'FNR == 1 { f++ } /^endheader/ { h[f] = FNR + 1; next } h[f] && FNR == h[f] { for (i = 1; i <= NF; i++) if ($i == "pelvis_tilt" || $i == "pelvis_list") c[f, $i] = i; next }
+	h[f] && FNR > h[f] { r = FNR - h[f]; v[f, r, "t"] = $(c[f, "pelvis_tilt"]); v[f, r, "l"] = $(c[f, "pelvis_list"]); nr = r }
+	END { w = -1; for (r = 1; r <= nr; r++) for (k = 1; k <= 2; k++) { n = k == 1 ? "t" : "l"; q = v[1, r, n] / v[2, r, n]; d = q - 1; if (d < 0) d = -d
+		if (d > w) { w = d; wq = q } }
+		printf "%.6f\n", wq }' st_msk.mot st_os8.mot)
+near "$r" 1 0.01 "... pelvis tilt and list, held to 0 by weight-1 tasks against the markers: msk's distance from 0 / OpenSim's (the ratio furthest from 1)"

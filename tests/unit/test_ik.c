@@ -130,6 +130,66 @@ int main(void)
 		near((q[hf] - qt[hf]) / DEG, 0, 1e-6, "... the other leg unaffected");
 		msk_ik_set_coord(ik, hr, 0, 0);
 	}
+	/* 6b. coordinate tasks that compete with the markers: the solution is
+	 * the minimum of Simbody's Assembler goal as OpenSim's IK sets it up
+	 * (AssemblyCondition_Markers.cpp: sum w_k r_k^2 / (2 W); QValue.h:
+	 * (q - v)^2 / 2 per task, adopted with the task's weight), written here
+	 * from those two formulas: its central-difference gradient vanishes at
+	 * msk's solution in every free coordinate.  (With the tasks weighted
+	 * 2 W instead of W, as msk had them, it is as large as the task part.) */
+	{
+		const char *tn[3] = { "hip_rotation_r", "knee_angle_l", "hip_adduction_l" };
+		int tc[3], fcs[64], nf = 0, nb = 0, j;
+		double wt[3] = { 0.002, 0.005, 0.003 }, vt[3], wk[64], W = 0, gmax = 0, tmax = 0, move = 0;
+		for (i = 0; i < nc; i++)
+			if (!m->coord[i].locked && m->coord[i].indep < 0 && !strstr(m->coord[i].name, "mtp") && nf < 64) fcs[nf++] = i;
+		random_q(m, qt);
+		msk_ik_markers(m, qt, x);
+		for (k = 0; k < nk; k++) { wk[k] = 1 + k % 5 * 5; msk_ik_set_marker(ik, k, wk[k]); W += wk[k]; }
+		for (j = 0; j < 3; j++) {
+			tc[j] = msk_model_coord(m, tn[j]);
+			vt[j] = qt[tc[j]] + (j % 2 ? -8 : 12) * DEG;
+			msk_ik_set_coord(ik, tc[j], wt[j], vt[j]);
+		}
+		memcpy(q, qt, sizeof *q * (size_t)nc);
+		rc = msk_ik_solve(ik, x, q, NULL, &fr);
+		for (j = 0; j < 3; j++) {
+			double d = fabs(q[tc[j]] - qt[tc[j]]) / DEG;
+			if (d > move) move = d;
+			if (q[tc[j]] <= m->coord[tc[j]].lo || q[tc[j]] >= m->coord[tc[j]].hi) move = -1;
+		}
+		for (i = 0; i < nf; i++) {
+			double qq[64], gp = 0, gm = 0, h = 1e-6, *xs = calloc((size_t)nk * 3, sizeof *xs);
+			int s;
+			for (s = -1; s <= 1; s += 2) {
+				double G = 0;
+				memcpy(qq, q, sizeof *q * (size_t)nc);
+				qq[fcs[i]] += s * h;
+				msk_model_couple(m, qq);
+				msk_ik_markers(m, qq, xs);
+				for (k = 0; k < nk; k++) {
+					double r2 = 0;
+					int a;
+					for (a = 0; a < 3; a++) r2 += (xs[3 * k + a] - x[3 * k + a]) * (xs[3 * k + a] - x[3 * k + a]);
+					G += wk[k] * r2 / (2 * W);
+				}
+				for (j = 0; j < 3; j++) G += wt[j] * (qq[tc[j]] - vt[j]) * (qq[tc[j]] - vt[j]) / 2;
+				if (s < 0) gm = G; else gp = G;
+			}
+			if (q[fcs[i]] <= m->coord[fcs[i]].lo || q[fcs[i]] >= m->coord[fcs[i]].hi) { nb++; continue; }
+			if (fabs((gp - gm) / (2 * h)) > gmax) gmax = fabs((gp - gm) / (2 * h));
+			free(xs);
+		}
+		for (j = 0; j < 3; j++) if (fabs(wt[j] * (q[tc[j]] - vt[j])) > tmax) tmax = fabs(wt[j] * (q[tc[j]] - vt[j]));
+		ok(rc == 0 && move > 0.1 && tmax > 1e-4,
+		   "3 coordinate tasks 8-12 deg off the markers' pose pull their coordinates inside their ranges by up to %.3g deg (task gradient %.3g)",
+		   move, tmax);
+		ok(gmax < 1e-5 * tmax && nf - nb >= 10,
+		   "... to the minimum of OpenSim's Assembler goal: its gradient in the %d coordinates off their bounds %.3g, %.2g of the task part",
+		   nf - nb, gmax, gmax / tmax);
+		for (k = 0; k < nk; k++) msk_ik_set_marker(ik, k, 1);
+		for (j = 0; j < 3; j++) msk_ik_set_coord(ik, tc[j], 0, 0);
+	}
 	/* 7. a locked coordinate keeps its value */
 	{
 		msk_model *m2 = NULL;
