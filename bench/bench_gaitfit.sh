@@ -1,6 +1,6 @@
 #!/bin/sh
 # SPDX-License-Identifier: BSD-2-Clause
-# bench_gaitfit.sh -- the default gait fit (`gaitfit -F -r normal`: static
+# bench_gaitfit.sh -- the default gait fit (`gaitfit -F -f normal`: static
 # optimisation first guess, GN_DIRECT_L then LN_BOBYQA, 800 simulations of one
 # 1.234 s cycle) on one core: RMSE of hip, knee and ankle flexion against the
 # shipped normal reference, wall time, machine load; and in the same run the
@@ -14,14 +14,14 @@ trap 'rm -rf "$tmp"' EXIT INT TERM
 one=; command -v taskset > /dev/null 2>&1 && one="taskset -c 0"
 load0=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)
 t0=$(date +%s%N)
-$one "$B/gaitfit" -F -r normal -o "$tmp/exc.tsv" > "$tmp/rep.tsv" 2> "$tmp/err.txt"
+$one "$B/gaitfit" -F -f normal -o "$tmp/exc.tsv" > "$tmp/rep.tsv" 2> "$tmp/err.txt"
 rc=$?
 t1=$(date +%s%N)
 load1=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)
 ms=$(( (t1 - t0) / 1000000 ))
 [ -s "$tmp/rep.tsv" ] || { echo "bench_gaitfit: gaitfit failed: $(cat "$tmp/err.txt")" >&2; exit 1; }
 t2=$(date +%s%N)
-$one "$B/gaitfit" -F -r normal -n 0 -q -o "$tmp/exc0.tsv" > /dev/null 2>> "$tmp/err.txt" ||
+$one "$B/gaitfit" -F -f normal -n 0 -q -o "$tmp/exc0.tsv" > /dev/null 2>> "$tmp/err.txt" ||
 	{ echo "bench_gaitfit: gaitfit -n 0 failed: $(cat "$tmp/err.txt")" >&2; exit 1; }
 t3=$(date +%s%N)
 ms0=$(( (t3 - t2) / 1000000 ))
@@ -31,7 +31,7 @@ sims=$(sed -n 's/.*; \([0-9]*\) simulations,.*/\1/p' "$tmp/exc.tsv")
 verdict=$(awk -v h="$h" -v k="$k" -v a="$a" -v ms="$ms" 'BEGIN {
 	v = (h <= 2 && k <= 2 && a <= 2) ? "RMSE ok" : "RMSE ABOVE TARGET"
 	v = v ", " (ms < 30000 ? "time ok" : "SLOW"); print v }')
-printf 'gaitfit -F -r normal: rmse hip %s, knee %s, ankle %s deg (paper 2.22, 2.79, 0.96; target <= 2); %s simulations, %.1f s wall (target < 30 s)%s: %s; exit %d; load %s -> %s (cores %s)\n' \
+printf 'gaitfit -F -f normal: rmse hip %s, knee %s, ankle %s deg (paper 2.22, 2.79, 0.96; target <= 2); %s simulations, %.1f s wall (target < 30 s)%s: %s; exit %d; load %s -> %s (cores %s)\n' \
 	"$h" "$k" "$a" "$sims" "$(echo "$ms" | awk '{ print $1 / 1000 }')" "${one:+, one core}" "$verdict" "$rc" "$load0" "$load1" "$(nproc)"
 printf 'gaitfit -F -n 0 (the start alone: static optimisation, one simulation) %.2f s in the same run: the fit is %s x its start\n' \
 	"$(echo "$ms0" | awk '{ print $1 / 1000 }')" "$(awk -v a="$ms" -v b="$ms0" 'BEGIN { printf "%.1f", (b > 0 ? a / b : 0) }')"
@@ -44,7 +44,7 @@ O=$(cd "$(dirname "$0")/../.." 2>/dev/null && pwd)/shared/reference/opensim
 if [ -f "$O/subject01_walk1_ik.mot" ]; then
 	load0=$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null)
 	t0=$(date +%s%N)
-	$one "$B/gaitfit" -W -q -r "$O/subject01_walk1_ik.mot" -X knee_angle_r,knee_angle_l \
+	$one "$B/gaitfit" -W -q -f "$O/subject01_walk1_ik.mot" -X knee_angle_r,knee_angle_l \
 		-y "$O/gait2392_pipeline/subject01_walk1_grf.xml" -o "$tmp/wexc.tsv" > "$tmp/wrep.tsv" 2> "$tmp/werr.txt"
 	rc=$?
 	t1=$(date +%s%N)

@@ -3,7 +3,7 @@
 # bench_momentarm.sh -- wall time of `momentarm -A` (the 88 muscles over every free
 # coordinate they cross, 1 deg grid) for the whole process: best of 5, target < 50 ms;
 # beside it, in the same run and alternating with it, the baseline of one moment arm
-# (`momentarm -c knee_angle_r -r 0:0:1 -M bflh_r`: the process start and the model
+# (`momentarm -j knee_angle_r -r 0:0:1 -M bflh_r`: the process start and the model
 # load), so the sweep's own cost and the ratio do not depend on the machine's load.
 # Needs MSK_BIN and MSK_SHAREDIR (make bench sets them).
 B=${MSK_BIN:?}
@@ -11,7 +11,7 @@ ms() { t0=$(date +%s%N); "$@" > /dev/null || return 1; t1=$(date +%s%N); echo $(
 best=; base=
 for i in 1 2 3 4 5; do
 	a=$(ms "$B/momentarm" -A) || { echo "bench_momentarm: momentarm -A failed" >&2; exit 1; }
-	b=$(ms "$B/momentarm" -c knee_angle_r -r 0:0:1 -M bflh_r) || { echo "bench_momentarm: the baseline failed" >&2; exit 1; }
+	b=$(ms "$B/momentarm" -j knee_angle_r -r 0:0:1 -M bflh_r) || { echo "bench_momentarm: the baseline failed" >&2; exit 1; }
 	if [ -z "$best" ] || [ "$a" -lt "$best" ]; then best=$a; fi
 	if [ -z "$base" ] || [ "$b" -lt "$base" ]; then base=$b; fi
 done

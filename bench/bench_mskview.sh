@@ -21,7 +21,7 @@ echo "mskview page: $(grep -vc '^#' "$d/run.tsv") frames in $(awk -v a="$t0" -v 
 	"the kinematics alone (-b, 4 bodies) $(awk -v a="$t2" -v b="$t3" 'BEGIN { printf "%.2f", b - a }') s in the same run: ratio" \
 	"$(awk -v a="$t0" -v b="$t1" -v c="$t2" -v e="$t3" 'BEGIN { printf "%.1f", (e > c ? (b - a) / (e - c) : 0) }')"
 port=$(( 20000 + $$ % 20000 ))
-"$B/mskview" -v -l "file://$d/run.lcm?speed=1" -P $port -t 0 2> "$d/srv.txt" &
+"$B/mskview" -v -l "file://$d/run.lcm?speed=1" -P $port -Z 0 2> "$d/srv.txt" &
 srv=$!
 sleep 0.5
 timeout 5 curl -s -N "http://127.0.0.1:$port/stream" > "$d/sse.txt" 2> /dev/null

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: BSD-2-Clause */
 /* moment_arm.c -- an msk library example: the MTU length and the knee
  * flexion moment arm of the biceps femoris long head (bflh_r) of the default
- * model from 0 to 120 degrees, as `momentarm -L -c knee_angle_r -r 0:120:30
+ * model from 0 to 120 degrees, as `momentarm -S -j knee_angle_r -r 0:120:30
  * -M bflh_r` prints them.
  *
  *   cc moment_arm.c $(pkg-config --cflags --libs msk) -o moment_arm

@@ -35,7 +35,7 @@ mkdir -p "$run"
 log "start $stamp"
 main() {
 echo "== msk report: default model (share/models/default) =="
-"$B/mkmodel" -s -c default | tee report/model-summary.tsv | awk -F'\t' '/^##/ { sub(/^## /, ""); print "  " $0 }'
+"$B/mkmodel" -s -n default | tee report/model-summary.tsv | awk -F'\t' '/^##/ { sub(/^## /, ""); print "  " $0 }'
 echo
 echo "== muscles (F0, optimal fibre length, tendon slack length): report/model-summary.tsv =="
 awk -F'\t' '/^# / { sub(/^# /, ""); $0 = $0; } /^##/ { next } NR > 0 && ($2 == "r" || $1 ~ /muscle/) {

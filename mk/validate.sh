@@ -16,13 +16,13 @@ col() { awk -F'\t' -v n="$2" '/^##/ { next } /^#/ { sub(/^# ?/, ""); for (i = 1;
 # peak NAME FILE XCOL YCOL SIGN [XNAME]: "NAME.peak value", "NAME.XNAME x" (XNAME: angle)
 peak() { col "$2" "$3" > "$W/.x"; col "$2" "$4" | paste "$W/.x" - |
 	awk -F'\t' -v s="$5" -v n="$1" -v x="${6:-angle}" '{ v = s * $2; if (NR == 1 || v > m) { m = v; a = $1 } } END { printf "%s.peak\t%.10g\n%s.%s\t%.10g\n", n, m, n, x, a }'; }
-"$B/momentarm" -c knee_angle_r -r 0:120:1 -M bfsh_r,bflh_r,gaslat_r,gasmed_r,grac_r,sart_r,semimem_r,semiten_r > "$W/ma.tsv"
+"$B/momentarm" -j knee_angle_r -r 0:120:1 -M bfsh_r,bflh_r,gaslat_r,gasmed_r,grac_r,sart_r,semimem_r,semiten_r > "$W/ma.tsv"
 for mu in bfsh bflh gaslat gasmed grac sart semimem semiten; do peak "table8.$mu" "$W/ma.tsv" knee_angle_r ${mu}_r 1; done
 KP=hip_flexion_r=70,ankle_angle_r=0
 "$B/isometric" -g knee-flexion -r 0:120:1 -p $KP > "$W/kf.tsv"
 "$B/isometric" -g knee-extension -r 0:120:1 -p $KP > "$W/ke.tsv"
 "$B/isometric" -g ankle-dorsiflexion -r -40:30:0.5 -p knee_angle_r=80 > "$W/ad.tsv"
-"$B/isometric" -M ankle-plantarflexion,gasmed_r,tibpost_r -c ankle_angle_r -r -40:30:0.5 -p knee_angle_r=80 > "$W/ap.tsv"
+"$B/isometric" -M ankle-plantarflexion,gasmed_r,tibpost_r -j ankle_angle_r -r -40:30:0.5 -p knee_angle_r=80 > "$W/ap.tsv"
 peak table9.knee-flexion "$W/kf.tsv" knee_angle_r moment 1
 peak table9.knee-extension "$W/ke.tsv" knee_angle_r moment -1
 peak table9.ankle-dorsiflexion "$W/ad.tsv" ankle_angle_r moment 1

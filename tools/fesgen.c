@@ -4,9 +4,9 @@
  * profiles (normal or pathological), and the recruitment model.
  *
  *   fesgen [-m MODEL] -g LIST [-a LIST] [-D DELAY] [-p PERIOD] [-w DUTY] [-A AMP]
- *          [-r RISE[:FALL]] [-i mA [-f Hz] [-q us]] [-t DUR] [-d STEP]
- *   fesgen [-m MODEL] -G PROFILE [-c N] [-C CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]
- *   fesgen [-m MODEL] -K -M LIST [-k TYPE] [-e APPORTION]
+ *          [-E RISE[:FALL]] [-i mA [-f Hz] [-b us]] [-t END] [-d DT]
+ *   fesgen [-m MODEL] -G PROFILE [-n N] [-Y CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]
+ *   fesgen [-m MODEL] -K -M LIST [-N TYPE] [-e APPORTION]
  *
  * Output: "# time[s]	<muscle>.excitation[-] ..." streamed row by row (the
  * input of simulate), or msk_excitation_t messages on LCM with -l.
@@ -25,7 +25,7 @@
 #define PROG "fesgen"
 #include "tool.h"
 
-enum { RC_NONE = -1, RC_MODEL = -2 };   /* -k: off, per-muscle model field */
+enum { RC_NONE = -1, RC_MODEL = -2 };   /* -N: off, per-muscle model field */
 
 struct opts {
 	const char *model, *ago, *mus, *anta, *delay, *amp, *ramp, *profile;
@@ -37,9 +37,9 @@ struct opts {
 static void usage(FILE *fp)
 {
 	fputs("usage: fesgen [-m MODEL] -g LIST [-M LIST] [-a LIST] [-D DELAY] [-P PERIOD] [-w DUTY] [-A AMP]\n"
-	      "              [-r RISE[:FALL]] [-i mA [-f Hz] [-b us]] [-t DUR] [-d STEP] [-S] [-o FILE | -L URL]\n"
-	      "       fesgen [-m MODEL] -G PROFILE [-M LIST] [-n N] [-C CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]\n"
-	      "       fesgen [-m MODEL] -K -M LIST [-k TYPE] [-e APPORTION] [-i mA]\n", fp);
+	      "              [-E RISE[:FALL]] [-i mA [-f Hz] [-b us]] [-t END] [-d DT] [-S] [-o FILE | -L URL]\n"
+	      "       fesgen [-m MODEL] -G PROFILE [-M LIST] [-n N] [-Y CYCLE] [-A SCALE] [-T DELAY] [-W WIDEN]\n"
+	      "       fesgen [-m MODEL] -K -M LIST [-N TYPE] [-e APPORTION] [-i mA]\n", fp);
 }
 
 static void help(void)
@@ -57,9 +57,9 @@ static void help(void)
 	      "  -w DUTY    pulse width, fraction of the period, (0,1] [0.5]\n"
 	      "  -A AMP     amplitude = fraction of activation, [0,1]: V, or NAME=V,... in order [1]\n"
 	      "             (with -G: scale of the profile, >= 0, result clipped to 1)\n"
-	      "  -r R[:F]   rise and fall ramp times, s [0:0; F defaults to R]\n"
-	      "  -t DUR     duration, s [1; one period with -a; -n cycles with -G]\n"
-	      "  -d STEP    sample step, s [0.001]\n"
+	      "  -E R[:F]   rise and fall ramp times (edges), s [0:0; F defaults to R] (was -r)\n"
+	      "  -t END     end time (the duration), s [1; one period with -a; -n cycles with -G]\n"
+	      "  -d DT      sample step, s [0.001]\n"
 	      "  -S         output only the stimulated muscles (for simulate -z) [all 88]\n"
 	      "stimulation (real parameters, mapped through FES recruitment)\n"
 	      "  -i mA      peak current; the train scales it [off]\n"
@@ -68,11 +68,11 @@ static void help(void)
 	      "  -F S:F     frequency for half force of slow and fast units, Hz [8.5:17]\n"
 	      "profiles\n"
 	      "  -G PROF    'normal' ($MSK_SHAREDIR/data/gait_excitation_normal.tsv) or a table file\n"
-	      "  -n N       number of gait cycles [1] (was -c);  -C CYCLE  cycle time, s [%g]\n"
+	      "  -n N       number of gait cycles [1] (was -c);  -Y CYCLE  cycle time, s [%g] (was -C)\n"
 	      "  -T DELAY   activation delay, %% of the cycle: V or NAME=V,... [0]\n"
 	      "  -W WIDEN   prolonged activity, %% of the cycle: V or NAME=V,... [0]\n"
 	      "recruitment\n"
-	      "  -k TYPE    pass excitations through recruitment: none, model, natural, fes [none]\n"
+	      "  -N TYPE    pass excitations through recruitment: none, model, natural, fes [none]\n"
 	      "  -e APP     apportion for natural recruitment: pcsa, equal [pcsa]\n"
 	      "  -K         print recruitment curves of the -M muscles (u = 0..1, or 0..-i mA)\n"
 	      "common\n"
@@ -107,7 +107,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->period = 2; o->duty = 0.5; o->dur = NAN; o->step = 0.001;
 	o->cycles = 1; o->ctime = MSK_GAIT_CYCLE; o->freq = 30; o->pw_us = 300; o->cur_ma = NAN;
 	o->recruit = RC_NONE; o->apportion = MSK_APPORTION_PCSA;
-	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:P:w:A:r:t:d:Si:f:b:qQ:F:G:c:n:C:T:W:k:e:KL:l:Ro:uvhVx:")) != -1) {
+	while ((ch = getopt(argc, argv, "m:g:M:a:D:p:P:w:A:E:r:t:d:Si:f:b:qQ:F:G:c:n:Y:C:T:W:N:k:e:KL:l:Ro:uvhVx:")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'x': o->gfile = optarg; break;
@@ -120,7 +120,9 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'P': if (num(optarg, &o->period)) return bad(ch == 'p' ? "-p" : "-P", optarg); break;
 		case 'w': if (num(optarg, &o->duty)) return bad("-w", optarg); break;
 		case 'A': o->amp = optarg; break;
-		case 'r': o->ramp = optarg; break;
+		case 'r': tool_old_letter('r', 'E', "-r is a coordinate range in msk's tools");
+			/* fall through */
+		case 'E': o->ramp = optarg; break;
 		case 't': if (num(optarg, &o->dur)) return bad("-t", optarg); break;
 		case 'd': if (num(optarg, &o->step)) return bad("-d", optarg); break;
 		case 'S': o->sparse = 1; break;
@@ -140,15 +142,19 @@ static int parse(int argc, char **argv, struct opts *o)
 			}
 			o->cycles = (int)v;
 			break;
-		case 'C': if (num(optarg, &o->ctime)) return bad("-C", optarg); break;
+		case 'C': tool_old_letter('C', 'Y', "-C is the LCM channel of -L in msk's tools");
+			/* fall through */
+		case 'Y': if (num(optarg, &o->ctime)) return bad("-Y", optarg); break;
 		case 'T': o->tdelay = optarg; break;
 		case 'W': o->widen = optarg; break;
-		case 'k':
+		case 'k': tool_old_letter('k', 'N', "-k is the integration step in msk's tools");
+			/* fall through */
+		case 'N':
 			if (!strcmp(optarg, "none")) o->recruit = RC_NONE;
 			else if (!strcmp(optarg, "model")) o->recruit = RC_MODEL;
 			else if (!strcmp(optarg, "natural")) o->recruit = MSK_RECRUIT_NATURAL;
 			else if (!strcmp(optarg, "fes")) o->recruit = MSK_RECRUIT_FES;
-			else { fprintf(stderr, PROG ": -k: expected none, model, natural or fes, found '%s'\n", optarg); return 2; }
+			else { fprintf(stderr, PROG ": -N: expected none, model, natural or fes, found '%s'\n", optarg); return 2; }
 			break;
 		case 'e':
 			if (!strcmp(optarg, "pcsa")) o->apportion = MSK_APPORTION_PCSA;
@@ -157,7 +163,8 @@ static int parse(int argc, char **argv, struct opts *o)
 			break;
 		case 'K': o->curves = 1; break;
 		case 'L': o->url = optarg; break;
-		case 'l': fprintf(stderr, PROG ": -l reads from LCM in msk's tools; fesgen publishes with -L URL\n"); usage(stderr); return 2;
+		case 'l':   /* refused: -l reads from LCM in msk's tools */
+			fprintf(stderr, PROG ": -l reads from LCM in msk's tools; fesgen publishes with -L URL\n"); usage(stderr); return 2;
 		case 'R': o->realtime = 1; break;
 		case 'o': o->out = optarg; break;
 		case 'u': o->flush = 1; break;
@@ -192,7 +199,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		usage(stderr); return 2;
 	}
 	if (o->profile && (o->anta || o->delay || o->ramp)) {
-		fprintf(stderr, PROG ": -a, -D and -r are for trains, not with -G\n"); usage(stderr); return 2;
+		fprintf(stderr, PROG ": -a, -D and -E are for trains, not with -G\n"); usage(stderr); return 2;
 	}
 	if (!o->profile && (o->tdelay || o->widen)) {
 		fprintf(stderr, PROG ": -T and -W modify a profile: they need -G\n"); usage(stderr); return 2;
@@ -200,7 +207,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (o->url && o->out) { fprintf(stderr, PROG ": -L and -o exclude each other\n"); usage(stderr); return 2; }
 	if (!(o->step > 0)) { fprintf(stderr, PROG ": -d: sample step must be positive, found %g\n", o->step); return 2; }
 	if (!isnan(o->dur) && !(o->dur >= 0)) { fprintf(stderr, PROG ": -t: duration must be >= 0, found %g\n", o->dur); return 2; }
-	if (!(o->ctime > 0)) { fprintf(stderr, PROG ": -C: cycle time must be positive, found %g\n", o->ctime); return 2; }
+	if (!(o->ctime > 0)) { fprintf(stderr, PROG ": -Y: cycle time must be positive, found %g\n", o->ctime); return 2; }
 	return 0;
 }
 
@@ -355,7 +362,7 @@ static int setup(struct gen *g)
 	                               o->profile ? "[0, inf) (profile scale)" : "[0, 1] (amplitude)"))) return rc;
 	if (o->tdelay && (rc = parse_spec(m, "-T", o->tdelay, g->tdel, -100, 100, "[-100, 100] %"))) return rc;
 	if (o->widen && (rc = parse_spec(m, "-W", o->widen, g->wid, 0, 100, "[0, 100] %"))) return rc;
-	if (o->ramp && (rc = parse_pair("-r", o->ramp, &g->rise, &g->fall))) return rc;
+	if (o->ramp && (rc = parse_pair("-E", o->ramp, &g->rise, &g->fall))) return rc;
 	msk_train_defaults(&g->tr);
 	g->tr.period = o->period; g->tr.duty = o->duty; g->tr.rise = g->rise; g->tr.fall = g->fall;
 	if (o->delay) {
@@ -517,7 +524,7 @@ static int series_main(struct gen *g)
 		}
 		msk_wr_flush_each(w, o->flush);
 		if (o->profile)
-			snprintf(path, sizeof path, "fesgen -G %s -n %d -C %g -d %g%s%s%s%s%s%s%s%s", o->profile, o->cycles, o->ctime, o->step,
+			snprintf(path, sizeof path, "fesgen -G %s -n %d -Y %g -d %g%s%s%s%s%s%s%s%s", o->profile, o->cycles, o->ctime, o->step,
 			         o->amp ? " -A " : "", o->amp ? o->amp : "", o->tdelay ? " -T " : "", o->tdelay ? o->tdelay : "",
 			         o->widen ? " -W " : "", o->widen ? o->widen : "", g->stim ? " (stimulation: current envelope)" : "",
 			         o->recruit != RC_NONE ? " (through recruitment)" : "");

@@ -2,10 +2,10 @@
 /*
  * gaitfit -- compare simulated joint angles with reference gait kinematics.
  *
- *   gaitfit -r REF [-j LIST] [-e T,..] [-E T,..] [-H COL[:THR]] [-N KIND] [-T CASE]
- *           [-b FILE] [-k K] [-X LIST] [-o FILE] [SIM ...]
- *   gaitfit [-j LIST] [-e T,..] [-H COL[:THR]] [-k K] [-o FILE] SIM ...   (bands only)
- *   gaitfit -F [-m MODEL] -r REF -o FILE [-c FILE] [-i FILE] [-n MAXEVAL] ... (fit mode)
+ *   gaitfit -f REF [-j LIST] [-e T,..] [-E T,..] [-H COL[:THR]] [-N KIND] [-T CASE]
+ *           [-b FILE] [-D K] [-X LIST] [-o FILE] [SIM ...]
+ *   gaitfit [-j LIST] [-e T,..] [-H COL[:THR]] [-D K] [-o FILE] SIM ...   (bands only)
+ *   gaitfit -F [-m MODEL] -f REF -o FILE [-Q FILE] [-i FILE] [-n MAXEVAL] ... (fit mode)
  *
  * Report mode: every table is brought to % gait cycle (a cycle[%] column, or
  * heel strikes given or detected on a time[s] table), the simulated cycles of
@@ -65,13 +65,13 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: gaitfit [-r REF] [-j LIST] [-e T,..] [-E T,..] [-H COL[:THR]] [-N KIND] [-T CASE]\n"
-	      "               [-b FILE] [-k K] [-X LIST] [-o FILE] [SIM ...]\n"
-	      "       gaitfit -F [-m MODEL] -r REF|-T CASE -o FILE [-c FILE] [-i FILE] [-z] [-C CYCLE] [-S STEP]\n"
+	fputs("usage: gaitfit [-f REF] [-j LIST] [-e T,..] [-E T,..] [-H COL[:THR]] [-N KIND] [-T CASE]\n"
+	      "               [-b FILE] [-D K] [-X LIST] [-o FILE] [SIM ...]\n"
+	      "       gaitfit -F [-m MODEL] -f REF|-T CASE -o FILE [-Q FILE] [-i FILE] [-z] [-Y CYCLE] [-k STEP]\n"
 	      "               [-g LIST] [-K N] [-B BOUND] [-w W,W,W] [-a EFFORT] [-n MAXEVAL] [-G N] [-s N]\n"
-	      "               [-t SECONDS] [-A DEG] [-R SEED] [-N KIND] [-v] [-q]\n"
-	      "       gaitfit -W [-m MODEL] -r REF [-y GRF] [-E T0,T1] [-X LIST] -o FILE [-c FILE] [-O PREFIX]\n"
-	      "               [-M FILE] [-S STEP] [-U LO:HI] [-t SECONDS] [-A DEG] [-q]\n", fp);
+	      "               [-Z SEC] [-A DEG] [-S SEED] [-N KIND] [-v] [-q]\n"
+	      "       gaitfit -W [-m MODEL] -f REF [-y GRF] [-E T0,T1] [-X LIST] -o FILE [-Q FILE] [-O PREFIX]\n"
+	      "               [-J FILE] [-k STEP] [-U LO:HI] [-Z SEC] [-A DEG] [-q]\n", fp);
 }
 
 static void help(void)
@@ -79,7 +79,7 @@ static void help(void)
 	usage(stdout);
 	printf("\nGoodness of fit of simulated joint angles against reference gait kinematics, per joint,\n"
 	      "after normalising every table to 0..100 %% of the gait cycle; mean +- SD bands of many cycles.\n\n"
-	      "  -r REF     reference table (TSV, .mot, .sto); 'normal' or 'ms' = $MSK_SHAREDIR/data/gait_NAME.tsv\n"
+	      "  -f REF     reference table (TSV, .mot, .sto); 'normal' or 'ms' = $MSK_SHAREDIR/data/gait_NAME.tsv\n"
 	      "  -j LIST    joints (columns) to compare [hip_flexion_r,knee_angle_r,ankle_angle_r]\n"
 	      "  -e T,T,..  heel-strike times [s] for the SIM tables (cycles between consecutive strikes)\n"
 	      "  -E T,T,..  heel-strike times [s] for a time-based REF\n"
@@ -91,7 +91,7 @@ static void help(void)
 	      "  -T CASE    Table 10 of the paper (CASE normal or ms) beside msk's values, every NMSE kind;\n"
 	      "             REF defaults to the shipped gait_CASE.tsv\n"
 	      "  -b FILE    write the mean +- K SD band of the simulated cycles to FILE\n"
-	      "  -k K       band half-width in SDs [1]\n"
+	      "  -D K       band half-width in SDs (deviations) [1] (was -k)\n"
 	      "  -X LIST    negate these joints in the SIM tables (e.g. gait2392's knee_angle, negative in flexion)\n"
 	      "  -o FILE    write the report (or, without REF, the band) to FILE (atomically) [stdout]\n"
 	      "  -v verbose;  -h help;  -V version\n\n"
@@ -100,11 +100,11 @@ static void help(void)
 	      "  -m MODEL   model [default]\n"
 	      "  -x FILE    more muscle groups: a table of group, muscle (the format of groups.tsv)\n"
 	      "  -o FILE    write the fitted excitation table (time[s], <muscle>.excitation) [required]\n"
-	      "  -c FILE    also write the fitted simulation's joint angles (cycle[%%], deg)\n"
+	      "  -Q FILE    also write the fitted simulation's joint angles q (cycle[%%], deg) (was -c)\n"
 	      "  -i FILE    base excitation from FILE (e.g. an earlier fit) instead of static optimisation\n"
 	      "  -z         base excitation zero instead of static optimisation\n"
-	      "  -C CYCLE   cycle duration, s [%g]\n"
-	      "  -S STEP    integration step, s [0.002]\n"
+	      "  -Y CYCLE   cycle duration, s [%g] (was -C)\n"
+	      "  -k STEP    integration step, s [0.002] (was -S)\n"
 	      "  -g LIST    parameter channels G+/G- or G (groups or muscles) [hip, knee, ankle antagonist pairs]\n"
 	      "  -K N       nodes per channel over the cycle [8]\n"
 	      "  -B BOUND   node values in [-BOUND, BOUND], 0 < BOUND <= 1 [0.3]\n"
@@ -112,7 +112,7 @@ static void help(void)
 	      "  -a EFFORT  weight of the mean squared excitation, deg^2 [1]\n"
 	      "  -n MAXEVAL simulations in all (0: evaluate the start only) [800]\n"
 	      "  -G N       simulations of the global stage [100];  -s N  local starts [2]\n"
-	      "  -t SECONDS wall-time limit [none];  -R SEED  random seed [1]\n"
+	      "  -Z SEC     wall-clock time limit, s [none] (was -t);  -S SEED  random seed [1] (was -R)\n"
 	      "  -A DEG     accept as converged at a weighted RMS error <= DEG when the evaluations run out [2]\n"
 	      "  -q         no progress line (on stderr when it is a terminal: simulations done of -n, time left)\n\n"
 	      "walking mode (-W): excitations of all muscles that make the model with a free pelvis and\n"
@@ -120,11 +120,11 @@ static void help(void)
 	      "  -y GRF     ground reactions: OpenSim ExternalLoads .xml or a foot-force table\n"
 	      "  -E T0,T1   the cycle [the first two right heel strikes of GRF]\n"
 	      "  -X LIST    negate these reference coordinates (gait2392's knee_angle_r,knee_angle_l)\n"
-	      "  -o FILE    excitation table [required];  -c FILE  states;  -M FILE  the simulated model\n"
+	      "  -o FILE    excitation table [required];  -Q FILE  states;  -J FILE  the simulated model\n"
 	      "  -O PREFIX  PREFIX.ref.tsv, .muscles.tsv, .grf.tsv, .residuals.tsv\n"
-	      "  -S STEP    integration step [0.0005];  -U LO:HI  excitation bounds [0:1]\n\n"
-	      "examples:\n  gaitfit -r normal -e 0.62,1.85,3.08 sim.tsv\n"
-	      "  gaitfit -F -v -r normal -o fit_excitation.tsv -c fit_angles.tsv > fit_report.tsv\n", MSK_GAIT_CYCLE);
+	      "  -k STEP    integration step [0.0005];  -U LO:HI  excitation bounds [0:1]\n\n"
+	      "examples:\n  gaitfit -f normal -e 0.62,1.85,3.08 sim.tsv\n"
+	      "  gaitfit -F -v -f normal -o fit_excitation.tsv -Q fit_angles.tsv > fit_report.tsv\n", MSK_GAIT_CYCLE);
 }
 
 static int fnum(const char *opt, const char *s, double lo, double hi, int open_lo, double *v)
@@ -164,15 +164,15 @@ static int same_file(const char *a, const char *b)
 /* -W: the options that apply, the outputs distinct */
 static int walk_check(struct opts *o, int nfit)
 {
-	const char *outs[4], opt[4] = { 'o', 'c', 'M', 'O' };
+	const char *outs[4], opt[4] = { 'o', 'Q', 'J', 'O' };
 	int a, b;
 	if (o->fit) { fprintf(stderr, PROG ": give either -F or -W\n"); usage(stderr); return 2; }
-	if (!o->ref) { fprintf(stderr, PROG ": -W needs a reference (-r REF)\n"); usage(stderr); return 2; }
+	if (!o->ref) { fprintf(stderr, PROG ": -W needs a reference (-f REF)\n"); usage(stderr); return 2; }
 	if (!o->out) { fprintf(stderr, PROG ": -W needs -o FILE for the fitted excitation table\n"); usage(stderr); return 2; }
 	if (o->nsim) { fprintf(stderr, PROG ": -W takes no SIM operands\n"); usage(stderr); return 2; }
-	if (nfit && !strchr("cStA", nfit)) { fprintf(stderr, PROG ": -%c does not apply to -W\n", nfit); usage(stderr); return 2; }
+	if (nfit && !strchr("QkZA", nfit)) { fprintf(stderr, PROG ": -%c does not apply to -W\n", nfit); usage(stderr); return 2; }
 	if (o->hs_sim || o->band || o->hs_col || o->table10 || o->init || o->groups) { fprintf(stderr, PROG ": -e, -b, -H, -T, -i and -g do not apply to -W\n"); usage(stderr); return 2; }
-	o->wstep = o->fo.step == 0.002 ? 0 : o->fo.step;   /* -S given: the walking step [0.0005] */
+	o->wstep = o->fo.step == 0.002 ? 0 : o->fo.step;   /* -k given: the walking step [0.0005] */
 	outs[0] = o->out; outs[1] = o->curves_out; outs[2] = o->model_out; outs[3] = o->prefix;
 	for (a = 0; a < 4; a++)
 		for (b = a + 1; b < 4; b++)
@@ -181,6 +181,25 @@ static int walk_check(struct opts *o, int nfit)
 				usage(stderr); return 2;
 			}
 	return 0;
+}
+
+/* the letters given up for msk's one-letter-one-meaning rule (README,
+ * "Options"): the old spelling still works, with a note (-k and -S changed
+ * meaning: see gaitfit(1), HISTORY) */
+static int old_letter(int ch)
+{
+	static const struct { char old, now; const char *why; } t[] = {
+		{ 'r', 'f', "-r is a coordinate range in msk's tools" },
+		{ 'c', 'Q', "-c is an LCM channel in msk's tools" },
+		{ 'C', 'Y', "-C is the LCM channel of -L in msk's tools" },
+		{ 't', 'Z', "-t is the end time in msk's tools" },
+		{ 'M', 'J', "-M lists muscles in msk's tools" },
+		{ 'R', 'S', "-R paces to the clock in msk's tools" },
+	};
+	size_t i;
+	for (i = 0; i < sizeof t / sizeof t[0]; i++)
+		if (ch == t[i].old) { tool_old_letter(t[i].old, t[i].now, t[i].why); return t[i].now; }
+	return ch;
 }
 
 static int parse(int argc, char **argv, struct opts *o)
@@ -197,14 +216,15 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->k = 1;
 	o->nmse = MSK_NMSE_VAR;
 	o->uhi = 1;
-	while ((ch = getopt(argc, argv, "r:j:e:E:H:N:T:b:k:X:o:Fm:c:i:zC:S:g:K:B:w:a:n:G:s:t:A:R:vqhVx:Wy:O:M:U:")) != -1) {
-		if (strchr("cizCSgKBwanGstAR", ch)) nfit = ch;
+	while ((ch = getopt(argc, argv, "f:r:j:e:E:H:N:T:b:D:k:X:o:FQ:m:c:i:zY:C:S:g:K:B:w:a:n:G:s:Z:t:A:R:vqhVx:Wy:O:J:M:U:")) != -1) {
+		ch = old_letter(ch);
+		if (strchr("QizYkgKBwanGsZAS", ch)) nfit = ch;
 		switch (ch) {
-		case 'c': o->curves_out = optarg; break;
+		case 'Q': o->curves_out = optarg; break;
 		case 'i': o->init = optarg; break;
 		case 'z': o->zero = 1; break;
-		case 'C': r = fnum("-C", optarg, 0, 100, 1, &o->fo.cycle); break;
-		case 'S': r = fnum("-S", optarg, 0, 0.1, 1, &o->fo.step); break;
+		case 'Y': r = fnum("-Y", optarg, 0, 100, 1, &o->fo.cycle); break;
+		case 'k': r = fnum("-k", optarg, 0, 0.1, 1, &o->fo.step); break;
 		case 'g': o->groups = optarg; break;
 		case 'K': r = inum("-K", optarg, 1, 64, &o->fo.nodes); break;
 		case 'B': r = fnum("-B", optarg, 0, 1, 1, &o->fo.bound); break;
@@ -226,10 +246,13 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'n': r = inum("-n", optarg, 0, 100000000, &o->fo.maxeval); break;
 		case 'G': r = inum("-G", optarg, 0, 100000000, &o->fo.global); break;
 		case 's': r = inum("-s", optarg, 0, 1000, &o->fo.starts); break;
-		case 't': r = fnum("-t", optarg, 0, 1e9, 0, &o->fo.maxtime); break;
+		case 'Z': r = fnum("-Z", optarg, 0, 1e9, 0, &o->fo.maxtime); break;
 		case 'A': r = fnum("-A", optarg, 0, 180, 0, &o->accept_deg); break;
-		case 'R': r = fnum("-R", optarg, 0, 4294967295.0, 0, &v); o->fo.seed = (unsigned long)v; break;
-		case 'r': o->ref = optarg; break;
+		case 'S':   /* an integer: the old -S STEP (now -k) is refused, not taken as a seed */
+			r = fnum("-S", optarg, 0, 4294967295.0, 0, &v);
+			if (!r && v != floor(v)) { fprintf(stderr, PROG ": -S: the seed is a whole number, found '%s' (the step is -k)\n", optarg); r = 2; }
+			o->fo.seed = (unsigned long)v; break;
+		case 'f': o->ref = optarg; break;
 		case 'j': o->joints = optarg; break;
 		case 'e': o->hs_sim = optarg; break;
 		case 'E': o->hs_ref = optarg; break;
@@ -247,10 +270,10 @@ static int parse(int argc, char **argv, struct opts *o)
 			}
 			o->table10 = optarg; break;
 		case 'b': o->band = optarg; break;
-		case 'k':
+		case 'D':
 			o->k = strtod(optarg, &end);
 			if (end == optarg || *end || !isfinite(o->k) || o->k < 0) {
-				fprintf(stderr, PROG ": -k: expected a number >= 0, found '%s'\n", optarg);
+				fprintf(stderr, PROG ": -D: expected a number >= 0, found '%s'\n", optarg);
 				usage(stderr); return 2;
 			}
 			break;
@@ -260,7 +283,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'W': o->walk = 1; break;
 		case 'y': o->grf = optarg; break;
 		case 'O': o->prefix = optarg; break;
-		case 'M': o->model_out = optarg; break;
+		case 'J': o->model_out = optarg; break;
 		case 'U':
 			if (sscanf(optarg, "%lf:%lf", &o->ulo, &o->uhi) != 2 || !isfinite(o->ulo) || !isfinite(o->uhi)) {
 				fprintf(stderr, PROG ": -U: expected LO:HI, found '%s'\n", optarg);
@@ -293,7 +316,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	}
 	if (o->walk) return walk_check(o, nfit);
 	if (o->fit) {
-		if (!o->ref && !o->table10) { fprintf(stderr, PROG ": -F needs a reference (-r REF or -T CASE)\n"); usage(stderr); return 2; }
+		if (!o->ref && !o->table10) { fprintf(stderr, PROG ": -F needs a reference (-f REF or -T CASE)\n"); usage(stderr); return 2; }
 		if (!o->out) { fprintf(stderr, PROG ": -F needs -o FILE for the fitted excitation table\n"); usage(stderr); return 2; }
 		if (o->nsim) { fprintf(stderr, PROG ": -F takes no SIM operands\n"); usage(stderr); return 2; }
 		if (o->init && o->zero) { fprintf(stderr, PROG ": give either -i FILE or -z\n"); usage(stderr); return 2; }
@@ -301,7 +324,8 @@ static int parse(int argc, char **argv, struct opts *o)
 		o->fo.accept = o->accept_deg * o->accept_deg;
 		o->fo.groups = o->groups;
 	} else if (nfit) {
-		fprintf(stderr, PROG ": -%c applies to the fit mode only (-F)\n", nfit);
+		fprintf(stderr, PROG ": -%c applies to the fit mode only (-F)%s\n", nfit,
+		        nfit == 'k' ? " (the band's half-width, once -k, is -D)" : "");
 		usage(stderr); return 2;
 	}
 	if (!o->fit && (o->ref || o->table10) && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
@@ -309,7 +333,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		usage(stderr); return 2;
 	}
 	{
-		const char *outs[3] = { o->out, o->band, o->curves_out }, opt[3] = { 'o', 'b', 'c' };
+		const char *outs[3] = { o->out, o->band, o->curves_out }, opt[3] = { 'o', 'b', 'Q' };
 		int a, b;
 		for (a = 0; a < 3; a++)
 			for (b = a + 1; b < 3; b++)
@@ -319,7 +343,7 @@ static int parse(int argc, char **argv, struct opts *o)
 				}
 	}
 	if (!o->ref && !o->table10 && o->band) {
-		fprintf(stderr, PROG ": -b needs a reference (-r); without one the band goes to stdout or -o\n");
+		fprintf(stderr, PROG ": -b needs a reference (-f); without one the band goes to stdout or -o\n");
 		usage(stderr); return 2;
 	}
 	return 0;
@@ -911,7 +935,7 @@ static int write_excitation(const struct opts *o, const msk_model *m, const msk_
 		}
 	for (j = 0; j < ncol; j++) if (!labels[j]) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	if (!(wr = msk_wr_new(af.fp, msk_table_format_for_name(o->out), ncol, (const char *const *)labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -r %s -C %g -S %g -K %d -B %g -n %d -G %d -s %d -R %lu: muscle excitations "
+	snprintf(line, sizeof line, "gaitfit (msk " MSK_VERSION ") -F -m %s -f %s -Y %g -k %g -K %d -B %g -n %d -G %d -s %d -S %lu: muscle excitations "
 	         "fitted so that the %s leg (pelvis welded to the ground) tracks the reference; rows at the reference's "
 	         "frames (1 %% of the cycle), linear in time between rows", o->model, o->ref ? o->ref : o->table10, T, o->fo.step, o->fo.nodes,
 	         o->fo.bound, o->fo.maxeval, o->fo.global, o->fo.starts, o->fo.seed,
@@ -956,7 +980,7 @@ out:
 	return ret;
 }
 
-/* -F -c FILE: the fitted simulation's angles all[j NP + f] in deg, into cf
+/* -F -Q FILE: the fitted simulation's angles all[j NP + f] in deg, into cf
  * (open on o->curves_out; the caller commits it); 0 or 1 */
 static int write_fit_angles(const struct opts *o, char **joint, int nj, const double *all, msk_afile *cfp)
 {
@@ -976,7 +1000,7 @@ static int write_fit_angles(const struct opts *o, char **joint, int nj, const do
 		if (!(clab[j] = strdup(b))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	}
 	if (!(wr = msk_wr_new(cf.fp, msk_table_format_for_name(o->curves_out), nj + 1, (const char *const *)clab, 1))) {
-		fprintf(stderr, PROG ": cannot set up the -c table (a joint named twice in -j?)\n");
+		fprintf(stderr, PROG ": cannot set up the -Q table (a joint named twice in -j?)\n");
 		goto out;
 	}
 	snprintf(line, sizeof line, "gaitfit -F: the fitted simulation's joint angles, 0..100 %% of the %g s cycle", o->fo.cycle);
@@ -1085,7 +1109,7 @@ static int fit_main(struct opts *o, char **joint, int nj, const double *hs_ref, 
 	}
 	/* report */
 	for (f = 0; f < NP; f++) phase[f] = 100.0 * f / (NP - 1);
-	snprintf(what, sizeof what, "## gaitfit -F -r %s: the fitted simulation (msk forward dynamics, pelvis fixed, %s) "
+	snprintf(what, sizeof what, "## gaitfit -F -f %s: the fitted simulation (msk forward dynamics, pelvis fixed, %s) "
 	         "against the reference, 0..100 %% cycle (101 points); excitations in %s",
 	         ref.file, rc ? "NOT converged" : "converged", o->out);
 	if (write_report(stdout, o, joint, nj, &ref, all, 1, NP, phase, what)) goto out;
@@ -1188,7 +1212,7 @@ static int walk_excitation(const char *path, const msk_track_res *r, double step
 	*opened = 1;
 	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), nu + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	msk_wr_comment(w, "gaitfit -W: fitted excitations of the whole cycle (computed muscle control, lib/track.c); "
-	               "re-run: simulate -m MODEL -F -r -f -G FLOOR this.tsv (MODEL: the model gaitfit -M wrote, FLOOR: a level floor at y = 0)");
+	               "re-run: simulate -m MODEL -F -T -f -G FLOOR this.tsv (MODEL: the model gaitfit -J wrote, FLOOR: a level floor at y = 0)");
 	if (state) msk_wr_comment(w, state);
 	row[0] = r->t[0];
 	for (k = 0; k < nu; k++) row[k + 1] = idx[k] < 512 ? r->u0[idx[k]] : 0;
@@ -1490,7 +1514,7 @@ int main(int argc, char **argv)
 		if (write_band(out, o.out, &o, joint, nj, all, ncyc, o.nsim)) goto out;
 	} else {
 		char what[1400];
-		snprintf(what, sizeof what, "## gaitfit -r %s: %d simulated cycle%s from %d table%s, %s", ref.file, ncyc,
+		snprintf(what, sizeof what, "## gaitfit -f %s: %d simulated cycle%s from %d table%s, %s", ref.file, ncyc,
 		         ncyc == 1 ? "" : "s", o.nsim, o.nsim == 1 ? "" : "s",
 		         sim[0].cyc ? "normalised to 0..100 % cycle (101 points)" : "compared row by row");
 		if (write_report(out, &o, joint, nj, &ref, all, ncyc, n, phase, what)) goto out;

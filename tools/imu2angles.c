@@ -3,7 +3,7 @@
  * imu2angles -- inertial sensors to joint angles of the model.
  *
  *   imu2angles [-m MODEL] [-s T0:T1] [-p C=V,..] [-b BETA] [-z ZETA] [-H SENSOR:AXIS]
- *              [-w UP] [-S SIDE] [-n] [-e SENSOR] [-t END] [-l URL [-c CHAN] [-W SEC]]
+ *              [-w UP | -O X,Y,Z] [-x r|l] [-n] [-e SENSOR] [-t END] [-l URL [-c CHAN] [-W SEC]]
  *              [-P URL] [-L URL [-C CHAN]] [-o FILE] [-u] [FILE]
  *
  * Input: per-sensor orientation quaternions (<s>.qw <s>.qx <s>.qy <s>.qz),
@@ -39,7 +39,7 @@ struct opts {
 	const char *lcm_in, *chan, *chan_out, *lcm_pub;
 	const char *calfile;   /* -S: calibration orientations (OpenSense placement .sto) */
 	double beta, zeta, tend, idle;
-	double rot[3];         /* -R: sensor-to-model rotation, space-fixed XYZ, rad */
+	double rot[3];         /* -O: sensor-to-model rotation, space-fixed XYZ, rad */
 	char side;
 	int norm, flush, verbose, has_rot, unbounded;
 };
@@ -47,7 +47,7 @@ struct opts {
 static void usage(FILE *fp)
 {
 	fputs("usage: imu2angles [-m MODEL] [-s T0:T1 | -S FILE] [-p C=V,..] [-b BETA] [-z ZETA] [-H SENSOR:AXIS]\n"
-	      "                  [-w UP | -R X,Y,Z] [-d r|l] [-U] [-n] [-e SENSOR] [-t END] [-l URL [-c CHAN] [-W SEC]]\n"
+	      "                  [-w UP | -O X,Y,Z] [-x r|l] [-U] [-n] [-e SENSOR] [-t END] [-l URL [-c CHAN] [-W SEC]]\n"
 	      "                  [-P URL] [-L URL [-C CHAN]] [-o FILE] [-u] [FILE]\n", fp);
 }
 
@@ -66,12 +66,12 @@ static void help(void)
 	      "  -H S:AXIS   sensor S's axis (x, -x, y, -y, z, -z) points forward at calibration\n"
 	      "              [the pelvis sensor, else the first sensor: x]\n"
 	      "  -w UP       the sensors' world up axis: z, y, -z, -y [z]\n"
-	      "  -R X,Y,Z    sensor-to-model rotation as OpenSense's sensor_to_opensim_rotations\n"
+	      "  -O X,Y,Z    sensor-to-model rotation (orientation) as OpenSense's sensor_to_opensim_rotations\n"
 	      "              (space-fixed XYZ Euler angles, rad; e.g. -1.5708,0,0), instead of -w\n"
-	      "  -d r|l      side of sensor names without _r/_l (thigh, shank, foot) [r]\n"
+	      "  -x r|l      side of sensor names without _r/_l (thigh, shank, foot) [r] (was -d)\n"
 	      "  -U          unbounded: let angles leave the model's coordinate ranges [bounded]\n"
 	      "  -n          gait-cycle normalise: 101 rows per cycle between heel strikes\n"
-	      "  -e SENSOR   sensor for heel strikes [the tibia sensor of side -S]\n"
+	      "  -e SENSOR   sensor for heel strikes [the tibia sensor of side -x]\n"
 	      "  -t END      stop after the sample at END s [the end of the input]\n"
 	      "  -l URL      read msk_imu_t messages from LCM instead of FILE (file://LOG reads\n"
 	      "              a log as fast as it can unless the URL gives speed=)\n"
@@ -84,7 +84,7 @@ static void help(void)
 	      "  -o FILE     write to FILE (atomically; .mot/.sto: OpenSim, inDegrees=yes) [stdout]\n"
 	      "  -u          flush every row;  -v  verbose;  -h  help;  -V  version\n\n"
 	      "examples:\n  imu2angles -s 0:2 -n walk_imu.tsv > cycles.tsv\n"
-	      "  imu2angles -S placement_orientations.sto -H torso_imu:z -R -1.5708,0,0 walking_orientations.sto\n"
+	      "  imu2angles -S placement_orientations.sto -H torso_imu:z -O -1.5708,0,0 walking_orientations.sto\n"
 	      "  imu2angles -s 0:2 -l file://walk.lcmlog > angles.tsv\n", stdout);
 }
 
@@ -104,7 +104,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->chan_out = "MSK_STATE";
 	o->tend = NAN;
 	o->idle = 2;
-	while ((ch = getopt(argc, argv, "m:s:S:p:b:z:H:w:R:d:Une:t:l:c:W:P:L:C:o:uvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:s:S:p:b:z:H:w:O:R:x:d:Une:t:l:c:W:P:L:C:o:uvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 's': o->win = optarg; break;
@@ -121,21 +121,25 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'H': o->heading = optarg; break;
 		case 'w': o->up = optarg; break;
 		case 'S': o->calfile = optarg; break;
-		case 'd':
+		case 'd': tool_old_letter('d', 'x', "-d is the output step in msk's tools");
+			/* fall through */
+		case 'x':
 			if (strcmp(optarg, "r") && strcmp(optarg, "l")) {
-				fprintf(stderr, PROG ": -d: expected r or l\n"); usage(stderr); return 2;
+				fprintf(stderr, PROG ": -x: expected r or l\n"); usage(stderr); return 2;
 			}
 			o->side = optarg[0];
 			break;
 		case 'U': o->unbounded = 1; break;
-		case 'R': {
+		case 'R': tool_old_letter('R', 'O', "-R paces to the clock in msk's tools");
+			/* fall through */
+		case 'O': {
 			const char *p = optarg;
 			int k;
 			for (k = 0; k < 3; k++) {
 				errno = 0;
 				o->rot[k] = strtod(p, &end);
 				if (end == p || errno || !isfinite(o->rot[k]) || (k < 2 && *end != ',' && *end != ' ') || (k == 2 && *end)) {
-					fprintf(stderr, PROG ": -R: expected three angles X,Y,Z in rad, found '%s'\n", optarg);
+					fprintf(stderr, PROG ": -O: expected three angles X,Y,Z in rad, found '%s'\n", optarg);
 					usage(stderr);
 					return 2;
 				}
@@ -704,7 +708,7 @@ heading:
 			return 1;
 		}
 	}
-	if (o->has_rot) {              /* -R: OpenSense's sensor_to_opensim_rotations */
+	if (o->has_rot) {              /* -O: OpenSense's sensor_to_opensim_rotations */
 		double S[9];
 		msk_rot_space_xyz(o->rot, S);
 		msk_imu_heading_from(qs + 4 * hs, fwd, S, Wg);
@@ -716,7 +720,7 @@ heading:
 	return 0;
 }
 
-/* the sensor for heel strikes (-e, or the tibia sensor of side -d); -1 for
+/* the sensor for heel strikes (-e, or the tibia sensor of side -x); -1 for
  * none, -2 (message printed) when -n needs one and there is none */
 static int event_sensor(const struct opts *o, const msk_model *m, const msk_imu *im, int ns)
 {

@@ -3,7 +3,7 @@
  * invdyn -- net joint moments and powers from a motion and its ground
  * reactions (inverse dynamics), and what an actuator must deliver (-S).
  *
- *   invdyn [-m MODEL] [-x LOADS.xml [-d DATA] | -g GRF [-G MAP]] [-f HZ]
+ *   invdyn [-m MODEL] [-x LOADS.xml [-D DATA] | -y GRF [-G MAP]] [-f HZ]
  *          [-t T0:T1] [-X LIST] [-p C=V,...] [-W] [-n] [-S [-a FRAC] [-B KG]
  *          [-O FILE]] [-o FILE] [-q] [-v] [MOTION]
  *
@@ -30,7 +30,7 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: invdyn [-m MODEL] [-x LOADS.xml [-d DATA] | -g GRF [-G MAP]] [-f HZ] [-t T0:T1]\n"
+	fputs("usage: invdyn [-m MODEL] [-x LOADS.xml [-D DATA] | -y GRF [-G MAP]] [-f HZ] [-t T0:T1]\n"
 	      "              [-X LIST] [-p C=V,...] [-W] [-n] [-S [-a FRAC] [-B KG] [-O FILE]] [-o FILE]\n"
 	      "              [-q] [-v] [MOTION]\n", fp);
 }
@@ -46,9 +46,10 @@ static void help(void)
 	      "  MOTION     kinematics: .mot/.sto (OpenSim 3 or 4 columns) or TSV [stdin]\n"
 	      "  -m MODEL   model name, .msk file, table folder or .osim file [default]\n"
 	      "  -x FILE    OpenSim ExternalLoads XML (its <datafile> beside it)\n"
-	      "  -d FILE    the loads' data file instead of the XML's <datafile>\n"
-	      "  -g FILE    plain table of foot forces (<prefix>ground_force_vx.. in ground)\n"
-	      "  -G MAP     prefix to body for -g: PREFIX=BODY,... ('-' = no prefix) [r_, '' -> calcn_r; l_, 1_ -> calcn_l]\n"
+	      "  -D FILE    the loads' data file instead of the XML's <datafile> (was -d)\n"
+	      "  -y GRF     ground reactions: a plain table of foot forces (<prefix>ground_force_vx..\n"
+	      "             in ground) (was -g)\n"
+	      "  -G MAP     prefix to body for -y: PREFIX=BODY,... ('-' = no prefix) [r_, '' -> calcn_r; l_, 1_ -> calcn_l]\n"
 	      "  -f HZ      low-pass cut-off of the coordinates, Hz; -1: none [6]\n"
 	      "  -t T0:T1   time range, s [the whole motion]\n"
 	      "  -X LIST    negate these coordinates of the motion (gait2392's knee_angle on the default model)\n"
@@ -74,12 +75,16 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->fc = 6;
 	o->t0 = 1; o->t1 = 0;
 	o->frac = 1;
-	while ((ch = getopt(argc, argv, "m:x:d:g:G:f:t:X:p:WnSa:B:O:o:qvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:x:D:d:y:g:G:f:t:X:p:WnSa:B:O:o:qvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'x': o->xml = optarg; break;
-		case 'd': o->data = optarg; break;
-		case 'g': o->grf = optarg; break;
+		case 'd': tool_old_letter('d', 'D', "-d is the output step in msk's tools");
+			/* fall through */
+		case 'D': o->data = optarg; break;
+		case 'g': tool_old_letter('g', 'y', "-g is a muscle group in msk's tools");
+			/* fall through */
+		case 'y': o->grf = optarg; break;
 		case 'G': o->gmap = optarg; break;
 		case 'f': if (tool_num("-f", optarg, -1e300, 1e300, &o->fc)) { usage(stderr); return 2; }
 			if (o->fc == 0) { fprintf(stderr, PROG ": -f: a cut-off > 0 Hz, or -1 for none\n"); usage(stderr); return 2; }
@@ -113,9 +118,9 @@ static int parse(int argc, char **argv, struct opts *o)
 	}
 	if (optind < argc) o->motion = argv[optind++];
 	if (optind != argc) { usage(stderr); return 2; }
-	if (o->xml && o->grf) { fprintf(stderr, PROG ": -x and -g exclude each other\n"); usage(stderr); return 2; }
-	if (o->data && !o->xml) { fprintf(stderr, PROG ": -d goes with -x\n"); usage(stderr); return 2; }
-	if (o->gmap && !o->grf) { fprintf(stderr, PROG ": -G goes with -g\n"); usage(stderr); return 2; }
+	if (o->xml && o->grf) { fprintf(stderr, PROG ": -x and -y exclude each other\n"); usage(stderr); return 2; }
+	if (o->data && !o->xml) { fprintf(stderr, PROG ": -D goes with -x\n"); usage(stderr); return 2; }
+	if (o->gmap && !o->grf) { fprintf(stderr, PROG ": -G goes with -y\n"); usage(stderr); return 2; }
 	if (!o->size && (o->frac != 1 || o->bmass > 0 || o->opfile)) { fprintf(stderr, PROG ": -a, -B and -O go with -S\n"); usage(stderr); return 2; }
 	if (o->bmass > 0 && o->per_kg) { fprintf(stderr, PROG ": -B and -n exclude each other\n"); usage(stderr); return 2; }
 	return 0;
@@ -379,7 +384,7 @@ int main(int argc, char **argv)
 		goto out;
 	}
 	snprintf(prov, sizeof prov, "invdyn -m %s%s%s%s%s -f %g%s%s: %s, recursive Newton-Euler, coordinates %s, quintic spline; %s %s",
-	         o.model, o.xml ? " -x " : o.grf ? " -g " : "", o.xml ? o.xml : o.grf ? o.grf : "",
+	         o.model, o.xml ? " -x " : o.grf ? " -y " : "", o.xml ? o.xml : o.grf ? o.grf : "",
 	         o.neg ? " -X " : "", o.neg ? o.neg : "", o.fc, o.weld ? " -W" : "", o.per_kg ? " -n" : "",
 	         o.motion ? o.motion : "<stdin>", o.fc > 0 ? "low-pass filtered (3rd-order Butterworth, forward and backward)" : "not filtered",
 	         o.weld ? "root as in the model" : "free root", L ? "with external loads" : "without external loads");

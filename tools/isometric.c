@@ -3,7 +3,7 @@
  * isometric -- maximum isometric joint moment versus joint angle for a muscle
  * group (or a list of muscles) at a given activation and posture.
  *
- *   isometric [-m MODEL] [-c COORD] [-r LO:HI:STEP] [-g GROUP | -M LIST]
+ *   isometric [-m MODEL] [-j COORD] [-r LO:HI:STEP] [-g GROUP | -M LIST]
  *             [-a ACT] [-p C=V,...] [-o FILE] [-u] [-v]
  *
  * At every angle: static fibre-tendon equilibrium of each MTU at its path
@@ -37,7 +37,7 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: isometric [-m MODEL] [-c COORD] [-r LO:HI:STEP] [-g GROUP | -M LIST] [-a ACT]\n"
+	fputs("usage: isometric [-m MODEL] [-j COORD] [-r LO:HI:STEP] [-g GROUP | -M LIST] [-a ACT]\n"
 	      "                 [-p C=V,...] [-o FILE] [-u] [-v]\n", fp);
 }
 
@@ -50,7 +50,7 @@ static void help(void)
 	      "turn the joint towards the coordinate's positive direction (flexion, dorsiflexion,\n"
 	      "adduction).\n\n"
 	      "  -m MODEL   model name, .msk file, table folder or .osim file [default]\n"
-	      "  -c COORD   coordinate to sweep [the group's joint: knee-* -> knee_angle_r, ...]\n"
+	      "  -j COORD   coordinate to sweep [the group's joint: knee-* -> knee_angle_r, ...] (was -c)\n"
 	      "  -r L:H:S   range and step, degrees [the coordinate's range, 1]\n"
 	      "             a range beyond the coordinate's limits is clipped to them, with a warning\n"
 	      "  -g GROUP   muscle group (Table 7): hip-flexion, knee-flexion_r, ankle-plantarflexion_l ...\n"
@@ -71,10 +71,12 @@ static int parse(int argc, char **argv, struct opts *o)
 	memset(o, 0, sizeof *o);
 	o->model = "default";
 	o->act = 1;
-	while ((ch = getopt(argc, argv, "m:c:r:g:M:a:p:o:uvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:j:c:r:g:M:a:p:o:uvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
-		case 'c': o->coord = optarg; break;
+		case 'c': tool_old_letter('c', 'j', "-c is an LCM channel in msk's tools");
+			/* fall through */
+		case 'j': o->coord = optarg; break;
 		case 'r': o->range = optarg; break;
 		case 'g': o->group = optarg; break;
 		case 'M': o->list = optarg; break;
@@ -101,7 +103,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	if (optind != argc) { usage(stderr); return 2; }
 	if (o->group && o->list) { fprintf(stderr, PROG ": -g and -M exclude each other\n"); usage(stderr); return 2; }
 	if (!o->coord && !o->group) {
-		fprintf(stderr, PROG ": -c COORD or -g GROUP is required\n");
+		fprintf(stderr, PROG ": -j COORD or -g GROUP is required\n");
 		usage(stderr);
 		return 2;
 	}
@@ -183,7 +185,7 @@ static int group_coord(const msk_model *m, const char *gname)
 }
 
 
-/* the muscles (-g, -M) and the coordinate (-c, or the group's joint) to
+/* the muscles (-g, -M) and the coordinate (-j, or the group's joint) to
  * sweep; 0, or 1 with the message printed */
 static int select_work(const struct opts *o, const msk_model *m, int **mus, int *nm, int *skipped, int *c, int *g)
 {
@@ -205,7 +207,7 @@ static int select_work(const struct opts *o, const msk_model *m, int **mus, int 
 			return 1;
 		}
 	} else if ((*c = group_coord(m, m->group[*g].name)) < 0) {
-		fprintf(stderr, PROG ": group '%s' names no joint I know: give -c COORD\n", m->group[*g].name);
+		fprintf(stderr, PROG ": group '%s' names no joint I know: give -j COORD\n", m->group[*g].name);
 		return 1;
 	}
 	cc = &m->coord[*c];
@@ -297,7 +299,7 @@ int main(int argc, char **argv)
 		goto out;
 	}
 	msk_wr_flush_each(w, o.flush);
-	n = snprintf(buf, sizeof buf, "isometric -m %s -c %s -r %g:%g:%g -a %g", o.model, cc->name, lo, lo + (nk - 1) * st, st, o.act);
+	n = snprintf(buf, sizeof buf, "isometric -m %s -j %s -r %g:%g:%g -a %g", o.model, cc->name, lo, lo + (nk - 1) * st, st, o.act);
 	if (o.group && n < (int)sizeof buf) n += snprintf(buf + n, sizeof buf - (size_t)n, " -g %s", m->group[g].name);
 	if (o.pose && n < (int)sizeof buf) snprintf(buf + n, sizeof buf - (size_t)n, " -p %s", o.pose);
 	msk_wr_comment(w, buf);

@@ -2,7 +2,7 @@
 /*
  * markerik -- joint angles from marker trajectories (inverse kinematics).
  *
- *   markerik [-m MODEL] [-s SETUP.xml] [-k TASKS.xml] [-r T0:T1] [-o OUT]
+ *   markerik [-m MODEL] [-s SETUP.xml] [-K TASKS.xml] [-t T0:T1] [-o OUT]
  *            [-e ERRORS.tsv] [-n ITER] [-a] [-u] [-q] [-v] [FILE.trc]
  *
  * Per frame, the weighted least squares of OpenSim's IK (marker tasks,
@@ -30,7 +30,7 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: markerik [-m MODEL] [-s SETUP.xml] [-k TASKS.xml] [-r T0:T1] [-o OUT]\n"
+	fputs("usage: markerik [-m MODEL] [-s SETUP.xml] [-K TASKS.xml] [-t T0:T1] [-o OUT]\n"
 	      "                [-e ERRORS.tsv] [-i MOTION] [-n ITER] [-F] [-a] [-u] [-q] [-v] [FILE.trc]\n"
 	      "       markerik -G MOTION [-m MODEL] [-F] [-o OUT.trc]\n", fp);
 }
@@ -47,9 +47,9 @@ static void help(void)
 	      "             [the set-up's model_file, else default]\n"
 	      "  -s FILE    OpenSim InverseKinematicsTool set-up (.xml): IKTaskSet, time_range,\n"
 	      "             marker_file, output_motion_file (paths relative to the set-up)\n"
-	      "  -k FILE    IKTaskSet file (as OpenSim's Tasks_IK.xml); replaces the set-up's tasks\n"
+	      "  -K FILE    IKTaskSet file (as OpenSim's Tasks_IK.xml); replaces the set-up's tasks\n"
 	      "             [no set-up, no tasks: every model marker, weight 1]\n"
-	      "  -r T0:T1   time range, s [the set-up's, else the whole file]\n"
+	      "  -t T0:T1   time range, s [the set-up's, else the whole file] (was -r)\n"
 	      "  -o FILE    output: .mot/.sto (OpenSim, degrees) or TSV [the set-up's, else stdout]\n"
 	      "  -e FILE    marker errors per frame (TSV: time, rms, max, worst marker, flags)\n"
 	      "  -i MOTION  start each frame from this motion's pose (nearest time) instead of\n"
@@ -74,12 +74,16 @@ static int parse(int argc, char **argv, struct opts *o)
 	char *end;
 	memset(o, 0, sizeof *o);
 	o->maxit = 100;
-	while ((ch = getopt(argc, argv, "m:s:k:r:o:e:n:i:G:FauqvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:s:K:k:t:r:o:e:n:i:G:FauqvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 's': o->setup = optarg; break;
-		case 'k': o->tasks = optarg; break;
-		case 'r': o->range = optarg; break;
+		case 'k': tool_old_letter('k', 'K', "-k is the integration step in msk's tools");
+			/* fall through */
+		case 'K': o->tasks = optarg; break;
+		case 'r': tool_old_letter('r', 't', "-r is a coordinate range in msk's tools");
+			/* fall through */
+		case 't': o->range = optarg; break;
 		case 'o': o->out = optarg; break;
 		case 'e': o->errfile = optarg; break;
 		case 'i': o->init = optarg; break;
@@ -209,7 +213,7 @@ int main(int argc, char **argv)
 	if (o.range) {
 		double step;
 		if (msk_cli_range(o.range, &t0, &t1, &step) || !(t1 >= t0)) {
-			fprintf(stderr, PROG ": -r: time range must be T0:T1 with T0 <= T1, not '%s'\n", o.range);
+			fprintf(stderr, PROG ": -t: time range must be T0:T1 with T0 <= T1, not '%s'\n", o.range);
 			usage(stderr);
 			status = 2;
 			goto done;

@@ -6,7 +6,7 @@
  *   mkmodel [-qsc] [-o out.msk] [DIR | NAME]
  *   mkmodel -i model.osim [-qsc] [-o out.msk]
  *   mkmodel -x out.osim [DIR | NAME | FILE.msk | -i model.osim]
- *   mkmodel -P SD[:SD:SD] [-R SEED] ... (Monte Carlo: perturbed F0, lopt, lts)
+ *   mkmodel -P SD[:SD:SD] [-S SEED] ... (Monte Carlo: perturbed F0, lopt, lts)
  */
 #include "msk.h"
 
@@ -25,19 +25,19 @@ struct opts {
 	const char *osim;     /* -i: import this OpenSim file */
 	const char *xosim;    /* -x: export to this OpenSim 4 file */
 	int summary;          /* -s */
-	int check_only;       /* -c */
+	int check_only;       /* -n */
 	int quiet;            /* -q */
 	int verbose;          /* -v */
 	int perturb;          /* -P given */
-	msk_perturb pert;     /* -P SDs, -R seed [1] */
-	int seed_given;       /* -R given */
+	msk_perturb pert;     /* -P SDs, -S seed [1] */
+	int seed_given;       /* -S given */
 	const char *dir;      /* operand */
 };
 
 static void usage(FILE *fp)
 {
-	fputs("usage: mkmodel [-cqsv] [-P SD[:SD:SD] [-R SEED]] [-o out.msk] [-x out.osim] [DIR|NAME|FILE.msk]\n"
-	      "       mkmodel -i model.osim [-cqsv] [-P SD[:SD:SD] [-R SEED]] [-o out.msk] [-x out.osim]\n", fp);
+	fputs("usage: mkmodel [-nqsv] [-P SD[:SD:SD] [-S SEED]] [-o out.msk] [-x out.osim] [DIR|NAME|FILE.msk]\n"
+	      "       mkmodel -i model.osim [-nqsv] [-P SD[:SD:SD] [-S SEED]] [-o out.msk] [-x out.osim]\n", fp);
 }
 
 static void help(void)
@@ -50,15 +50,15 @@ static void help(void)
 	      "  -x FILE   export the model as an OpenSim 4 model file (.osim, atomically);\n"
 	      "            what OpenSim cannot hold is listed on stderr [no export]\n"
 	      "  -s        print the model summary (TSV, one row per muscle) to stdout\n"
-	      "  -c        check only: write no model\n"
+	      "  -n        check only: write no model (was -c)\n"
 	      "  -P F:L:T  perturb every muscle's F0, lopt and lts by these relative SDs, each in\n"
 	      "            [0, 0.3] (one value: all three): factor 1 + SD z, z normal truncated to\n"
 	      "            |z| <= 3, one draw per muscle for both legs (mkmodel(1)) [no perturbation]\n"
-	      "  -R SEED   random seed of -P, 0..4294967295; the same seed, the same model [1]\n"
+	      "  -S SEED   random seed of -P, 0..4294967295; the same seed, the same model [1] (was -R)\n"
 	      "  -q        do not print warnings\n"
 	      "  -v        verbose: print what was read\n"
 	      "  -h        this help;  -V  version\n\n"
-	      "example:\n  mkmodel -o share/models/default.msk share/models/default && mkmodel -s -c default\n", stdout);
+	      "example:\n  mkmodel -o share/models/default.msk share/models/default && mkmodel -s -n default\n", stdout);
 }
 
 /* -P SD or SD:SD:SD (F0, lopt, lts); the range is the library's to check */
@@ -80,7 +80,7 @@ static int parse_sds(const char *s, msk_perturb *p)
 	return 0;
 }
 
-/* -R SEED: decimal digits only, 0..4294967295 (as gaitfit -R) */
+/* -S SEED: decimal digits only, 0..4294967295 (as gaitfit -S) */
 static int parse_seed(const char *s, unsigned long long *seed)
 {
 	unsigned long long v = 0;
@@ -99,7 +99,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	int ch;
 	memset(o, 0, sizeof *o);
 	o->pert.seed = 1;
-	while ((ch = getopt(argc, argv, "o:i:x:scqvP:R:hV")) != -1) {
+	while ((ch = getopt(argc, argv, "o:i:x:sncqvP:S:R:hV")) != -1) {
 		switch (ch) {
 		case 'P':
 			if (parse_sds(optarg, &o->pert)) {
@@ -107,9 +107,11 @@ static int parse(int argc, char **argv, struct opts *o)
 				usage(stderr); return 2;
 			}
 			o->perturb = 1; break;
-		case 'R':
+		case 'R': tool_old_letter('R', 'S', "-R paces to the clock in msk's tools");
+			/* fall through */
+		case 'S':
 			if (parse_seed(optarg, &o->pert.seed)) {
-				fprintf(stderr, PROG ": -R: '%s' is not a seed (an integer 0..4294967295)\n", optarg);
+				fprintf(stderr, PROG ": -S: '%s' is not a seed (an integer 0..4294967295)\n", optarg);
 				usage(stderr); return 2;
 			}
 			o->seed_given = 1; break;
@@ -117,7 +119,9 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'i': o->osim = optarg; break;
 		case 'x': o->xosim = optarg; break;
 		case 's': o->summary = 1; break;
-		case 'c': o->check_only = 1; break;
+		case 'c': tool_old_letter('c', 'n', "-c is an LCM channel in msk's tools");
+			/* fall through */
+		case 'n': o->check_only = 1; break;
 		case 'q': o->quiet = 1; break;
 		case 'v': o->verbose = 1; break;
 		case 'h': help();
@@ -127,7 +131,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		default: usage(stderr); return 2;
 		}
 	}
-	if (o->seed_given && !o->perturb) { fprintf(stderr, PROG ": -R needs -P (the SDs to draw with)\n"); usage(stderr); return 2; }
+	if (o->seed_given && !o->perturb) { fprintf(stderr, PROG ": -S needs -P (the SDs to draw with)\n"); usage(stderr); return 2; }
 	if (o->osim && optind < argc) { fprintf(stderr, PROG ": -i takes no table folder\n"); usage(stderr); return 2; }
 	if (!o->osim) {
 		if (optind + 1 != argc) { usage(stderr); return 2; }
@@ -279,7 +283,7 @@ int main(int argc, char **argv)
 		size_t k = strlen(m->source);
 		rc = msk_model_perturb(m, &o.pert, &warn, &err);
 		if (!rc && k < sizeof m->source)
-			snprintf(m->source + k, sizeof m->source - k, " (perturbed: -P %s:%s:%s -R %llu)",
+			snprintf(m->source + k, sizeof m->source - k, " (perturbed: -P %s:%s:%s -S %llu)",
 			         msk_num(o.pert.sd_f0).s, msk_num(o.pert.sd_lopt).s, msk_num(o.pert.sd_lts).s, o.pert.seed);
 	}
 	if (rc) {

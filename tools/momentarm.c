@@ -2,7 +2,7 @@
 /*
  * momentarm -- muscle moment arms (and MTU lengths) versus a joint coordinate.
  *
- *   momentarm [-m MODEL] -c COORD [-r LO:HI:STEP] [-M LIST] [-p C=V,...] [-L]
+ *   momentarm [-m MODEL] -j COORD [-r LO:HI:STEP] [-M LIST] [-p C=V,...] [-S]
  *   momentarm [-m MODEL] -A [-M LIST] [-p C=V,...]
  *
  * Moment arm r = -dL/dq by a fourth-order central difference on a lattice of
@@ -32,7 +32,7 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: momentarm [-m MODEL] -c COORD [-r LO:HI:STEP] [-M LIST] [-p C=V,...] [-LD] [-o FILE]\n"
+	fputs("usage: momentarm [-m MODEL] -j COORD [-r LO:HI:STEP] [-M LIST] [-p C=V,...] [-SD] [-o FILE]\n"
 	      "       momentarm [-m MODEL] -A [-M LIST] [-p C=V,...] [-o FILE]\n", fp);
 }
 
@@ -44,17 +44,17 @@ static void help(void)
 	      "except over OpenSim-style ellipsoid wraps), or -dL/dq with -D,\n"
 	      "the other coordinates held at their defaults or at the values of -p.\n\n"
 	      "  -m MODEL   model name, .msk file, table folder or .osim file [default]\n"
-	      "  -c COORD   coordinate to sweep (e.g. knee_angle_r)\n"
+	      "  -j COORD   coordinate to sweep (e.g. knee_angle_r) (was -c)\n"
 	      "  -r L:H:S   range and step, degrees (metres for translations) [the coordinate's range, 1]\n"
 	      "             a range beyond the coordinate's limits is clipped to them, with a warning\n"
 	      "  -M LIST    comma-separated muscles, ligaments or groups [every muscle crossing COORD]\n"
 	      "  -p C=V,..  hold coordinates C at V degrees (metres) [defaults]\n"
-	      "  -L         add MTU lengths [cm]\n"
+	      "  -S         add MTU lengths [cm] (was -L)\n"
 	      "  -D         moment arm = -dL/dq (difference of lengths, h = 0.5 deg)\n"
 	      "  -A         every muscle over every free coordinate it crosses (long table)\n"
 	      "  -o FILE    write to FILE (atomically; .mot/.sto, any case: OpenSim storage) [stdout]\n"
 	      "  -u         flush every row;  -v  verbose;  -h  help;  -V  version\n\n"
-	      "example:\n  momentarm -c knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r -p hip_flexion_r=70\n", stdout);
+	      "example:\n  momentarm -j knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r -p hip_flexion_r=70\n", stdout);
 }
 
 static int parse(int argc, char **argv, struct opts *o)
@@ -62,15 +62,19 @@ static int parse(int argc, char **argv, struct opts *o)
 	int ch;
 	memset(o, 0, sizeof *o);
 	o->model = "default";
-	while ((ch = getopt(argc, argv, "m:c:r:M:p:o:LADuvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:j:c:r:M:p:o:SLADuvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
-		case 'c': o->coord = optarg; break;
+		case 'c': tool_old_letter('c', 'j', "-c is an LCM channel in msk's tools");
+			/* fall through */
+		case 'j': o->coord = optarg; break;
 		case 'r': o->range = optarg; break;
 		case 'M': o->list = optarg; break;
 		case 'p': o->pose = optarg; break;
 		case 'o': o->out = optarg; break;
-		case 'L': o->lengths = 1; break;
+		case 'L': tool_old_letter('L', 'S', "-L publishes on LCM in msk's tools");
+			/* fall through */
+		case 'S': o->lengths = 1; break;
 		case 'A': o->all = 1; break;
 		case 'D': o->dl = 1; break;
 		case 'u': o->flush = 1; break;
@@ -83,12 +87,12 @@ static int parse(int argc, char **argv, struct opts *o)
 		}
 	}
 	if (optind != argc) { usage(stderr); return 2; }
-	if (!o->all && !o->coord) { fprintf(stderr, PROG ": -c COORD (or -A) is required\n"); usage(stderr); return 2; }
+	if (!o->all && !o->coord) { fprintf(stderr, PROG ": -j COORD (or -A) is required\n"); usage(stderr); return 2; }
 	if (o->all && (o->lengths || o->dl)) {
-		fprintf(stderr, PROG ": -A takes no %s (-L and -D are for one coordinate's sweep, -c)\n", o->lengths ? "-L" : "-D");
+		fprintf(stderr, PROG ": -A takes no %s (-S and -D are for one coordinate's sweep, -j)\n", o->lengths ? "-S" : "-D");
 		usage(stderr); return 2;
 	}
-	if (o->all && (o->coord || o->range)) { fprintf(stderr, PROG ": -A takes no -c or -r\n"); usage(stderr); return 2; }
+	if (o->all && (o->coord || o->range)) { fprintf(stderr, PROG ": -A takes no -j or -r\n"); usage(stderr); return 2; }
 	if (o->all && msk_table_format_for_name(o->out) != MSK_FMT_TSV) {
 		fprintf(stderr, PROG ": -o %s: -A writes a long table with names, TSV only (not OpenSim .mot/.sto)\n", o->out);
 		usage(stderr);
@@ -256,12 +260,12 @@ struct run {
 	const struct opts *o;
 	const msk_model *m;
 	const double *q;      /* the pose the other coordinates are held at */
-	elem *e;              /* -M elements (or, in the sweep, those crossing -c) */
+	elem *e;              /* -M elements (or, in the sweep, those crossing -j) */
 	int ne;
 	FILE *out;
 };
 
-/* -c COORD: one coordinate swept over -r; a wide table through msk_wr (TSV,
+/* -j COORD: one coordinate swept over -r; a wide table through msk_wr (TSV,
  * or OpenSim storage for a .mot/.sto -o).  Returns the exit status. */
 static int sweep_main(struct run *x)
 {
@@ -320,7 +324,7 @@ static int sweep_main(struct run *x)
 		goto out;
 	}
 	msk_wr_flush_each(w, o->flush);
-	snprintf(line, sizeof line, "momentarm -m %s -c %s -r %g:%g:%g", o->model, cc->name, lo, lo + (nk - 1) * st, st);
+	snprintf(line, sizeof line, "momentarm -m %s -j %s -r %g:%g:%g", o->model, cc->name, lo, lo + (nk - 1) * st, st);
 	msk_wr_comment(w, line);
 	if (o->dl)
 		snprintf(line, sizeof line, "moment arm r = -dL/dq in cm%s, fourth-order central difference, h = 0.5 %s",

@@ -7,7 +7,7 @@
  *   mskview [-m MODEL] [-o FILE.html] [MOTION]
  *   mskview [-m MODEL] -i FRAME [-W WxH] -o FILE.png [MOTION]
  *   mskview [-m MODEL] -b BODIES [MOTION]
- *   mskview [-m MODEL] -l URL [-c CHAN] [-a ADDR] [-P PORT] [-r HZ] [-t S]
+ *   mskview [-m MODEL] -l URL [-c CHAN] [-a ADDR] [-P PORT] [-f HZ] [-Z SEC]
  *
  * Every position in the page comes from lib/view.c (msk_kin_poses,
  * msk_path_eval: the code simulate uses).
@@ -46,7 +46,7 @@ static void usage(FILE *fp)
 	fputs("usage: mskview [-m MODEL] [-G SCENE] [-F] [-o FILE.html] [MOTION]\n"
 	      "       mskview [-m MODEL] -i FRAME [-W WxH] -o FILE.png [MOTION]\n"
 	      "       mskview [-m MODEL] -b BODY,... [MOTION]\n"
-	      "       mskview [-m MODEL] -l URL [-c CHAN] [-a ADDR] [-P PORT] [-r HZ] [-t S] [-G SCENE]\n", fp);
+	      "       mskview [-m MODEL] -l URL [-c CHAN] [-a ADDR] [-P PORT] [-f HZ] [-Z SEC] [-G SCENE]\n", fp);
 }
 
 static void help(void)
@@ -71,8 +71,8 @@ static void help(void)
 	      "  -c CHAN    LCM channel [MSK_STATE]\n"
 	      "  -a ADDR    live: address to serve on [127.0.0.1]\n"
 	      "  -P PORT    live: port [8765]\n"
-	      "  -r HZ      live: display rate, states beyond it are thinned [60]\n"
-	      "  -t S       live: stop S seconds after the input ended (0: at once) [-1: keep serving]\n"
+	      "  -f HZ      live: display rate, states beyond it are thinned [60] (was -r)\n"
+	      "  -Z SEC     live: stop SEC wall-clock seconds after the input ended (0: at once) [-1: keep serving] (was -t)\n"
 	      "  -q quiet;  -v verbose;  -h help;  -V version\n\n"
 	      "environment: MSK_THREE_JS (three.min.js), MSK_CHROMIUM (the browser for -i)\n\n"
 	      "example (the paper's Fig. 15 run, its page and its final posture):\n"
@@ -101,7 +101,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->linger = -1;
 	o->frame = -2;
 	o->width = 1000; o->height = 800;
-	while ((ch = getopt(argc, argv, "m:o:i:W:b:T:G:Fl:c:a:P:r:t:qvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:o:i:W:b:T:G:Fl:c:a:P:f:r:Z:t:qvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 'o': o->out = optarg; break;
@@ -123,8 +123,12 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'a': o->addr = optarg; break;
 		case 'P': if (tool_num("-P", optarg, 1, 65535, &v) || v != floor(v)) { usage(stderr); return 2; }
 			o->port = (int)v; break;
-		case 'r': if (tool_num("-r", optarg, 0.1, 1000, &o->rate)) { usage(stderr); return 2; } break;
-		case 't': if (tool_num("-t", optarg, -1, 1e6, &o->linger)) { usage(stderr); return 2; } break;
+		case 'r': tool_old_letter('r', 'f', "-r is a coordinate range in msk's tools");
+			/* fall through */
+		case 'f': if (tool_num("-f", optarg, 0.1, 1000, &o->rate)) { usage(stderr); return 2; } break;
+		case 't': tool_old_letter('t', 'Z', "-t is the end time in msk's tools");
+			/* fall through */
+		case 'Z': if (tool_num("-Z", optarg, -1, 1e6, &o->linger)) { usage(stderr); return 2; } break;
 		case 'q': o->quiet = 1; break;
 		case 'v': o->verbose = 1; break;
 		case 'h': help(); exit(0);

@@ -2,8 +2,8 @@
 /*
  * scalemodel -- a model scaled to a subject, markers placed on a static trial.
  *
- *   scalemodel [-m MODEL] [-s SETUP.xml] [-k MARKERS.xml] [-M MASS] [-d]
- *              [-S BODY=F[:FY:FZ],...] [-r T0:T1] [-R T0:T1] [-n]
+ *   scalemodel [-m MODEL] [-s SETUP.xml] [-K MARKERS.xml] [-B KG] [-U]
+ *              [-S BODY=F[:FY:FZ],...] [-t T0:T1] [-T T0:T1] [-n]
  *              [-f FACTORS.tsv] [-a] [-o OUT.msk] [-q] [-v] [STATIC.trc]
  *
  * OpenSim's ScaleTool: scale factors from marker-pair distances over the
@@ -31,8 +31,8 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: scalemodel [-m MODEL] [-s SETUP.xml] [-k MARKERS.xml] [-M MASS] [-d]\n"
-	      "                  [-S BODY=F[:FY:FZ],...] [-r T0:T1] [-R T0:T1] [-n] [-f FACTORS.tsv]\n"
+	fputs("usage: scalemodel [-m MODEL] [-s SETUP.xml] [-K MARKERS.xml] [-B KG] [-U]\n"
+	      "                  [-S BODY=F[:FY:FZ],...] [-t T0:T1] [-T T0:T1] [-n] [-f FACTORS.tsv]\n"
 	      "                  [-a] [-o OUT.msk|OUT.osim] [-q] [-v] [STATIC.trc]\n", fp);
 }
 
@@ -48,13 +48,13 @@ static void help(void)
 	      "measured places (the set-up's MarkerPlacer).\n\n"
 	      "  -m MODEL   generic model: name, .msk, table folder or .osim [set-up's, else default]\n"
 	      "  -s FILE    OpenSim ScaleTool set-up (.xml); paths relative to it\n"
-	      "  -k FILE    OpenSim <MarkerSet> file put on the model first [set-up's marker_set_file]\n"
-	      "  -M MASS    subject mass, kg [set-up's <mass>, else the model's]\n"
-	      "  -d         masses by volume change, then to MASS (do not preserve the mass\n"
+	      "  -K FILE    OpenSim <MarkerSet> file put on the model first [set-up's marker_set_file] (was -k)\n"
+	      "  -B KG      subject body mass, kg [set-up's <mass>, else the model's] (was -M)\n"
+	      "  -U         masses by volume change, then to KG (do not preserve the mass (was -d)\n"
 	      "             distribution) [set-up's preserve_mass_distribution, else preserve]\n"
 	      "  -S LIST    manual factors BODY=F or BODY=FX:FY:FZ, comma-separated, applied last\n"
-	      "  -r T0:T1   time range for the measurements, s [set-up's, else the whole trial]\n"
-	      "  -R T0:T1   time range for marker placement, s [set-up's, else the whole trial]\n"
+	      "  -t T0:T1   time range for the measurements, s [set-up's, else the whole trial] (was -r)\n"
+	      "  -T T0:T1   time range for marker placement, s [set-up's, else the whole trial] (was -R)\n"
 	      "  -n         no marker placement\n"
 	      "  -f FILE    write the scale factors and masses (TSV)\n"
 	      "  -a         allow placement tasks on markers the model lacks (listed, ignored)\n"
@@ -70,24 +70,34 @@ static int parse(int argc, char **argv, struct opts *o)
 	char *end;
 	memset(o, 0, sizeof *o);
 	o->mass = -1;
-	while ((ch = getopt(argc, argv, "m:s:k:M:dS:r:R:nf:ao:qvhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:s:K:k:B:M:UdS:t:r:T:R:nf:ao:qvhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 's': o->setup = optarg; break;
-		case 'k': o->markers = optarg; break;
-		case 'M':
+		case 'k': tool_old_letter('k', 'K', "-k is the integration step in msk's tools");
+			/* fall through */
+		case 'K': o->markers = optarg; break;
+		case 'M': tool_old_letter('M', 'B', "-M lists muscles in msk's tools");
+			/* fall through */
+		case 'B':
 			errno = 0;
 			o->mass = strtod(optarg, &end);
 			if (*end || end == optarg || !(o->mass > 0) || !isfinite(o->mass)) {
-				fprintf(stderr, PROG ": -M: mass must be a positive number of kg, not '%s'\n", optarg);
+				fprintf(stderr, PROG ": -B: mass must be a positive number of kg, not '%s'\n", optarg);
 				usage(stderr);
 				return 2;
 			}
 			break;
-		case 'd': o->volume = 1; break;
+		case 'd': tool_old_letter('d', 'U', "-d is the output step in msk's tools");
+			/* fall through */
+		case 'U': o->volume = 1; break;
 		case 'S': o->manual = optarg; break;
-		case 'r': o->range = optarg; break;
-		case 'R': o->prange = optarg; break;
+		case 'r': tool_old_letter('r', 't', "-r is a coordinate range in msk's tools");
+			/* fall through */
+		case 't': o->range = optarg; break;
+		case 'R': tool_old_letter('R', 'T', "-R paces to the clock in msk's tools");
+			/* fall through */
+		case 'T': o->prange = optarg; break;
 		case 'n': o->noplace = 1; break;
 		case 'f': o->factors = optarg; break;
 		case 'a': o->allow = 1; break;
@@ -159,8 +169,8 @@ int main(int argc, char **argv)
 	msk_prov_set(argc, argv);
 	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
-	if (o.range && (rc = range("-r", o.range, &t0, &t1))) return rc;
-	if (o.prange && (rc = range("-R", o.prange, &pt0, &pt1))) return rc;
+	if (o.range && (rc = range("-t", o.range, &t0, &t1))) return rc;
+	if (o.prange && (rc = range("-T", o.prange, &pt0, &pt1))) return rc;
 	if (o.setup && msk_scale_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }
 	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
 	else if (su && su->model_file[0]) tool_relpath(o.setup, su->model_file, mpath, sizeof mpath);

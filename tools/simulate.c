@@ -2,7 +2,7 @@
 /*
  * simulate -- muscle-driven forward dynamics of the model on ODE.
  *
- *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuvq] [-j DAMP]
+ *   fesgen ... | simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzTRPxfuvq] [-j DAMP]
  *                         [-p C=V,...] [-w C=V,...] [-K C,...] [-I FILE] [-s LIST] [-l URL] [-L URL]
  *                         [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]
  *
@@ -43,7 +43,7 @@ struct opts {
 
 static void usage(FILE *fp)
 {
-	fputs("usage: simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzrRPxfuv] [-j DAMP] [-p C=V,...]\n"
+	fputs("usage: simulate [-m MODEL] [-t END] [-k STEP] [-d DT] [-FzTRPxfuv] [-j DAMP] [-p C=V,...]\n"
 	      "                [-w C=V,...] [-K C,...] [-s LIST] [-l URL [-c CHAN]] [-L URL [-C CHAN]]\n"
 	      "                [-G SCENE] [-U TMAX[:WMAX[:PMAX]]] [-E URL] [-o FILE] [FILE]\n", fp);
 }
@@ -70,7 +70,7 @@ static void help(void)
 	fputs(
 	      "  -F         free pelvis (6 DoF body) [pelvis welded to ground]\n"
 	      "  -z         muscles missing from the input get zero excitation [error]\n"
-	      "  -r         rigid tendons [elastic tendons, fibre length as a state]\n"
+	      "  -T         rigid tendons [elastic tendons, fibre length as a state] (was -r)\n"
 	      "  -P         no passive joint moments [literature passive moments + damping]\n"
 	      "  -j DAMP    viscous damping of every free joint coordinate, N m s/rad\n"
 	      "             [table: 0.1, mtp 2]\n"
@@ -145,7 +145,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->damp = -1;
 	o->chan_in = "MSK_EXCITATION";
 	o->chan_out = "MSK_STATE";
-	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:I:s:l:c:L:C:o:G:U:E:FzrRPxfuvqhV")) != -1) {
+	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:I:s:l:c:L:C:o:G:U:E:FzTrRPxfuvqhV")) != -1) {
 		switch (ch) {
 		case 'm': o->model = optarg; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
@@ -180,7 +180,9 @@ static int parse(int argc, char **argv, struct opts *o)
 		}
 		case 'F': o->free_pelvis = 1; break;
 		case 'z': o->zero = 1; break;
-		case 'r': o->rigid = 1; break;
+		case 'r': tool_old_letter('r', 'T', "-r is a coordinate range in msk's tools");
+			/* fall through */
+		case 'T': o->rigid = 1; break;
 		case 'R': o->realtime = 1; break;
 		case 'u': o->flush = 1; break;
 		case 'v': o->verbose = 1; break;
@@ -820,7 +822,7 @@ int main(int argc, char **argv)
 		if (o.act && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -U %s", o.act);
 		if (o.lcm_tau && L < sizeof dj) snprintf(dj + L, sizeof dj - L, " -E %s", o.lcm_tau);
 		snprintf(c, sizeof prov, "simulate -m %s -k %g -d %g%s%s%s%s%s%s%s: ODE forward dynamics, %s tendons, pelvis %s, passive joint moments %s, muscle paths %s",
-		         o.model, o.step, o.dt, o.free_pelvis ? " -F" : "", o.rigid ? " -r" : "", o.zero ? " -z" : "",
+		         o.model, o.step, o.dt, o.free_pelvis ? " -F" : "", o.rigid ? " -T" : "", o.zero ? " -z" : "",
 		         o.no_passive ? " -P" : "", o.exact ? " -x" : "", o.fast ? " -f" : "", dj,
 		         o.rigid ? "rigid" : "elastic", o.free_pelvis ? "free" : "fixed", o.no_passive ? "off" : "on",
 		         o.exact ? "exact every step" : o.fast ? "fitted (lengths and moment arms), forces as joint torques" : "held within 0.5 deg");

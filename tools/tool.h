@@ -88,4 +88,11 @@ static inline void tool_signals(void)
 	}
 }
 
+/* An option letter given up for msk's one-letter-one-meaning rule (README,
+ * "Options"): the old spelling still works, with this note on stderr. */
+static inline void tool_old_letter(int old, int now, const char *why)
+{
+	fprintf(stderr, PROG ": note: -%c is deprecated (%s); use -%c\n", old, why, now);
+}
+
 #endif

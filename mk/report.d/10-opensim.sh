@@ -16,7 +16,7 @@ r="$ref/opensim-results/arnold2010_knee_moment_arms.tsv"
 [ -f "$r" ] && [ -f report/Arnold2010_pelvisFixed.msk ] || exit 0
 echo
 echo "== Arnold 2010 knee flexion moment arms [cm], msk (mkmodel -i) vs OpenSim 4.6 (hip 0, ankle 0) =="
-"$B/momentarm" -m report/Arnold2010_pelvisFixed.msk -c knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r,grac_r,sart_r \
+"$B/momentarm" -m report/Arnold2010_pelvisFixed.msk -j knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r,grac_r,sart_r \
 	-p hip_flexion_r=0,hip_adduction_r=0,hip_rotation_r=0,ankle_angle_r=0 > report/arnold_knee_moment_arms.tsv
 grep -v '^#' report/arnold_knee_moment_arms.tsv > report/.a
 grep -v '^#' "$r" > report/.b

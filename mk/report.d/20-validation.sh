@@ -12,15 +12,15 @@ O=report/validation
 mkdir -p "$O"
 echo "== validation against the paper (Tables 8, 9; Figs 9-14, 16): $O/ =="
 # ---- data ----
-"$B/momentarm" -c knee_angle_r -r 0:120:1 -M bfsh_r,bflh_r,gaslat_r,gasmed_r,grac_r,sart_r,semimem_r,semiten_r > "$O/knee_moment_arms.tsv"
+"$B/momentarm" -j knee_angle_r -r 0:120:1 -M bfsh_r,bflh_r,gaslat_r,gasmed_r,grac_r,sart_r,semimem_r,semiten_r > "$O/knee_moment_arms.tsv"
 KP=hip_flexion_r=70,ankle_angle_r=0
 "$B/isometric" -g knee-flexion -r 0:120:1 -p $KP > "$O/iso_knee_flexion.tsv"
 "$B/isometric" -g knee-extension -r 0:120:1 -p $KP > "$O/iso_knee_extension.tsv"
 "$B/isometric" -g ankle-dorsiflexion -r -40:30:0.5 -p knee_angle_r=80 > "$O/iso_ankle_dorsiflexion.tsv"
-"$B/isometric" -M ankle-plantarflexion,gasmed_r,tibpost_r -c ankle_angle_r -r -40:30:0.5 -p knee_angle_r=80 > "$O/iso_ankle_plantarflexion.tsv"
+"$B/isometric" -M ankle-plantarflexion,gasmed_r,tibpost_r -j ankle_angle_r -r -40:30:0.5 -p knee_angle_r=80 > "$O/iso_ankle_plantarflexion.tsv"
 "$B/isometric" -g ankle-plantarflexion -r -40:30:0.5 -p knee_angle_r=80 > "$O/iso_ankle_plantarflexion_table7.tsv"
-"$B/isometric" -c hip_flexion_r -r -30:120:1 -a 0 > "$O/passive_hip_knee0.tsv"
-"$B/isometric" -c hip_flexion_r -r -30:120:1 -a 0 -p knee_angle_r=60 > "$O/passive_hip_knee60.tsv"
+"$B/isometric" -j hip_flexion_r -r -30:120:1 -a 0 > "$O/passive_hip_knee0.tsv"
+"$B/isometric" -j hip_flexion_r -r -30:120:1 -a 0 -p knee_angle_r=60 > "$O/passive_hip_knee60.tsv"
 # col FILE NAME: the values of a column by header name
 col() { awk -F'\t' -v n="$2" '/^##/ { next } /^#/ { sub(/^# ?/, ""); for (i = 1; i <= NF; i++) { h = $i; sub(/\[.*$/, "", h); if (h == n) c = i }; next } c { print $c }' "$1"; }
 # peak FILE COLUMN SIGN -> value angle

@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # 30-gait.sh -- report step: the gait fit (paper section III, Table 10, Figs
 # 18-20).  Normal gait: the shipped full fit share/data/fit_normal_excitation.tsv
-# (made by `gaitfit -F -r normal`, 800 simulations; provenance in its '##'
+# (made by `gaitfit -F -f normal`, 800 simulations; provenance in its '##'
 # lines) is re-simulated, not refitted.  Pathological (PwMS) gait: a reduced
 # fit run here (-n 500 simulations, about 15 s), against share/data/gait_ms.tsv.
 # Text to stdout; tables, angles, excitations and plots in report/gait/.
@@ -14,9 +14,9 @@ O=report/gait
 mkdir -p "$O"
 echo "== gait fit: Table 10, Figs 18-20 (pelvis fixed, right leg): $O/ =="
 "$B/gaitfit" -F -T normal -i "$S/data/fit_normal_excitation.tsv" -n 0 -o "$O/fit_normal_excitation.tsv" \
-	-c "$O/fit_normal_angles.tsv" > "$O/table10_normal.tsv"
+	-Q "$O/fit_normal_angles.tsv" > "$O/table10_normal.tsv"
 ms_rc=0
-"$B/gaitfit" -F -T ms -n 500 -o "$O/fit_ms_excitation.tsv" -c "$O/fit_ms_angles.tsv" > "$O/table10_ms.tsv" 2> "$O/fit_ms.log" || ms_rc=$?
+"$B/gaitfit" -F -T ms -n 500 -o "$O/fit_ms_excitation.tsv" -Q "$O/fit_ms_angles.tsv" > "$O/table10_ms.tsv" 2> "$O/fit_ms.log" || ms_rc=$?
 [ "$ms_rc" -le 1 ] || { cat "$O/fit_ms.log" >&2; exit 1; }
 echo
 echo "Table 10: RMSE [deg] and NMSE [%] of the fitted simulation against the reference"

@@ -18,8 +18,8 @@ if [ ! -f "$ref/subject01_walk1_ik.mot" ] || [ ! -f "$ref/gait2392_pipeline/subj
 	exit 0
 fi
 rc=0
-"$B/gaitfit" -W -q -r "$ref/subject01_walk1_ik.mot" -X knee_angle_r,knee_angle_l -y "$ref/gait2392_pipeline/subject01_walk1_grf.xml" \
-	-o "$O/excitation.tsv" -c "$O/states.tsv" -O "$O/walk" -M "$O/model.msk" > "$O/report.tsv" 2> "$O/err.txt" || rc=$?
+"$B/gaitfit" -W -q -f "$ref/subject01_walk1_ik.mot" -X knee_angle_r,knee_angle_l -y "$ref/gait2392_pipeline/subject01_walk1_grf.xml" \
+	-o "$O/excitation.tsv" -Q "$O/states.tsv" -O "$O/walk" -J "$O/model.msk" > "$O/report.tsv" 2> "$O/err.txt" || rc=$?
 sed 's/^/  /' "$O/report.tsv"
 [ "$rc" -eq 0 ] || echo "  (gaitfit exit $rc: $(tail -1 "$O/err.txt"))"
 [ -s "$O/states.tsv" ] || exit 0

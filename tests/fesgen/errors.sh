@@ -11,7 +11,7 @@ expect_fail 2 "duty (pulse width) must be in (0, 1\], found 0" fesgen -g hip-fle
 expect_fail 2 "duty (pulse width) must be in (0, 1\], found 1.5" fesgen -g hip-flexion -w 1.5
 expect_fail 2 "-A: 1.5 outside \[0, 1\]" fesgen -g hip-flexion -A 1.5
 expect_fail 2 "-A: -0.2 outside \[0, 1\]" fesgen -g hip-flexion -A soleus=-0.2
-expect_fail 2 "rise + fall" fesgen -g hip-flexion -r 0.8:0.5
+expect_fail 2 "rise + fall" fesgen -g hip-flexion -E 0.8:0.5
 expect_fail 2 "-P: bad number 'x'" fesgen -g hip-flexion -P x
 expect_fail 2 "-p: bad number 'x'" fesgen -g hip-flexion -p x
 expect_fail 2 "nothing to generate" fesgen

@@ -29,13 +29,13 @@ fesgen -g hip-flexion -a hip-extension -P 1 -t 1 -d 0.05 -S -D 0.2s > ab.tsv || 
 v=$(for t in 0.15 0.2 0.65 0.7; do at ab.tsv $t bflh_r.excitation; done | tr '\n' ' ')
 [ "$v" = "0 1 1 0 " ] || die "-D 0.2s: bflh_r at 0.15 0.2 0.65 0.7 = $v"; pass "-D 0.2s: antagonist on [0.2, 0.7) s"
 # ramps: soleus, period 1, duty 0.6, amplitude 0.8, rise 0.1, fall 0.2
-fesgen -M soleus -P 1 -w 0.6 -A 0.8 -r 0.1:0.2 -t 1 -d 0.05 -S > r.tsv || die "ramps failed"
+fesgen -M soleus -P 1 -w 0.6 -A 0.8 -E 0.1:0.2 -t 1 -d 0.05 -S > r.tsv || die "ramps failed"
 near "$(at r.tsv 0.05 soleus_r.excitation)" 0.4 1e-12 "rise half way: 0.4"
 near "$(at r.tsv 0.3 soleus_r.excitation)" 0.8 1e-12 "plateau: 0.8"
 near "$(at r.tsv 0.5 soleus_r.excitation)" 0.4 1e-12 "fall half way: 0.4"
 near "$(at r.tsv 0.6 soleus_r.excitation)" 0 1e-12 "off at 0.6 s"
 # streamed run checked row by row: every row's time and value against the formula
-fesgen -M tibant -a soleus -P 0.3 -w 0.4 -A 0.7 -r 0.02:0.03 -D 0.1s -t 1.5 -d 0.001 -S -u > s.tsv || die "stream failed"
+fesgen -M tibant -a soleus -P 0.3 -w 0.4 -A 0.7 -E 0.02:0.03 -D 0.1s -t 1.5 -d 0.001 -S -u > s.tsv || die "stream failed"
 awk -F'\t' '
 	function tr(t, d,   P, W, tau) { P = 0.3; W = 0.12; if (t < d - 1e-12) return 0
 		tau = (t - d) - P * int((t - d) / P + 1e-9); if (tau < 1e-9) tau = 0

@@ -10,7 +10,7 @@ O=$SHARED/reference/opensim
 IK=$O/subject01_walk1_ik.mot
 XML=$O/gait2392_pipeline/subject01_walk1_grf.xml
 val() { awk -F'\t' -v k="$2" '$1 == k { print $2 }' "$1"; }
-gaitfit -W -q -E 0.619,0.699 -r "$IK" -X knee_angle_r,knee_angle_l -y "$XML" -o exc.tsv -c st.tsv -O w -M fit.msk > rep.tsv 2> err.txt ||
+gaitfit -W -q -E 0.619,0.699 -f "$IK" -X knee_angle_r,knee_angle_l -y "$XML" -o exc.tsv -Q st.tsv -O w -J fit.msk > rep.tsv 2> err.txt ||
 	die "reduced fit: $(cat err.txt)"
 pass "reduced fit runs (exit 0)"
 # tracking: sagittal joints within 1 deg, the others within 2, pelvis within 1 cm
@@ -35,27 +35,27 @@ for f in w.ref.tsv w.muscles.tsv w.grf.tsv w.residuals.tsv fit.msk; do [ -s "$f"
 # the reference column of the states file starts at the reference: pelvis_tx within 1 mm at t0
 near "$(col st.tsv pelvis_tx | head -1)" "$(col w.ref.tsv pelvis_tx | head -1)" 0.001 "initial pelvis_tx = reference"
 # not converged: an accept bound no fit meets -> exit 1, tables still written
-expect_fail 1 "did not converge" gaitfit -W -q -A 0.0001 -E 0.619,0.639 -r "$IK" -X knee_angle_r,knee_angle_l -y "$XML" -o nc.tsv
+expect_fail 1 "did not converge" gaitfit -W -q -A 0.0001 -E 0.619,0.639 -f "$IK" -X knee_angle_r,knee_angle_l -y "$XML" -o nc.tsv
 [ -s nc.tsv ] || die "non-converged: table written"; pass "non-converged: best table written"
 # bad input: a reference without hip_rotation_l
 awk -F'\t' -v OFS='\t' '/^time/ { for (i = 1; i <= NF; i++) if ($i == "hip_rotation_l") c = i } c { $c = ""; sub(/\t\t/, "\t") } { print }' "$IK" |
 	sed 's/hip_rotation_l\t//' > noroth.mot
 grep -q hip_rotation_l noroth.mot && die "test set-up: column still there"
-expect_fail 1 "missing coordinate 'hip_rotation_l'" gaitfit -W -q -E 0.619,0.639 -r noroth.mot -X knee_angle_r,knee_angle_l -y "$XML" -o bad.tsv
+expect_fail 1 "missing coordinate 'hip_rotation_l'" gaitfit -W -q -E 0.619,0.639 -f noroth.mot -X knee_angle_r,knee_angle_l -y "$XML" -o bad.tsv
 [ -e bad.tsv ] && die "bad reference: no output"; pass "missing coordinate: no output"
 # ground reactions that end before the cycle does (a TSV of the plates up to 0.65 s)
 awk 'f && !h { printf "# "; gsub(/ +/, ""); print; h = 1; next } f { if ($1 + 0 <= 0.65) print; next } /endheader/ { f = 1 }' "$O/gait2392_pipeline/subject01_walk1_grf.mot" |
 	sed 's/^\(# .*\)$/\1/' > short_grf.tsv
-expect_fail 1 "do not cover the cycle" gaitfit -W -q -E 0.619,0.699 -r "$IK" -X knee_angle_r,knee_angle_l -y short_grf.tsv -o bad.tsv
+expect_fail 1 "do not cover the cycle" gaitfit -W -q -E 0.619,0.699 -f "$IK" -X knee_angle_r,knee_angle_l -y short_grf.tsv -o bad.tsv
 grep -q "short_grf.tsv:" err.txt || die "the message names the file"; pass "names the ground-reaction file"
 [ -e bad.tsv ] && die "no output"; pass "short ground reactions: no output"
 # no heel strike: the plates with every vertical force 0, no -E
 awk -F'\t' -v OFS='\t' '/^# / { for (i = 1; i <= NF; i++) if ($i ~ /ground_force_vy/) z[i] = 1; print; next } { for (i in z) $i = 0; print }' short_grf.tsv > flat_grf.tsv
-expect_fail 1 "no heel strike of the right foot detected" gaitfit -W -q -r "$IK" -X knee_angle_r,knee_angle_l -y flat_grf.tsv -o bad.tsv
+expect_fail 1 "no heel strike of the right foot detected" gaitfit -W -q -f "$IK" -X knee_angle_r,knee_angle_l -y flat_grf.tsv -o bad.tsv
 [ -e bad.tsv ] && die "no output"; pass "no heel strike: no output"
 # excitation bounds that cannot be met
-expect_fail 1 "cannot be met" gaitfit -W -q -U 0.6:0.2 -E 0.619,0.639 -r "$IK" -X knee_angle_r,knee_angle_l -y "$XML" -o bad.tsv
+expect_fail 1 "cannot be met" gaitfit -W -q -U 0.6:0.2 -E 0.619,0.639 -f "$IK" -X knee_angle_r,knee_angle_l -y "$XML" -o bad.tsv
 [ -e bad.tsv ] && die "no output"; pass "impossible bounds: no output"
 # usage
-expect_fail 2 "needs -o FILE" gaitfit -W -r "$IK"
-expect_fail 2 "does not apply to -W" gaitfit -W -K 4 -r "$IK" -o x.tsv
+expect_fail 2 "needs -o FILE" gaitfit -W -f "$IK"
+expect_fail 2 "does not apply to -W" gaitfit -W -K 4 -f "$IK" -o x.tsv

@@ -71,11 +71,11 @@ near "$cad_r" "$cad_l" 5 "right and left cadence alike [steps/min]"
 # bad input: the calibration file lacks a sensor of the trial
 awk -F'\t' 'BEGIN { OFS = "\t" } NF > 1 { NF = NF - 1 } { print }' "$D/placement_orientations.sto" > cal_short.sto
 expect_fail 1 "cal_short.sto:6: no orientation for sensor 'calcn_l_imu'" \
-	imu2angles -S cal_short.sto -H torso_imu:z -R -1.5707963267948966,0,0 -o x.tsv "$D/walking_orientations.sto"
+	imu2angles -S cal_short.sto -H torso_imu:z -O -1.5707963267948966,0,0 -o x.tsv "$D/walking_orientations.sto"
 [ ! -e x.tsv ] || die "a failed calibration left x.tsv"; pass "no output file after the failure"
 awk -F'\t' 'BEGIN { OFS = "\t" } NR == 7 { $3 = "0.5,0.5,0.5,x" } { print }' "$D/placement_orientations.sto" > cal_bad.sto
 expect_fail 1 "cal_bad.sto:7:3: column 'pelvis_imu': expected a quaternion" \
 	imu2angles -S cal_bad.sto -H torso_imu:z "$D/walking_orientations.sto"
 expect_fail 2 "give either -s T0:T1 or -S FILE" imu2angles -s 0:1 -S cal_bad.sto "$D/walking_orientations.sto"
-expect_fail 2 "-R: expected three angles" imu2angles -R 1,2 "$D/walking_orientations.sto"
+expect_fail 2 "-R: expected three angles" imu2angles -O 1,2 "$D/walking_orientations.sto"
 echo "$N_OK checks"

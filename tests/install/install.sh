@@ -44,15 +44,15 @@ for c in "$ROOT"/examples/*.c; do
 done
 pass "examples/*.c build against the installed tree with pkg-config only and run on its shared library"
 # what they print, against the tools and closed forms
-MSK_SHAREDIR=$ROOT/share "$MSK_BIN/momentarm" -L -c knee_angle_r -r 0:120:30 -M bflh_r > ma.tsv || die "momentarm"
+MSK_SHAREDIR=$ROOT/share "$MSK_BIN/momentarm" -S -j knee_angle_r -r 0:120:30 -M bflh_r > ma.tsv || die "momentarm"
 grep -v '^#' ma.tsv > ma.dat; grep -v '^#' moment_arm.out > ex.dat
 # the same length function; the moment arm by the same definition with
 # another difference step (momentarm 1e-4 rad, msk_path_moment_arm 1e-3 rad:
 # they differ by up to 1.2e-4 cm on bflh_r at 0 and 120 deg)
 paste ex.dat ma.dat | awk -F'\t' '{ l = $2 - $6; r = $3 - $5; if (l < 0) l = -l; if (r < 0) r = -r
 	if ($1 != $4 || l > 1e-9 || r > 1e-3) bad = 1; n++ } END { exit bad || n != 5 }' ||
-	die "moment_arm example vs momentarm -L: $(paste ex.dat ma.dat)"
-pass "moment_arm = momentarm -L -c knee_angle_r -r 0:120:30 -M bflh_r (length 1e-9 cm, moment arm 1e-3 cm)"
+	die "moment_arm example vs momentarm -S: $(paste ex.dat ma.dat)"
+pass "moment_arm = momentarm -S -j knee_angle_r -r 0:120:30 -M bflh_r (length 1e-9 cm, moment arm 1e-3 cm)"
 grep -q '^t=0.125 hip_flexion_r=0.5 knee_angle_r=0.25 speed -2 psoas_r a=0.75 F=321.5 ' lcm_state.out || die "lcm_state: $(cat lcm_state.out)"
 pass "lcm_state: the installed LCM type encodes and decodes"
 h=$(awk -F'\t' '$1 == 0.5 { print $2 }' hip_flexion.out)
@@ -74,6 +74,6 @@ mv "$D/opt" "$D/moved"
 M=$D/moved/msk-test
 LD_LIBRARY_PATH="$M/lib" ./moment_arm > moved2.out 2> err.txt && cmp -s moved2.out moment_arm.out || die "moved tree: $(cat err.txt)"
 pass "an installed tree away from its PREFIX, and moved: the shared library finds share/msk beside its lib/"
-"$M/bin/mkmodel" -s -c default > s.tsv 2> err.txt || die "installed mkmodel, moved: $(cat err.txt)"
+"$M/bin/mkmodel" -s -n default > s.tsv 2> err.txt || die "installed mkmodel, moved: $(cat err.txt)"
 grep -q "^## source	$M/share/msk/models/default" s.tsv || die "installed mkmodel: $(grep '## source' s.tsv)"
 pass "the installed tools find share/msk beside their bin/"

@@ -52,7 +52,7 @@ near "$(col acc4.out pelvis_tx_force | sed -n 30p)" "$(col acc.out pelvis_tx_for
 # ground forces of M g (half under each foot) cancel the weight
 awk -v m=$M -v g=$G 'BEGIN { print "# time[s]\tground_force_vx[N]\tground_force_vy[N]\tground_force_vz[N]\tground_force_px[m]\tground_force_py[m]\tground_force_pz[m]\tl_ground_force_vx[N]\tl_ground_force_vy[N]\tl_ground_force_vz[N]\tl_ground_force_px[m]\tl_ground_force_py[m]\tl_ground_force_pz[m]"
 	for (k = 0; k <= 200; k++) printf "%.10g\t0\t%.10g\t0\t0.05\t0\t0.1\t0\t%.10g\t0\t0.05\t0\t-0.1\n", k / 200, m * g / 2, m * g / 2 }' > grf.tsv
-invdyn -f -1 -g grf.tsv rest.tsv > grf.out 2> grf.err || die "-g: $(cat grf.err)"
+invdyn -f -1 -y grf.tsv rest.tsv > grf.out 2> grf.err || die "-g: $(cat grf.err)"
 near "$(col grf.out pelvis_ty_force | sed -n 50p)" 0 1e-6 "M g from the ground (r_ and l_ feet): pelvis_ty_force = 0"
 # an ExternalLoads document naming the same table
 cat > loads.xml <<'XML'

@@ -10,8 +10,8 @@ pass "-h"
 invdyn -V | grep -q "^invdyn (msk)" || die "-V"
 pass "-V"
 expect_fail 2 "usage:" invdyn -k
-expect_fail 2 "exclude each other" invdyn -x a.xml -g b.tsv m.tsv
-expect_fail 2 "-d goes with -x" invdyn -d a.mot m.tsv
+expect_fail 2 "exclude each other" invdyn -x a.xml -y b.tsv m.tsv
+expect_fail 2 "-d goes with -x" invdyn -D a.mot m.tsv
 expect_fail 2 "go with -S" invdyn -a 0.3 m.tsv
 expect_fail 2 "-a: a number in \[0, 1\]" invdyn -S -a 1.5 m.tsv
 expect_fail 2 "-t: T0:T1" invdyn -t 2:1 m.tsv
@@ -26,10 +26,10 @@ invdyn -q m.tsv > /dev/null || die "the valid motion fails"
 pass "valid motion runs"
 # ground forces over 0..0.5 s only
 awk 'BEGIN { print "# time[s]\tground_force_vx[N]\tground_force_vy[N]\tground_force_vz[N]"; for (k = 0; k <= 50; k++) printf "%g\t0\t300\t0\n", k / 100 }' > short.tsv
-expect_fail 1 "short.tsv:52: the loads cover 0-0.5 s, not the motion's 0-1 s" invdyn -g short.tsv -o out.tsv m.tsv
+expect_fail 1 "short.tsv:52: the loads cover 0-0.5 s, not the motion's 0-1 s" invdyn -y short.tsv -o out.tsv m.tsv
 [ -e out.tsv ] && die "output file left after an error"
 pass "no output file after the error"
-invdyn -q -g short.tsv -t 0:0.5 m.tsv > /dev/null || die "-t inside the loads' span"
+invdyn -q -y short.tsv -t 0:0.5 m.tsv > /dev/null || die "-t inside the loads' span"
 pass "-t 0:0.5 inside the loads' span runs"
 # an ExternalLoads body the model lacks (file:line of the element)
 awk 'BEGIN { print "# time[s]\tground_force_vx[N]\tground_force_vy[N]\tground_force_vz[N]"; for (k = 0; k <= 100; k++) printf "%g\t0\t300\t0\n", k / 100 }' > long.tsv
@@ -54,7 +54,7 @@ pass "no output file after -f 30"
 awk -F'\t' -v OFS='\t' 'NR == 12 { $9 = "NaN" } 1' m.tsv > nan.tsv
 expect_fail 1 "nan.tsv:12:9: column 'hip_adduction_r\[deg\]': 'NaN' is not a finite number" invdyn -o out.tsv nan.tsv
 awk -F'\t' -v OFS='\t' 'NR == 40 { $3 = "nan" } 1' long.tsv > lnan.tsv
-expect_fail 1 "lnan.tsv:40:3: column 'ground_force_vy\[N\]'" invdyn -g lnan.tsv -o out.tsv m.tsv
+expect_fail 1 "lnan.tsv:40:3: column 'ground_force_vy\[N\]'" invdyn -y lnan.tsv -o out.tsv m.tsv
 [ -e out.tsv ] && die "output file left"
 # a motion missing a model coordinate
 cut -f1-10,12- m.tsv > miss.tsv
@@ -67,8 +67,8 @@ awk -F'\t' -v OFS='\t' 'NR == 20 { $1 = $1 + 0.005 } 1' m.tsv > uneven.tsv
 expect_fail 1 "uneven.tsv:20:1: time step" invdyn uneven.tsv
 # a foot-force prefix that names no body
 sed '1s/ground_force_v/x_ground_force_v/g' long.tsv > pre.tsv
-expect_fail 1 "which body does prefix 'x_' load" invdyn -g pre.tsv m.tsv
-invdyn -q -g pre.tsv -G x_=calcn_l m.tsv > /dev/null || die "-G"
+expect_fail 1 "which body does prefix 'x_' load" invdyn -y pre.tsv m.tsv
+invdyn -q -y pre.tsv -G x_=calcn_l m.tsv > /dev/null || die "-G"
 pass "-G x_=calcn_l"
 # /dev/full
 if [ -w /dev/full ]; then

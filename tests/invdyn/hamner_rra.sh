@@ -29,7 +29,7 @@ awk -F'\t' 'hdr < 2 { if ($0 ~ /^endheader/) { hdr = 1; print; next } if (!hdr) 
 			for (i = 2; i <= nc; i++) printf "\t%.10g", v[j, i] + w * (v[j + 1, i] - v[j, i])
 			printf "\n"
 		} }' "$K" > kin.sto
-invdyn -f -1 -m "$H/outputReference/subject02_RRA_Adjusted.osim" -x "$H/External_Loads.xml" -d "$H/subject02_running_grf.mot" \
+invdyn -f -1 -m "$H/outputReference/subject02_RRA_Adjusted.osim" -x "$H/External_Loads.xml" -D "$H/subject02_running_grf.mot" \
 	kin.sto > id.tsv 2> id.err || die "invdyn on the Hamner RRA result: $(cat id.err)"
 awk -F'\t' -v T0=0.75 -v T1=1.55 '
 	NR == FNR { if (!h1) { if ($1 == "time") { h1 = 1; for (i = 2; i <= NF; i++) a[i] = $i; na = NF } next }

@@ -62,7 +62,7 @@ awk -F'\t' 'NR == FNR { if (FNR == 1) { sub(/^# /, ""); for (i = 2; i <= NF; i++
 		printf "\n"; next }
 	{ printf "%s", $1; for (i = 2; i <= n; i++) if (keep[i]) printf "\t%s", $i; printf "\n" }
 	END { if (nk != 14) { print "roundtrip: " nk " torque columns, want 14" > "/dev/stderr"; exit 1 } }' motion.tsv id.tsv > torques.tsv || die "torque table"
-simulate -m ./nomus -P -j 0 -r -k 0.001 -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q torques.tsv > fwd.tsv 2> fwd.err || die "simulate: $(cat fwd.err)"
+simulate -m ./nomus -P -j 0 -T -k 0.001 -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q torques.tsv > fwd.tsv 2> fwd.err || die "simulate: $(cat fwd.err)"
 # RMS over all coordinates and rows up to T, and the largest difference (deg)
 cmp_upto() {
 	awk -F'\t' -v T="$1" '/^##/ { next }
@@ -83,7 +83,7 @@ awk -v x="$2" 'BEGIN { exit !(x < 0.25) }' || die "round trip over 0.1 s: larges
 pass "invdyn -> simulate: every coordinate within $2 deg over the first 0.1 s (bound 0.25; RMS $1 deg)"
 # the same torques negated: far off (the comparison can fail)
 awk -F'\t' -v OFS='\t' '/^#/ { print; next } { for (i = 2; i <= NF; i++) $i = -$i; print }' torques.tsv > neg.tsv
-simulate -m ./nomus -P -j 0 -r -k 0.001 -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q neg.tsv > fwd.tsv 2> fwd.err || true
+simulate -m ./nomus -P -j 0 -T -k 0.001 -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q neg.tsv > fwd.tsv 2> fwd.err || true
 set -- $(cmp_upto 0.1)
 awk -v x="$2" 'BEGIN { exit !(x > 5) }' || die "negated torques: largest difference only $2 deg over 0.1 s"
 pass "negated torques: $2 deg off within 0.1 s (the check can fail)"
@@ -110,7 +110,7 @@ awk -F'\t' 'NR == FNR { if (FNR == 1) { sub(/^# /, ""); for (i = 2; i <= NF; i++
 	{ printf "%s", $1; for (i = 2; i <= n; i++) if (keep[i]) printf "\t%s", $i; printf "\n" }
 	END { if (nk != 14) { print "roundtrip: " nk " torque columns, want 14" > "/dev/stderr"; exit 1 } }' motion.tsv id.tsv > torques.tsv || die "3-D torque table"
 for k in 0.001 0.0005 0.00025; do
-	simulate -m ./nomus -P -j 0 -r -k $k -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q torques.tsv > fwd$k.tsv 2> fwd.err || die "simulate 3-D, h = $k: $(cat fwd.err)"
+	simulate -m ./nomus -P -j 0 -T -k $k -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q torques.tsv > fwd$k.tsv 2> fwd.err || die "simulate 3-D, h = $k: $(cat fwd.err)"
 done
 # d1 d2 and the limit's RMS against the motion, over the rows all have
 set -- $(awk -F'\t' '/^##/ { next }

@@ -11,9 +11,9 @@ expect_fail 2 "exclude each other" isometric -g knee-flexion -M bflh_r
 expect_fail 2 "activation must be a number in \[0, 1\]" isometric -g knee-flexion -a 1.5
 expect_fail 2 "activation must be" isometric -g knee-flexion -a x
 expect_fail 1 "unknown group 'kneeflexion'" isometric -g kneeflexion
-expect_fail 1 "unknown muscle or group 'nosuch_r'" isometric -c knee_angle_r -M bflh_r,nosuch_r
-expect_fail 1 "unknown coordinate 'knee'" isometric -c knee -M bflh_r
-expect_fail 1 "follows 'knee_angle_r'" isometric -c patellofemoral_r_r3 -M vaslat_r
+expect_fail 1 "unknown muscle or group 'nosuch_r'" isometric -j knee_angle_r -M bflh_r,nosuch_r
+expect_fail 1 "unknown coordinate 'knee'" isometric -j knee -M bflh_r
+expect_fail 1 "follows 'knee_angle_r'" isometric -j patellofemoral_r_r3 -M vaslat_r
 expect_fail 2 "empty range" isometric -g knee-flexion -r 90:10
 expect_fail 2 "expected LO:HI" isometric -g knee-flexion -r 5:x
 expect_fail 1 "nothing left" isometric -g knee-flexion -r 130:150
@@ -38,7 +38,7 @@ isometric -g knee-flexion -r 0:120:20 -a 0 > a0.tsv || die "-a 0"
 awk -F'\t' '!/^#/ && $3 != 0 { exit 1 }' a0.tsv || die "-a 0: active column not 0"
 pass "-a 0: active part exactly 0"
 # a muscle list with -c, and a warning for a muscle that does not cross
-isometric -c knee_angle_r -M bfsh_r,soleus_r -r 40:40 > w.tsv 2> w.err || die "-M"
+isometric -j knee_angle_r -M bfsh_r,soleus_r -r 40:40 > w.tsv 2> w.err || die "-M"
 grep -q "soleus_r does not cross knee_angle_r" w.err || die "no non-crossing warning"
 near "$(col w.tsv soleus_r)" 0 0 "soleus_r moment about the knee is 0"
 # /dev/full (stdout only; never -o /dev/full, see tests/momentarm/options.sh), atomic -o

@@ -23,8 +23,8 @@ run() {  # model tag: imports, writes tag.tsv (curves) and tag_p.tsv (paper law)
 	grep -v '^curves\{0,1\} ' "$2.msk" > "$2_p.msk"
 	n=$(grep -c '^curves ' "$2.msk"); [ "$n" -gt 0 ] || die "$1: no curves records"
 	for v in "" _p; do
-		isometric -m "./$2$v.msk" -c hip_flexion_r -r -20:100:30 -a 0 -p knee_angle_r=0 > "$2${v}_pas.tsv" 2> err.txt || die "$1$v passive: $(cat err.txt)"
-		isometric -m "./$2$v.msk" -c hip_flexion_r -r -20:100:30 -a 1 -p knee_angle_r=0 > "$2${v}_act.tsv" 2> err.txt || die "$1$v active: $(cat err.txt)"
+		isometric -m "./$2$v.msk" -j hip_flexion_r -r -20:100:30 -a 0 -p knee_angle_r=0 > "$2${v}_pas.tsv" 2> err.txt || die "$1$v passive: $(cat err.txt)"
+		isometric -m "./$2$v.msk" -j hip_flexion_r -r -20:100:30 -a 1 -p knee_angle_r=0 > "$2${v}_act.tsv" 2> err.txt || die "$1$v active: $(cat err.txt)"
 		! grep -qi nan "$2${v}_pas.tsv" "$2${v}_act.tsv" || die "$1$v: NaN in the isometric table"
 	done
 	pass "$1: $n muscles with their own curves, isometric tables without NaN"

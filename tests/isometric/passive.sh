@@ -6,8 +6,8 @@
 # extension, small near neutral, extending (< 0) and growing with flexion; with the
 # knee flexed the hamstrings slacken, so the extending moment at 90 deg is smaller.
 . "$TESTDIR/../lib.sh"
-isometric -c hip_flexion_r -r -30:90:5 -a 0 > k0.tsv || die "knee 0"
-isometric -c hip_flexion_r -r -30:90:5 -a 0 -p knee_angle_r=60 > k60.tsv || die "knee 60"
+isometric -j hip_flexion_r -r -30:90:5 -a 0 > k0.tsv || die "knee 0"
+isometric -j hip_flexion_r -r -30:90:5 -a 0 -p knee_angle_r=60 > k60.tsv || die "knee 60"
 at() { awk -F'\t' -v a="$2" '!/^#/ && $1 == a { print $2 }' "$1"; }
 awk -v m="$(at k0.tsv -30)" 'BEGIN { exit !(m > 2) }' || die "hip -30, knee 0: $(at k0.tsv -30) N*m, want > 2 (flexing)"
 pass "hip -30 deg: flexing passive moment $(at k0.tsv -30) N*m"

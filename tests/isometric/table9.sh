@@ -30,7 +30,7 @@ check() {   # item got_value got_angle
 isometric -g knee-flexion -r 0:120:1 -p hip_flexion_r=70,ankle_angle_r=0 > kf.tsv || die "isometric knee-flexion"
 isometric -g knee-extension -r 0:120:1 -p hip_flexion_r=70,ankle_angle_r=0 > ke.tsv || die "isometric knee-extension"
 isometric -g ankle-dorsiflexion -r -40:30:0.5 -p knee_angle_r=80 > df.tsv || die "isometric ankle-dorsiflexion"
-isometric -M ankle-plantarflexion,gasmed_r,tibpost_r -c ankle_angle_r -r -40:30:0.5 -p knee_angle_r=80 > pf.tsv || die "isometric plantarflexion"
+isometric -M ankle-plantarflexion,gasmed_r,tibpost_r -j ankle_angle_r -r -40:30:0.5 -p knee_angle_r=80 > pf.tsv || die "isometric plantarflexion"
 check knee-flexion $(peak 1 kf.tsv)
 check knee-extension $(peak -1 ke.tsv)
 check ankle-dorsiflexion $(peak 1 df.tsv)

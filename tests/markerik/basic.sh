@@ -32,7 +32,7 @@ grep -q '^inDegrees=yes' ik.mot && grep -q '^endheader' ik.mot || die "no OpenSi
 sed -n '/^endheader/{n;p;q}' ik.mot | grep -q "^time	lumbar_extension	" || die "columns: $(sed -n '/^endheader/{n;p;q}' ik.mot)"
 pass ".mot with OpenSim's column names"
 # a time range picks frames
-markerik -q -r 0.1:0.2 walk.trc > part.tsv || die "-r"
+markerik -q -t 0.1:0.2 walk.trc > part.tsv || die "-r"
 [ "$(grep -vc '^#' part.tsv)" -eq 11 ] || die "-r 0.1:0.2: $(grep -vc '^#' part.tsv) frames, want 11"
 pass "-r 0.1:0.2 gives 11 frames"
 # an IKTaskSet: a task on a marker the trial lacks is listed; weights apply
@@ -48,6 +48,6 @@ cat > tasks.xml <<'X'
 </IKTaskSet>
 </OpenSimDocument>
 X
-markerik -k tasks.xml -r 0:0.05 walk.trc > t.tsv 2> log.txt && die "one marker task is too few for 14 coordinates: must fail"
+markerik -K tasks.xml -t 0:0.05 walk.trc > t.tsv 2> log.txt && die "one marker task is too few for 14 coordinates: must fail"
 grep -q "too few markers" log.txt || die "no 'too few markers' message: $(cat log.txt)"
 pass "one marker task for 14 free coordinates: singular frames reported, exit 1"

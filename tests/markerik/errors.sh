@@ -25,7 +25,7 @@ grep -q "sparse.trc:10: frame 4 (t = 0.03 s): 1 body(ies) with fewer than 3 mark
 pass "a frame with no thigh markers: flagged with file:line, solved"
 near "$(col sp.tsv knee_angle_r | sed -n 4p)" "$(col motion.tsv knee_angle_r | sed -n 4p)" 1e-6 "... and its knee angle still right"
 # a time range outside the file
-expect_fail 1 "walk.trc: time range 5..6 s holds no frame (the file runs 0..0.09 s)" markerik -r 5:6 -o out.mot walk.trc
+expect_fail 1 "walk.trc: time range 5..6 s holds no frame (the file runs 0..0.09 s)" markerik -t 5:6 -o out.mot walk.trc
 [ ! -e out.mot ] || die "output left behind"
 # a set-up's task on a marker the model lacks: listed; refused unless -a
 cat > setup.xml <<'X'
@@ -60,7 +60,7 @@ expect_fail 1 "trunc.xml:[0-9]*: not XML" markerik -s trunc.xml walk.trc
 # a missing file, bad usage, a full disk
 expect_fail 1 "nofile.trc: cannot open" markerik nofile.trc
 expect_fail 2 "usage: markerik" markerik -n -3 walk.trc
-expect_fail 2 "time range must be T0:T1" markerik -r 3:1 walk.trc
+expect_fail 2 "time range must be T0:T1" markerik -t 3:1 walk.trc
 expect_fail 2 "usage: markerik" markerik -Z walk.trc
 if [ -w /dev/full ]; then expect_fail 1 "write error" markerik -o /dev/full walk.trc; fi
 markerik -h > help.txt || die "-h"

@@ -41,4 +41,4 @@ mkmodel -q -o out.msk m || die "mkmodel without contact.tsv failed"
 # a damaged sphere record in the compiled file
 mkmodel -q -o out.msk "$src"
 sed 's/^sphere s2_r calcn_r \([^ ]*\) \([^ ]*\) \([^ ]*\) [^ ]*/sphere s2_r calcn_r \1 \2 \3 -1/' out.msk > bad.msk
-expect_fail 1 "bad.msk:[0-9]*: contact sphere radius must be > 0" momentarm -m ./bad.msk -c knee_angle_r -r 0:1 -M bflh_r
+expect_fail 1 "bad.msk:[0-9]*: contact sphere radius must be > 0" momentarm -m ./bad.msk -j knee_angle_r -r 0:1 -M bflh_r

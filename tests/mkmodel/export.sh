@@ -22,14 +22,14 @@ grep -q "not in OpenSim: .*wrapping of every crossing segment" err.txt && grep -
 pass "what OpenSim cannot hold is listed on stderr ($(grep -c 'not in OpenSim' err.txt) lines)"
 
 mkmodel -q -i default.osim -o back.msk || die "re-import failed"
-mkmodel -s -c default | grep -v '^## \(mkmodel\|source\)' > s1.txt
-mkmodel -s -c ./back.msk | grep -v '^## \(mkmodel\|source\)' > s2.txt
+mkmodel -s -n default | grep -v '^## \(mkmodel\|source\)' > s1.txt
+mkmodel -s -n ./back.msk | grep -v '^## \(mkmodel\|source\)' > s2.txt
 cmp -s s1.txt s2.txt || die "summary differs after the round trip: $(diff s1.txt s2.txt | head -5)"
 pass "summary (every muscle's F0, lopt, lts, pennation, lmt_max, points, wraps) equal after export and import"
 for cr in hip_flexion_r:-20:110:5 knee_angle_r:0:120:5 ankle_angle_r:-30:25:2.5; do
 	c=${cr%%:*} r=${cr#*:}
-	momentarm -c $c -r $r -p hip_adduction_r=10,subtalar_angle_r=5 > a.tsv || die "momentarm default"
-	momentarm -m ./back.msk -c $c -r $r -p hip_adduction_r=10,subtalar_angle_r=5 > b.tsv || die "momentarm back.msk"
+	momentarm -j $c -r $r -p hip_adduction_r=10,subtalar_angle_r=5 > a.tsv || die "momentarm default"
+	momentarm -m ./back.msk -j $c -r $r -p hip_adduction_r=10,subtalar_angle_r=5 > b.tsv || die "momentarm back.msk"
 	grep -v '^##' a.tsv > a.dat; grep -v '^##' b.tsv > b.dat
 	[ "$(wc -l < a.dat)" -gt 10 ] && [ "$(head -1 a.dat | awk -F'\t' '{ print NF }')" -gt 8 ] || die "$c: too few rows or muscles"
 	cmp -s a.dat b.dat || die "$c: moment arms differ after the round trip: $(diff a.dat b.dat | head -3)"
@@ -43,7 +43,7 @@ if [ -f "$osim" ] && [ -f "$ref" ]; then
 	mkmodel -q -i "$osim" -x arnold4.osim || die "Arnold export failed"
 	mkmodel -q -i arnold4.osim -o arnold2.msk || die "Arnold re-import failed"
 	for mdl in arnold arnold2; do
-		momentarm -m ./$mdl.msk -c knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r,grac_r,sart_r \
+		momentarm -m ./$mdl.msk -j knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r,grac_r,sart_r \
 			-p hip_flexion_r=0,hip_adduction_r=0,hip_rotation_r=0,ankle_angle_r=0 > $mdl.tsv || die "momentarm $mdl"
 	done
 	grep -v '^##' arnold.tsv > a.dat; grep -v '^##' arnold2.tsv > b.dat

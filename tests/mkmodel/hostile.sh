@@ -45,7 +45,7 @@ head -n "$((PT + 1))" "$M" > trunc.msk         # cut in the middle of a path
 edit unknown "$MU" '$0 = "frobnicate 1 2\n" $0'
 
 check() { # NAME LINE WHAT
-	for cmd in "momentarm -m ./$1.msk -c hip_flexion_r -r 0:10:5" "mkmodel -s -c ./$1.msk"; do
+	for cmd in "momentarm -m ./$1.msk -j hip_flexion_r -r 0:10:5" "mkmodel -s -n ./$1.msk"; do
 		# shellcheck disable=SC2086
 		expect_fail 1 "\./$1\.msk:$2: .*$3" timeout 20 $cmd
 	done
@@ -71,9 +71,9 @@ check unknown "$MU" "unknown record 'frobnicate'"
 
 # the untouched copy loads, and so do huge (finite) ranges, OpenSim's +-1e5
 cp "$M" same.msk
-timeout 20 momentarm -m ./same.msk -c hip_flexion_r -r 0:10:5 > same.tsv || die "the untouched copy fails to load"
+timeout 20 momentarm -m ./same.msk -j hip_flexion_r -r 0:10:5 > same.tsv || die "the untouched copy fails to load"
 pass "untouched copy loads"
 edit wide "$KNEE" '$5 = -1e5; $6 = 1e5'
-timeout 20 mkmodel -q -s -c ./wide.msk > /dev/null || die "a coordinate range of +-1e5 is refused"
+timeout 20 mkmodel -q -s -n ./wide.msk > /dev/null || die "a coordinate range of +-1e5 is refused"
 pass "coordinate range +-1e5 accepted"
 exit 0

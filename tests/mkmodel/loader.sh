@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # The compiled-model reader applies every rule the table builder does, with
 # file:line: each case edits one field of the default model's .msk and
-# expects `mkmodel -c` (and a tool that loads the model) to refuse it with
+# expects `mkmodel -n` (and a tool that loads the model) to refuse it with
 # exit 1.  Before the reader shared lib/valid.c's rules all of these were
 # accepted (exit 0) and gave NaN, garbage or an out-of-bounds read.
 . "$TESTDIR/../lib.sh"
@@ -14,11 +14,11 @@ edit() {
 		!done && $1 == r && ($2 == n || n == "") { $f = v; done = 1; print NR > "line.txt" } { print }' "$src" > x.msk
 	cat line.txt
 }
-refuse() { # LINE PATTERN: mkmodel -c and momentarm both refuse x.msk
-	expect_fail 1 "x.msk:$1: .*$2" mkmodel -c ./x.msk
-	expect_fail 1 "x.msk:$1: .*$2" momentarm -m ./x.msk -c knee_angle_r -M bflh_r
+refuse() { # LINE PATTERN: mkmodel -n and momentarm both refuse x.msk
+	expect_fail 1 "x.msk:$1: .*$2" mkmodel -n ./x.msk
+	expect_fail 1 "x.msk:$1: .*$2" momentarm -m ./x.msk -j knee_angle_r -M bflh_r
 }
-mkmodel -c "$src" 2> err.txt || die "the default model itself is refused: $(cat err.txt)"
+mkmodel -n "$src" 2> err.txt || die "the default model itself is refused: $(cat err.txt)"
 pass "the default model passes the reader's rules"
 
 # muscle fields: $6 f0 $7 lopt $8 lts ... $16 amin $17 damping $18 slow_frac $20 u_rec
@@ -62,11 +62,11 @@ refuse "$(($(wc -l < "$src") + 1))" "text after 'end'"
 # a model-wide check (a wrap surface on a body the path never reaches): the
 # message names the file given, not the folder the model was built from
 awk '$1 == "wrap" && $2 == "PS_at_brim_r" { $4 = "calcn_r" } { print }' "$src" > x.msk
-expect_fail 1 "^mkmodel: ./x.msk: muscle .* wrap surface PS_at_brim_r is on body calcn_r" mkmodel -c ./x.msk
+expect_fail 1 "^mkmodel: ./x.msk: muscle .* wrap surface PS_at_brim_r is on body calcn_r" mkmodel -n ./x.msk
 grep -q "share/models/default" err.txt && die "message names the source folder: $(cat err.txt)"
 pass "the message names ./x.msk"
 # the written model reads back bit for bit
-mkmodel -c "$src" -o /dev/null && mkmodel -o y.msk "$src" && cmp -s y.msk "$src" || die "round trip differs"
+mkmodel -n "$src" -o /dev/null && mkmodel -o y.msk "$src" && cmp -s y.msk "$src" || die "round trip differs"
 pass "round trip of the default model"
 
 # the table builder applies the same rules (lib/valid.c), at file:line:column
@@ -74,12 +74,12 @@ tab="$MSK_SHAREDIR/models/default"
 rm -rf m; cp -R "$tab" m
 awk -F'\t' -v OFS='\t' '/^#/ { print; next } $1 == "femur_r" { $2 = "1e308" } { print }' "$tab/bodies.tsv" > m/bodies.tsv
 l=$(grep -n '^femur_r' m/bodies.tsv | cut -d: -f1)
-expect_fail 1 "m/bodies.tsv:$l:2: body femur_r: mass 1e+308 kg must be in \[0, 1000\] kg" mkmodel -c m
+expect_fail 1 "m/bodies.tsv:$l:2: body femur_r: mass 1e+308 kg must be in \[0, 1000\] kg" mkmodel -n m
 rm -rf m; cp -R "$tab" m
 awk -F'\t' -v OFS='\t' '/^#/ { print; next } !done { $4 = "1e308"; done = 1 } { print }' "$tab/paths.tsv" > m/paths.tsv
 l=$(grep -n '1e308' m/paths.tsv | cut -d: -f1)
-expect_fail 1 "m/paths.tsv:$l:4: path point 1e+308 m is not physically meaningful" mkmodel -c m
+expect_fail 1 "m/paths.tsv:$l:4: path point 1e+308 m is not physically meaningful" mkmodel -n m
 rm -rf m; cp -R "$tab" m
 awk -F'\t' -v OFS='\t' '/^#/ { print; next } !done { $2 = "1.5"; done = 1 } { print }' "$tab/fibres.tsv" > m/fibres.tsv
 l=$(grep -n '	1.5	' m/fibres.tsv | head -1 | cut -d: -f1)
-expect_fail 1 "m/fibres.tsv:$l:2: muscle .*: slow_frac 1.5 must be in \[0, 1\]" mkmodel -c m
+expect_fail 1 "m/fibres.tsv:$l:2: muscle .*: slow_frac 1.5 must be in \[0, 1\]" mkmodel -n m

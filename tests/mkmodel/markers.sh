@@ -47,4 +47,4 @@ expect_fail 1 "m/markers.tsv:$line:3: marker 'R.Heel' 3.5 m from its body's orig
 mkmodel -o out.msk "$src" 2>/dev/null
 sed 's/^marker R.Heel calcn_r/marker R.Heel nobody/' out.msk > bad.msk
 line=$(grep -n '^marker R.Heel' bad.msk | cut -d: -f1)
-expect_fail 1 "./bad.msk:$line: unknown body 'nobody'" mkmodel -c ./bad.msk
+expect_fail 1 "./bad.msk:$line: unknown body 'nobody'" mkmodel -n ./bad.msk

@@ -37,12 +37,12 @@ grep -q '^wrap_segments	first' first/model.tsv || die "model.tsv has no wrap_seg
 mkmodel -q -o first.msk ./first && mkmodel -q -x first.osim ./first || die "first: build or export"
 # the right-leg muscles (not the patellar-tendon placeholder); addmagMid_r left out: its femoral point
 # lies on its wrap ellipsoid, where OpenSim's length is NaN (../shared/reference/opensim-results/README.md)
-M=$(mkmodel -s -c ./first.msk | awk -F'\t' '!/^#/ && $2 == "r" && $10 == 0 && $1 != "addmagMid_r" { printf "%s%s", s, $1; s = "," }')
+M=$(mkmodel -s -n ./first.msk | awk -F'\t' '!/^#/ && $2 == "r" && $10 == 0 && $1 != "addmagMid_r" { printf "%s%s", s, $1; s = "," }')
 [ "$(echo "$M" | tr ',' '\n' | wc -l)" -eq 43 ] || die "right-leg muscles: $M"
 : > all.txt
 for cr in knee_angle_r:0:120:15 ankle_angle_r:-40:30:10 hip_flexion_r:-30:120:15; do
 	c=${cr%%:*} r=${cr#*:}
-	momentarm -m ./first.msk -c "$c" -r "$r" -M "$M" -p hip_adduction_r=5,subtalar_angle_r=5 2>/dev/null | grep -v '^##' > msk.tsv || die "momentarm $c"
+	momentarm -m ./first.msk -j "$c" -r "$r" -M "$M" -p hip_adduction_r=5,subtalar_angle_r=5 2>/dev/null | grep -v '^##' > msk.tsv || die "momentarm $c"
 	ma first.osim "$c" "$r" "$M" hip_adduction_r=5,subtalar_angle_r=5 2> err.txt | grep -v '^##' > os.tsv || die "OpenSim $c: $(tail -3 err.txt)"
 	[ "$(wc -l < msk.tsv)" -eq "$(wc -l < os.tsv)" ] && [ "$(wc -l < os.tsv)" -gt 5 ] || die "$c: row counts"
 	# pairs where the muscle crosses the coordinate (msk's moment arm not 0: OpenSim's moment-arm
@@ -76,7 +76,7 @@ osim="$SHARED/reference/opensim/Arnold2010_pelvisFixed.osim"
 [ -f "$osim" ] || { echo "skipped: Arnold 2010 part (no ../shared/reference)"; exit 0; }
 mkmodel -q -i "$osim" -x arnold4.osim || die "Arnold: import and export"
 mkmodel -q -i "$osim" -o arnold.msk || die "Arnold import"
-K=$(momentarm -m ./arnold.msk -c knee_angle_r -r 60:60:1 2>/dev/null | awk -F'\t' '/^# / { for (i = 2; i <= NF; i++) { h = $i; sub(/\[.*/, "", h); if (h ~ /_r$/) { printf "%s%s", s, h; s = "," } } }')
+K=$(momentarm -m ./arnold.msk -j knee_angle_r -r 60:60:1 2>/dev/null | awk -F'\t' '/^# / { for (i = 2; i <= NF; i++) { h = $i; sub(/\[.*/, "", h); if (h ~ /_r$/) { printf "%s%s", s, h; s = "," } } }')
 [ "$(echo "$K" | tr ',' '\n' | wc -l)" -ge 10 ] || die "knee muscles of Arnold: $K"
 ma "$osim" knee_angle_r 0:120:5 "$K" hip_flexion_r=0,ankle_angle_r=0 2>/dev/null | grep -v '^##' > a.tsv || die "OpenSim on the original"
 ma arnold4.osim knee_angle_r 0:120:5 "$K" hip_flexion_r=0,ankle_angle_r=0 2> err.txt | grep -v '^##' > b.tsv || die "OpenSim on the export: $(tail -3 err.txt)"

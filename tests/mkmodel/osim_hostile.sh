@@ -57,14 +57,14 @@ expect_fail 1 "name '.*' is longer than 63 characters" mkmodel -i long.osim -o o
 sed "s|name=\"recfem_r\"|name=\"$n63\"|" "$src" > ok63.osim
 mkmodel -q -i ok63.osim -o ok63.msk 2> err.txt || die "63-character name refused: $(cat err.txt)"
 grep -q "^muscle $n63 " ok63.msk || die "63-character name not kept whole"
-momentarm -m ./ok63.msk -c knee_angle_r -M "$n63" -r 0:10:10 > ma.tsv 2> err.txt || die "momentarm on the 63-character name: $(cat err.txt)"
+momentarm -m ./ok63.msk -j knee_angle_r -M "$n63" -r 0:10:10 > ma.tsv 2> err.txt || die "momentarm on the 63-character name: $(cat err.txt)"
 [ "$(grep -vc '^#' ma.tsv)" -eq 2 ] || die "momentarm rows: $(cat ma.tsv)"
 pass "a 63-character name is kept whole and read back"
 # a model name with spaces and a tab: written with single spaces, read back
 sed 's|<Model name="leg4x">|<Model name="my  leg\tmodel">|' "$src" > mname.osim
 mkmodel -q -i mname.osim -o mname.msk 2> err.txt || die "model name with spaces: $(cat err.txt)"
 grep -q '^name my leg model$' mname.msk || die "name record: $(grep '^name' mname.msk)"
-mkmodel -q -c ./mname.msk 2> err.txt || die "model with a spaced name not read back: $(cat err.txt)"
+mkmodel -q -n ./mname.msk 2> err.txt || die "model with a spaced name not read back: $(cat err.txt)"
 pass "a model name with spaces round-trips"
 
 # libxml2's own errors: "mkmodel: file:line: not XML: ..." on one line

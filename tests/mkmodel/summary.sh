@@ -3,7 +3,7 @@
 # 88 muscle-tendon units with Table 4 forces (after the documented FDL
 # correction), 20 ligament bundles.
 . "$TESTDIR/../lib.sh"
-mkmodel -s -c default > sum.tsv 2> err.txt || die "mkmodel -s failed: $(cat err.txt)"
+mkmodel -s -n default > sum.tsv 2> err.txt || die "mkmodel -s failed: $(cat err.txt)"
 v() { awk -F'\t' -v k="$1" '$1 == "## " k { split($2, a, " "); print a[1] }' sum.tsv; }
 [ "$(v bodies)" = 14 ] || die "bodies: $(v bodies)"; pass "14 bodies"
 [ "$(v muscles)" = 88 ] || die "muscles: $(v muscles)"; pass "88 muscle-tendon units"

@@ -10,21 +10,21 @@ fresh() { rm -rf m; cp -R "$src" m; }
 hdr() { sed "1,/^# /{/^# /s/$1/}" "$src/muscles.tsv" > m/muscles.tsv; }
 hl=$(grep -n '^# ' "$src/muscles.tsv" | head -1 | cut -d: -f1)
 fresh; hdr 'mass\[g\]/mass[cm]'
-expect_fail 1 "m/muscles.tsv:$hl:6: column 'mass\[cm\]': unit 'cm' is not a mass" mkmodel -c m
+expect_fail 1 "m/muscles.tsv:$hl:6: column 'mass\[cm\]': unit 'cm' is not a mass" mkmodel -n m
 fresh; hdr 'f0\[N\]/f0[kg]'
-expect_fail 1 "m/muscles.tsv:$hl:8: column 'f0\[kg\]': unit 'kg' is not a force" mkmodel -c m
+expect_fail 1 "m/muscles.tsv:$hl:8: column 'f0\[kg\]': unit 'kg' is not a force" mkmodel -n m
 fresh; hdr 'lopt\[cm\]/lopt[ms]'
-expect_fail 1 "m/muscles.tsv:$hl:3: column 'lopt\[ms\]': unit 'ms' is not a length" mkmodel -c m
+expect_fail 1 "m/muscles.tsv:$hl:3: column 'lopt\[ms\]': unit 'ms' is not a length" mkmodel -n m
 fresh; sed "1,/^# /{/^# /s/mass\[kg\]/mass[deg]/}" "$src/bodies.tsv" > m/bodies.tsv
-expect_fail 1 "m/bodies.tsv:[0-9]*:2: column 'mass\[deg\]': unit 'deg' is not a mass" mkmodel -c m
+expect_fail 1 "m/bodies.tsv:[0-9]*:2: column 'mass\[deg\]': unit 'deg' is not a mass" mkmodel -n m
 # units of the right kind convert: lopt in mm, f0 in kN, mass in kg give
 # the same model as the original cm, N and g
-mkmodel -s -c "$src" > want.tsv || die "default model"
+mkmodel -s -n "$src" > want.tsv || die "default model"
 fresh
 awk -F'\t' -v OFS='\t' -v CONVFMT=%.17g -v OFMT=%.17g '/^##/ { print; next }
 	/^# / { sub(/lopt\[cm\]/, "lopt[mm]"); sub(/f0\[N\]/, "f0[kN]"); sub(/mass\[g\]/, "mass[kg]"); print; next }
 	{ $3 = $3 * 10; $8 = $8 / 1000; $6 = $6 / 1000; print }' "$src/muscles.tsv" > m/muscles.tsv
-mkmodel -q -s -c m > got.tsv 2> err.txt || die "converted units refused: $(cat err.txt)"
+mkmodel -q -s -n m > got.tsv 2> err.txt || die "converted units refused: $(cat err.txt)"
 # the summary prints f0 and lopt with 10 digits; the awk rewrite keeps them
 awk -F'\t' 'NR == FNR { if (!/^#/) w[$1] = $3 " " $4; next }
 	!/^#/ { split(w[$1], a, " "); n++

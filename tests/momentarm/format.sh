@@ -4,8 +4,8 @@
 # anything else TSV; a table with text columns refuses an OpenSim name.
 . "$TESTDIR/../lib.sh"
 sto() { head -1 "$1" | grep -qx msk && grep -qx endheader "$1"; }
-momentarm -c knee_angle_r -r 0:10:5 -M bfsh_r -o ma.tsv || die "momentarm tsv"
-momentarm -c knee_angle_r -r 0:10:5 -M bfsh_r -o MA.MOT || die "momentarm MA.MOT"
+momentarm -j knee_angle_r -r 0:10:5 -M bfsh_r -o ma.tsv || die "momentarm tsv"
+momentarm -j knee_angle_r -r 0:10:5 -M bfsh_r -o MA.MOT || die "momentarm MA.MOT"
 sto MA.MOT || die "momentarm -o MA.MOT: not OpenSim storage: $(head -3 MA.MOT)"
 grep -qx 'inDegrees=yes' MA.MOT || die "MA.MOT inDegrees"
 [ "$(sed -n '/^endheader$/{n;p;}' MA.MOT)" = "$(printf 'knee_angle_r\tbfsh_r')" ] || die "MA.MOT labels"
@@ -13,8 +13,8 @@ grep -qx 'inDegrees=yes' MA.MOT || die "MA.MOT inDegrees"
 pass "momentarm -o MA.MOT: OpenSim storage, the TSV's numbers"
 expect_fail 2 'TSV only' momentarm -A -M bfsh_r -o all.sto
 [ ! -e all.sto ] || die "-A -o all.sto left a file"; pass "no file left"
-isometric -c knee_angle_r -g knee-flexion_r -r 0:90:45 -o iso.tsv || die "isometric tsv"
-isometric -c knee_angle_r -g knee-flexion_r -r 0:90:45 -o Iso.Sto || die "isometric Iso.Sto"
+isometric -j knee_angle_r -g knee-flexion_r -r 0:90:45 -o iso.tsv || die "isometric tsv"
+isometric -j knee_angle_r -g knee-flexion_r -r 0:90:45 -o Iso.Sto || die "isometric Iso.Sto"
 sto Iso.Sto || die "isometric -o Iso.Sto: not OpenSim"
 [ "$(sed '1,/^endheader$/d' Iso.Sto | sed 1d)" = "$(grep -v '^#' iso.tsv)" ] || die "Iso.Sto rows = TSV rows"
 pass "isometric -o Iso.Sto: OpenSim storage, the TSV's numbers"
@@ -26,9 +26,9 @@ sto RUN.STO || die "simulate -o RUN.STO: not OpenSim (was TSV before the one rul
 pass "simulate -o RUN.STO: OpenSim storage"
 simulate -t 0.02 -o run.tsv < exc.tsv || die "simulate tsv"
 head -1 run.tsv | grep -q '^#' || die "run.tsv is TSV"; pass "simulate -o run.tsv: TSV"
-expect_fail 2 'TSV only' gaitfit -r normal -o rep.sto ang.tsv
-gaitfit -r normal -b band.tsv "$MSK_SHAREDIR/data/gait_normal.tsv" > /dev/null || die "gaitfit -b band.tsv"
-gaitfit -r normal -b BAND.MOT "$MSK_SHAREDIR/data/gait_normal.tsv" > /dev/null || die "gaitfit -b BAND.MOT"
+expect_fail 2 'TSV only' gaitfit -f normal -o rep.sto ang.tsv
+gaitfit -f normal -b band.tsv "$MSK_SHAREDIR/data/gait_normal.tsv" > /dev/null || die "gaitfit -b band.tsv"
+gaitfit -f normal -b BAND.MOT "$MSK_SHAREDIR/data/gait_normal.tsv" > /dev/null || die "gaitfit -b BAND.MOT"
 sto BAND.MOT || die "gaitfit -b BAND.MOT: not OpenSim"
 [ "$(sed '1,/^endheader$/d' BAND.MOT | sed 1d)" = "$(grep -v '^#' band.tsv)" ] || die "BAND.MOT rows = TSV rows"
 pass "gaitfit -b BAND.MOT: OpenSim storage, the TSV's numbers"

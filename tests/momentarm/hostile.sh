@@ -14,4 +14,4 @@ expect_fail 1 "huge.msk:[0-9]*: coordinate knee_angle_r: range -1e+308 rad is no
 pass "-A: nothing on stdout"
 expect_fail 1 "-A: coordinate knee_angle_r: range -100000:100000 rad" $T momentarm -m ./wide.msk -A -M bflh_r
 # -c over the same range stays under -r's cap too
-expect_fail 2 "more than 10000000 grid points" $T momentarm -m ./wide.msk -c knee_angle_r -M bflh_r
+expect_fail 2 "more than 10000000 grid points" $T momentarm -m ./wide.msk -j knee_angle_r -M bflh_r

@@ -8,7 +8,7 @@ osim="$SHARED/reference/opensim/Arnold2010_pelvisFixed.osim"
 ref="$SHARED/reference/opensim-results/arnold2010_knee_moment_arms.tsv"
 [ -f "$osim" ] && [ -f "$ref" ] || skip "no ../shared/reference (OpenSim comparison)"
 mkmodel -q -i "$osim" -o arnold.msk || die "import failed"
-momentarm -m ./arnold.msk -c knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r,grac_r,sart_r \
+momentarm -m ./arnold.msk -j knee_angle_r -r 0:120:1 -M bflh_r,bfsh_r,grac_r,sart_r \
 	-p hip_flexion_r=0,hip_adduction_r=0,hip_rotation_r=0,ankle_angle_r=0 > msk.tsv || die "momentarm failed"
 for mu in bflh_r bfsh_r grac_r sart_r; do
 	col msk.tsv "$mu" > a.txt

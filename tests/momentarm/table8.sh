@@ -42,7 +42,7 @@
 D="$TESTDIR/../../share/data/validation_paper.tsv"
 TODO_PEAK=" bfsh gaslat gasmed grac sart semimem "
 TODO_POINT=" bfsh sart semimem "
-momentarm -c knee_angle_r -r 0:120:1 -p hip_flexion_r=0,ankle_angle_r=0 \
+momentarm -j knee_angle_r -r 0:120:1 -p hip_flexion_r=0,ankle_angle_r=0 \
 	-M bfsh_r,bflh_r,gaslat_r,gasmed_r,grac_r,sart_r,semimem_r,semiten_r > ma.tsv || die "momentarm"
 [ "$(col ma.tsv knee_angle_r | wc -l)" -eq 121 ] || die "ma.tsv: want 121 rows"
 fails=0
@@ -83,10 +83,10 @@ awk -F'\t' '/^#/ { next } $1 >= 10 && $1 <= 90 { for (i = 2; i <= NF; i++) if ($
 pass "all eight knee flexors have r > 0 over 10..90 deg"
 # the one-joint bfsh does not depend on the hip; the two-joint semiten crosses it as a
 # hip extensor (its knee moment arm changes by only 0.01 cm from hip 0 to hip 70)
-momentarm -c knee_angle_r -r 60:60 -M bfsh_r,semiten_r -p hip_flexion_r=70 > h70.tsv || die "momentarm -p"
-momentarm -c knee_angle_r -r 60:60 -M bfsh_r,semiten_r > h0.tsv || die "momentarm"
+momentarm -j knee_angle_r -r 60:60 -M bfsh_r,semiten_r -p hip_flexion_r=70 > h70.tsv || die "momentarm -p"
+momentarm -j knee_angle_r -r 60:60 -M bfsh_r,semiten_r > h0.tsv || die "momentarm"
 near "$(col h70.tsv bfsh_r)" "$(col h0.tsv bfsh_r)" 1e-9 "bfsh_r at knee 60: hip 70 = hip 0"
-momentarm -c hip_flexion_r -r 0:0 -M bfsh_r,semiten_r -p knee_angle_r=60 > hip.tsv || die "momentarm -c hip"
+momentarm -j hip_flexion_r -r 0:0 -M bfsh_r,semiten_r -p knee_angle_r=60 > hip.tsv || die "momentarm -j hip"
 near "$(col hip.tsv bfsh_r)" 0 1e-9 "bfsh_r: no hip flexion moment arm"
 awk -v r="$(col hip.tsv semiten_r)" 'BEGIN { exit !(r < -2) }' || die "semiten_r hip flexion moment arm $(col hip.tsv semiten_r) cm, want < -2 (extensor)"
 pass "semiten_r is a hip extensor: $(col hip.tsv semiten_r) cm at hip 0, knee 60"

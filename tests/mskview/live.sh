@@ -17,7 +17,7 @@ nf=$(grep -vc '^#' run.tsv)
 mskview -b pelvis,tibia_r,toes_r run.tsv > pos.tsv || die "-b"
 row=$(grep -v '^#' pos.tsv | tail -1)
 port=$(( 20000 + $$ % 20000 ))
-timeout 240 mskview -v -l "file://$PWD/run.lcm?speed=0.25" -P $port -t 180 2> srv.txt &
+timeout 240 mskview -v -l "file://$PWD/run.lcm?speed=0.25" -P $port -Z 180 2> srv.txt &
 srv=$!
 i=0; until grep -q serving srv.txt; do i=$((i + 1)); [ $i -lt 100 ] || die "server: $(cat srv.txt)"; sleep 0.1; done
 pass "serving on 127.0.0.1:$port"
@@ -72,7 +72,7 @@ PY
 done
 kill -0 $srv 2> /dev/null || die "server ended early"
 # the port is taken
-expect_fail 1 "cannot listen on 127.0.0.1:$port: the port is in use" mskview -l "file://$PWD/run.lcm" -P $port -t 0
+expect_fail 1 "cannot listen on 127.0.0.1:$port: the port is in use" mskview -l "file://$PWD/run.lcm" -P $port -Z 0
 kill $srv; wait $srv 2> /dev/null
 # a damaged message: msk_state_t with nq = -1
 { oct $(fingerprint run.lcm); be64 1; dbl 0; be32 -1; } > bad.msg

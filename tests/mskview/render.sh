@@ -18,7 +18,7 @@ mskview -b pelvis,tibia_r,toes_r run.tsv > pos.tsv || die "-b"
 port=$(( 20000 + ($$ + 7919) % 20000 ))
 # a tenth of real time: 6 s of stream, so a slow software renderer still
 # draws several states
-timeout 120 mskview -l "file://$PWD/run.lcm?speed=0.1" -P $port -t 30 2> srv.txt &
+timeout 120 mskview -l "file://$PWD/run.lcm?speed=0.1" -P $port -Z 30 2> srv.txt &
 srv=$!
 i=0; until grep -q serving srv.txt; do i=$((i + 1)); [ $i -lt 100 ] || die "server: $(cat srv.txt)"; sleep 0.1; done
 timeout 150 python3 - "$BR" "http://127.0.0.1:$port/?aa=0" pos.tsv "$TESTDIR" <<'PY' || die "the page did not draw successive states"

@@ -50,7 +50,7 @@ pass "marker placement: the static IK on the scaled model is exact"
 near "$(awk '$1 == "joint" && $2 == "walker_knee_r" { v[++n] = $7 } END { printf "%.12f", v[1] - v[2] }' subject.msk back.msk)" 0 1e-9 \
 	"the knee frame of the measured model is the manual model's"
 # masses by volume: femur/pelvis mass ratio changes by (1.12/1.05)^3
-scalemodel -q -n -d -M 70 -S pelvis=1.05,femur_r=1.12 -f vol.tsv -o /dev/null 2>err.txt || die "-d: $(cat err.txt)"
+scalemodel -q -n -U -B 70 -S pelvis=1.05,femur_r=1.12 -f vol.tsv -o /dev/null 2>err.txt || die "-d: $(cat err.txt)"
 mkmodel -q -o def.msk "$MSK_SHAREDIR/models/default"
 r=$(awk -F'\t' 'FILENAME == ARGV[1] && /^body / { split($0, w, " "); m0[w[2]] = w[3] } FILENAME == ARGV[2] && !/^#/ { m[$1] = $5 }
 	END { printf "%.9f", (m["femur_r"] / m0["femur_r"]) / (m["pelvis"] / m0["pelvis"]) }' def.msk vol.tsv)
@@ -66,17 +66,17 @@ sed 's|R.Heel R.Toe.Tip|R.Heel R.Nose|' scale.xml > nose.xml
 expect_fail 1 "measurement 'foot': the model has no marker 'R.Nose'" scalemodel -s ./nose.xml -o o.msk
 expect_fail 1 "no body 'femur_x'" scalemodel -n -S femur_x=1.1 -o o.msk
 expect_fail 2 "factors must be positive" scalemodel -n -S femur_r=-1 -o o.msk
-expect_fail 2 "mass must be a positive" scalemodel -n -M 0 -o o.msk
+expect_fail 2 "mass must be a positive" scalemodel -n -B 0 -o o.msk
 # the scaled model in OpenSim 4 format (-o FILE.osim: the exporter of mkmodel -x): imported
 # back it is the .msk scalemodel writes, to the moment arms and every summary number
 scalemodel -s ./scale.xml -o back.osim 2>err.txt || die "scalemodel -o back.osim: $(cat err.txt)"
 head -2 back.osim | grep -q '<OpenSimDocument Version="40000"' || die "back.osim is not an OpenSim 4 document"
 grep -q "not in OpenSim: " err.txt || die "the exporter's list is not on stderr: $(cat err.txt)"
 mkmodel -q -i back.osim -o back2.msk || die "back.osim does not import"
-mkmodel -s -c ./back.msk | grep -v '^## \(mkmodel\|source\)' > s1.txt
-mkmodel -s -c ./back2.msk | grep -v '^## \(mkmodel\|source\)' > s2.txt
+mkmodel -s -n ./back.msk | grep -v '^## \(mkmodel\|source\)' > s1.txt
+mkmodel -s -n ./back2.msk | grep -v '^## \(mkmodel\|source\)' > s2.txt
 cmp -s s1.txt s2.txt || die "scaled .osim differs from scaled .msk: $(diff s1.txt s2.txt | head -4)"
-for mdl in back back2; do momentarm -m ./$mdl.msk -c knee_angle_r -r 0:120:10 > $mdl.ma || die "momentarm $mdl"; done
+for mdl in back back2; do momentarm -m ./$mdl.msk -j knee_angle_r -r 0:120:10 > $mdl.ma || die "momentarm $mdl"; done
 grep -v '^##' back.ma > a.dat; grep -v '^##' back2.ma > b.dat
 [ "$(grep -vc '^#' a.dat)" -eq 13 ] && cmp -s a.dat b.dat || die "moment arms of the scaled .osim differ: $(diff a.dat b.dat | head -3)"
 near "$(awk '$1 == "joint" && $2 == "walker_knee_r" { v[++n] = $7 } END { printf "%.12f", v[1] - v[2] }' back.msk back2.msk)" 0 0 \

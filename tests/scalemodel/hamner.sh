@@ -44,8 +44,8 @@ awk '$1 == "marker" { if (FILENAME == ARGV[1]) { x[$2] = $4; y[$2] = $5; z[$2] =
 near "$(cut -d' ' -f3 mk.txt)" 0 0.02 "$(cut -d' ' -f1 mk.txt) placed markers: the farthest from OpenSim's registered place"
 near "$(cut -d' ' -f2 mk.txt)" 0 0.01 "... and their mean distance"
 # 3. IK with OpenSim's registered model: msk's objective is at or below OpenSim's on every frame
-markerik -q -m "$ref/subject02_registered.osim" -s "$H/Setup_IK.xml" -r 0:9.967 -o ik_reg.mot -e e_reg.tsv 2>err.txt || die "markerik: $(cat err.txt)"
-markerik -q -m "$ref/subject02_registered.osim" -s "$H/Setup_IK.xml" -r 0:9.967 -i "$ref/ResultsIK/subject02_running_ik.mot" -n 0 \
+markerik -q -m "$ref/subject02_registered.osim" -s "$H/Setup_IK.xml" -t 0:9.967 -o ik_reg.mot -e e_reg.tsv 2>err.txt || die "markerik: $(cat err.txt)"
+markerik -q -m "$ref/subject02_registered.osim" -s "$H/Setup_IK.xml" -t 0:9.967 -i "$ref/ResultsIK/subject02_running_ik.mot" -n 0 \
 	-o os.mot -e e_os.tsv 2>err.txt || die "markerik -n 0: $(cat err.txt)"
 r=$(paste e_reg.tsv e_os.tsv | awk -F'\t' '!/^#/ { n++; if ($6 <= $13 * (1 + 1e-9)) b++; sm += $2; so += $9 } END { printf "%d %d %.5f %.5f\n", n, b, sm / n, so / n }')
 set -- $r
@@ -56,7 +56,7 @@ awk -v a="$3" -v b="$4" 'BEGIN { exit !(a <= b) }' || die "mean marker RMS $3 ab
 pass "mean marker RMS no worse than OpenSim's"
 # 4. coordinate RMS differences from OpenSim's IK (reported; see the man page: OpenSim's solution
 #    stops short of the optimum), and the full chain against IK on OpenSim's registered model
-markerik -q -m ./subj.msk -s "$H/Setup_IK.xml" -r 0:9.967 -o ik_chain.mot 2>err.txt || die "markerik chain: $(cat err.txt)"
+markerik -q -m ./subj.msk -s "$H/Setup_IK.xml" -t 0:9.967 -o ik_chain.mot 2>err.txt || die "markerik chain: $(cat err.txt)"
 rmsdiff() {   # A.mot B.mot: per coordinate that moves > 5 deg in B: name rms
 	awk 'FNR == 1 { f++ } /^endheader/ { h[f] = FNR + 1; next } h[f] && FNR == h[f] { for (i = 1; i <= NF; i++) c[f, $i] = i; nm[f] = NF; for (i = 1; i <= NF; i++) name[f, i] = $i; next }
 	h[f] && FNR > h[f] { r = FNR - h[f]; for (i = 2; i <= NF; i++) v[f, r, name[f, i]] = $i; nr[f] = r }

@@ -39,7 +39,7 @@ simulate -z -d 0.05 -s time,knee_angle_r -o run.tsv < exc.tsv 2> err.txt || die 
 ls | grep -q 'tmp' && die "temporary file left: $(ls)"
 pass "-o FILE.tsv written atomically"
 # rigid tendons: force = psoas tendon force is positive and finite
-simulate -r -z -d 0.1 -s time,psoas_r.force < exc.tsv > rig.tsv 2> err.txt || die "-r: $(cat err.txt)"
+simulate -T -z -d 0.1 -s time,psoas_r.force < exc.tsv > rig.tsv 2> err.txt || die "-r: $(cat err.txt)"
 set -- $(gold psoas_r.force.rigid.t0.2); near "$(col rig.tsv psoas_r.force | tail -1)" "$1" "$2" "rigid tendons: psoas force at 0.2 s = golden (N)"
 # LCM output to a log file
 simulate -z -d 0.05 -s time -L "file://$PWD/state.lcmlog?mode=w" < exc.tsv > /dev/null 2> err.txt || die "-L: $(cat err.txt)"

@@ -54,7 +54,7 @@ URL=tcpq://127.0.0.1:$(cat port.txt)
 $PY pd "$(cat port.txt)" $KP $KD $QT knee_angle_r ready 60 2> pd.err & PD=$!
 for i in $(seq 100); do [ -f ready ] && break; sleep 0.1; done
 [ -f ready ] || { kill $RELAY $PD; die "the controller did not subscribe"; }
-simulate -m ./nomus -P -j 0 -r -k $H -d $H -t $TEND -p knee_angle_r=$Q0 -K "$LOCK" -L "$URL" -E "$URL" \
+simulate -m ./nomus -P -j 0 -T -k $H -d $H -t $TEND -p knee_angle_r=$Q0 -K "$LOCK" -L "$URL" -E "$URL" \
 	-s time,knee_angle_r -q zero.tsv > run.tsv 2> run.err
 rc=$?
 wait $PD; wait $RELAY

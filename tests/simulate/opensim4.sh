@@ -44,17 +44,17 @@ to_sto run.tsv 0 > run.sto
 grep -q '^/\|	/jointset/hip_r/hip_flexion_r/value	/jointset/hip_r/hip_flexion_r/speed' run.sto || die "converter: no state paths: $(sed -n 7p run.sto | cut -c1-200)"
 grep -q '/forceset/psoas_r/activation' run.sto && grep -q '/forceset/psoas_r/fiber_length' run.sto || die "converter: no muscle states"
 
-# gaitfit -r: the states file as reference is the same curve as the table
+# gaitfit -f: the states file as reference is the same curve as the table
 # (row by row: RMSE 0), and against another run it gives the report the plain
 # reference gives
-gaitfit -r run.sto run.tsv > self.tsv 2> self.err || die "gaitfit -r states file: $(cat self.err)"
+gaitfit -f run.sto run.tsv > self.tsv 2> self.err || die "gaitfit -f states file: $(cat self.err)"
 for j in hip_flexion_r knee_angle_r ankle_angle_r; do
-	near "$(awk -v j=$j '$1 == j { print $2 }' self.tsv)" 0 1e-9 "gaitfit -r run.sto run.tsv: $j RMSE"
+	near "$(awk -v j=$j '$1 == j { print $2 }' self.tsv)" 0 1e-9 "gaitfit -f run.sto run.tsv: $j RMSE"
 done
 fesgen -g hip-flexion -t 0.4 -A 0.6 > exc2.tsv || die "fesgen 2"
 simulate -d 0.01 exc2.tsv > run2.tsv || die "simulate 2"
-gaitfit -r run.tsv run2.tsv > p.tsv || die "gaitfit plain"
-gaitfit -r run.sto run2.tsv > s.tsv || die "gaitfit states"
+gaitfit -f run.tsv run2.tsv > p.tsv || die "gaitfit plain"
+gaitfit -f run.sto run2.tsv > s.tsv || die "gaitfit states"
 for j in hip_flexion_r knee_angle_r ankle_angle_r; do
 	want=$(awk -v j=$j '$1 == j { print $2 }' p.tsv)
 	awk -v w="$want" 'BEGIN { exit !(w > 0.01) }' || die "the second run should differ from the first ($j RMSE $want)"
@@ -99,8 +99,8 @@ cu=$(awk -F'\t' -v n=/jointset/hip_r/hip_flexon_r/value '{ for (i = 1; i <= NF; 
 awk -F'\t' -v OFS='\t' 'NR < 7 { print; next } NR == 7 { for (i = 1; i <= NF; i++) if ($i == "/jointset/hip_r/hip_flexion_r/value") c = i }
 	{ s = ""; for (i = 1; i <= NF; i++) if (i != c) s = s (s == "" ? "" : OFS) $i; print s }' run.sto > nov.sto
 cs=$(awk -F'\t' 'NR == 7 { for (i = 1; i <= NF; i++) if ($i == "/jointset/hip_r/hip_flexion_r/speed") print i }' nov.sto)
-for tool in "gaitfit -r" "invdyn -q -W" "simulate -t 0.01 exc.tsv -I"; do
-	g=""; [ "$tool" = "gaitfit -r" ] && g=run.tsv
+for tool in "gaitfit -f" "invdyn -q -W" "simulate -t 0.01 exc.tsv -I"; do
+	g=""; [ "$tool" = "gaitfit -f" ] && g=run.tsv
 	if [ -n "$g" ]; then
 		# without a model gaitfit cannot know the misspelt name: it misses hip_flexion_r
 		expect_fail 1 "unk.sto:7:$((cu + 1)): .*speed of 'hip_flexion_r' without its value column" $tool unk.sto $g

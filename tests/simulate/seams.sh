@@ -25,7 +25,7 @@ simulate -d 0.01 -f < /dev/null 2> err.txt; [ $? -eq 2 ] && grep -q 'not a multi
 pass "an explicit -d that is not a multiple is still a usage error"
 
 # 2. gaitfit -F table -> simulate: the fitted motion (reduced fit: 6 simulations)
-gaitfit -F -r normal -n 6 -G 3 -A 90 -o fit.tsv -c ang.tsv > rep.tsv 2> err.txt || die "gaitfit -F: $(cat err.txt)"
+gaitfit -F -f normal -n 6 -G 3 -A 90 -o fit.tsv -Q ang.tsv > rep.tsv 2> err.txt || die "gaitfit -F: $(cat err.txt)"
 grep -q '^## msk-state: -k 0.002 -d 0.002 -p ' fit.tsv || die "no msk-state line in fit.tsv"
 pass "the fit's table carries its state (## msk-state:)"
 simulate fit.tsv > sim.tsv 2> err.txt || die "simulate fit.tsv: $(cat err.txt)"
@@ -42,14 +42,14 @@ for j in hip_flexion_r knee_angle_r ankle_angle_r; do
 	near "$e" 0 0.01 "$j: simulate fit.tsv = the fitted motion at all 101 frames (max |diff| deg)"
 done
 # report mode agrees: RMSE of simulate's run against the fit's own angles
-gaitfit -r ang.tsv -e 0,1.234 sim.tsv > r2.tsv || die "gaitfit -r ang.tsv"
+gaitfit -f ang.tsv -e 0,1.234 sim.tsv > r2.tsv || die "gaitfit -f ang.tsv"
 for j in hip_flexion_r knee_angle_r ankle_angle_r; do
 	near "$(awk -F'\t' -v j=$j '$1 == j { print $5 }' r2.tsv)" 0 0.01 "$j: peak error of simulate's run vs the fit (gaitfit report, deg)"
 done
 # before the state line this run was far off: without it (defaults) it is
 grep -v '^## msk-state:' fit.tsv > nostate.tsv
 simulate -d 0.002 nostate.tsv > ns.tsv || die "simulate nostate.tsv"
-gaitfit -r ang.tsv -e 0,1.234 ns.tsv > r3.tsv || die "gaitfit -r ang.tsv ns.tsv"
+gaitfit -f ang.tsv -e 0,1.234 ns.tsv > r3.tsv || die "gaitfit -f ang.tsv ns.tsv"
 awk -F'\t' '$1 == "knee_angle_r" { exit !($2 > 1) }' r3.tsv || die "without the state line the run should differ (knee RMSE $(awk -F'\t' '$1 == "knee_angle_r" { print $2 }' r3.tsv))"
 pass "without the state line the run is another motion (the test can fail)"
 # options on the command line win over the table's
@@ -67,20 +67,20 @@ sed 's/^## msk-state: -k 0.002 -d 0.002/## msk-state: -k 0.002 -d 0.003/' fit.ts
 expect_fail 1 "-d 0.003 is not a multiple of the step 0.002" simulate bad4.tsv
 
 # 3. provenance: every table starts with the command that made it
-[ "$(head -1 fit.tsv)" = "## gaitfit -F -r normal -n 6 -G 3 -A 90 -o fit.tsv -c ang.tsv  # msk $(gaitfit -V | awk '{ print $3 }')" ] ||
+[ "$(head -1 fit.tsv)" = "## gaitfit -F -f normal -n 6 -G 3 -A 90 -o fit.tsv -Q ang.tsv  # msk $(gaitfit -V | awk '{ print $3 }')" ] ||
 	die "fit.tsv first line: $(head -1 fit.tsv)"
 pass "gaitfit -F table: first line is the command"
 for f in ang.tsv rep.tsv; do
-	head -1 $f | grep -q '^## gaitfit -F -r normal -n 6 -G 3 -A 90 -o fit.tsv -c ang.tsv  # msk ' || die "$f first line: $(head -1 $f)"
+	head -1 $f | grep -q '^## gaitfit -F -f normal -n 6 -G 3 -A 90 -o fit.tsv -Q ang.tsv  # msk ' || die "$f first line: $(head -1 $f)"
 done
 pass "gaitfit's angles and report start with the command"
 head -1 sim.tsv | grep -q '^## simulate fit.tsv  # msk ' || die "sim.tsv: $(head -1 sim.tsv)"
 fesgen -g hip-flexion -t 0.1 -o 'my exc.tsv' && head -1 'my exc.tsv' | grep -q "^## fesgen -g hip-flexion -t 0.1 -o 'my exc.tsv'  # msk " ||
 	die "fesgen: quoted operand: $(head -1 'my exc.tsv')"
 pass "simulate and fesgen: the command, shell-quoted"
-momentarm -c knee_angle_r -r 0:10:5 -M bflh_r | head -1 | grep -q '^## momentarm -c knee_angle_r -r 0:10:5 -M bflh_r  # msk ' || die "momentarm"
-isometric -c knee_angle_r -r 0:10:5 | head -1 | grep -q '^## isometric -c knee_angle_r -r 0:10:5  # msk ' || die "isometric"
-mkmodel -s -c default | head -1 | grep -q '^## mkmodel -s -c default  # msk ' || die "mkmodel -s"
+momentarm -j knee_angle_r -r 0:10:5 -M bflh_r | head -1 | grep -q '^## momentarm -j knee_angle_r -r 0:10:5 -M bflh_r  # msk ' || die "momentarm"
+isometric -j knee_angle_r -r 0:10:5 | head -1 | grep -q '^## isometric -j knee_angle_r -r 0:10:5  # msk ' || die "isometric"
+mkmodel -s -n default | head -1 | grep -q '^## mkmodel -s -n default  # msk ' || die "mkmodel -s"
 pass "momentarm, isometric, mkmodel -s: the command first"
 # the command replays: run the first line of a table as a command, same table
 cmd=$(head -1 sim.tsv | sed 's/^## //; s/  # msk .*//')
@@ -90,10 +90,10 @@ pass "the provenance line replays to the same table"
 # 4. from a source tree the tools find share/ without MSK_SHAREDIR
 case "$MSK_BIN" in
 */build*/bin)
-	env -u MSK_SHAREDIR "$MSK_BIN/mkmodel" -s -c default > s.tsv 2> err.txt || die "no MSK_SHAREDIR: $(cat err.txt)"
+	env -u MSK_SHAREDIR "$MSK_BIN/mkmodel" -s -n default > s.tsv 2> err.txt || die "no MSK_SHAREDIR: $(cat err.txt)"
 	grep -q "^## source	$(cd "$MSK_BIN/../.." && pwd)/share/models/default" s.tsv || die "source: $(grep '## source' s.tsv)"
-	pass "mkmodel -c default without MSK_SHAREDIR finds the tree's share/"
-	env -u MSK_SHAREDIR "$MSK_BIN/gaitfit" -r normal ang.tsv > /dev/null || die "gaitfit -r normal without MSK_SHAREDIR"
-	pass "gaitfit -r normal without MSK_SHAREDIR" ;;
+	pass "mkmodel -n default without MSK_SHAREDIR finds the tree's share/"
+	env -u MSK_SHAREDIR "$MSK_BIN/gaitfit" -f normal ang.tsv > /dev/null || die "gaitfit -f normal without MSK_SHAREDIR"
+	pass "gaitfit -f normal without MSK_SHAREDIR" ;;
 *) echo "# MSK_BIN is not a source tree's build/bin: share lookup checked by tests/install" ;;
 esac

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-2-Clause
 # A Monte Carlo study of Table 4's uncertainty as a Makefile: one model per
 # seed with every muscle's F0, lopt and lts perturbed by the relative SDs SD
-# (mkmodel -P SD -R SEED: reproducible, mkmodel(1)), each run through
+# (mkmodel -P SD -S SEED: reproducible, mkmodel(1)), each run through
 # isometric (Table 9's knee flexion peak: hip at 70 deg, knee 0..120 deg) and
 # simulate (Fig. 15: FES of the hip flexors, 1 s, pelvis fixed); the spread
 # of the peaks over the seeds (n, mean, SD, min, max, beside the
@@ -47,7 +47,7 @@ $(OUT)/model_nominal.msk: $(BIN)/mkmodel $(HERE)Makefile | $(OUT)
 	$(BIN)/mkmodel -q -o $@ $(MODEL)
 
 $(OUT)/model_%.msk: $(BIN)/mkmodel $(HERE)Makefile | $(OUT)
-	$(BIN)/mkmodel -q -P $(SD) -R $* -o $@ $(MODEL)
+	$(BIN)/mkmodel -q -P $(SD) -S $* -o $@ $(MODEL)
 
 # Fig. 15's excitation: the same for every model (-S: the stimulated muscles)
 $(OUT)/fes.tsv: $(BIN)/fesgen $(HERE)Makefile | $(OUT)
@@ -67,13 +67,13 @@ $(OUT)/row_%.tsv: $(OUT)/iso_%.tsv $(OUT)/fig15_%.tsv $(PEAK)
 	test "$$($(AWK) -F'\t' 'END { print NR, NF }' $@.tmp)" = "1 5" && mv $@.tmp $@
 
 $(OUT)/runs.tsv: $(ROWS) $(HERE)Makefile
-	{ echo "## Monte Carlo: mkmodel -P $(SD) -R SEED $(MODEL); isometric -g knee-flexion -r 0:120:$(ISO_STEP) -p hip_flexion_r=70; fesgen -g hip-flexion -t $(DUR) -S | simulate -z"; \
+	{ echo "## Monte Carlo: mkmodel -P $(SD) -S SEED $(MODEL); isometric -g knee-flexion -r 0:120:$(ISO_STEP) -p hip_flexion_r=70; fesgen -g hip-flexion -t $(DUR) -S | simulate -z"; \
 	  printf '# seed\tknee_flexion_peak[N*m]\tknee_flexion_peak_angle[deg]\tfig15_peak_hip_flexion[deg]\tfig15_peak_time[s]\n'; \
 	  cat $(ROWS); } > $@.tmp
 	mv $@.tmp $@
 
 $(OUT)/summary.tsv: $(OUT)/runs.tsv $(STATS)
-	{ echo "## Monte Carlo over seeds $(SEEDS), SD $(SD) (mkmodel -P -R); nominal: the unperturbed model"; \
+	{ echo "## Monte Carlo over seeds $(SEEDS), SD $(SD) (mkmodel -P -S); nominal: the unperturbed model"; \
 	  $(AWK) -f $(STATS) $(OUT)/runs.tsv; } > $@.tmp
 	test "$$(grep -c -v '^#' $@.tmp)" = 4 && mv $@.tmp $@
 
