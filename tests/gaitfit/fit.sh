@@ -53,7 +53,7 @@ expect_fail 2 "-B: expected a number in (0, 1]" gaitfit -F -f normal -B 1.5 -o x
 expect_fail 2 "-B: expected a number" gaitfit -F -f normal -B -0.2 -o x.tsv
 expect_fail 2 "-K: expected an integer in \[1, 64\]" gaitfit -F -f normal -K 0 -o x.tsv
 expect_fail 2 "-w: expected three weights" gaitfit -F -f normal -w 1,2 -o x.tsv
-expect_fail 2 "-S: expected a number in (0, 0.1\]" gaitfit -F -f normal -k 0.5 -o x.tsv
+expect_fail 2 "-k: expected a number in (0, 0.1\]" gaitfit -F -f normal -k 0.5 -o x.tsv
 expect_fail 2 "-F needs -o FILE" gaitfit -F -f normal
 expect_fail 2 "-F needs a reference" gaitfit -F -o x.tsv
 expect_fail 2 "-F takes no SIM operands" gaitfit -F -f normal -o x.tsv sim.tsv

@@ -12,7 +12,7 @@ expect_fail 2 "-o and -b name the same file (x.tsv)" gaitfit -f s0.tsv -o x.tsv 
 [ ! -e x.tsv ] || die "x.tsv written"; pass "-o x -b x: nothing written"
 : > y.tsv; ln -s y.tsv ylink.tsv
 expect_fail 2 "-o and -b name the same file" gaitfit -f s0.tsv -o y.tsv -b ylink.tsv s2.tsv
-expect_fail 2 "-o and -c name the same file (e.tsv)" gaitfit -F -f normal -n 0 -o e.tsv -Q e.tsv
+expect_fail 2 "-o and -Q name the same file (e.tsv)" gaitfit -F -f normal -n 0 -o e.tsv -Q e.tsv
 [ ! -e e.tsv ] || die "e.tsv written"; pass "-F -o e -c e: nothing written"
 # the report to -o, the band to /dev/full: -o is not committed
 if [ -w /dev/full ]; then

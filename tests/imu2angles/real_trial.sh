@@ -21,7 +21,7 @@
 . "$TESTDIR/../lib.sh"
 D=$SHARED/reference/imu
 [ -f "$D/walking_orientations.sto" ] && [ -f "$D/placement_orientations.sto" ] || skip "no $D (../shared absent)"
-set -- -S "$D/placement_orientations.sto" -H torso_imu:z -R -1.5707963267948966,0,0
+set -- -S "$D/placement_orientations.sto" -H torso_imu:z -O -1.5707963267948966,0,0
 imu2angles "$@" -o angles.tsv "$D/walking_orientations.sto" 2> err.txt || die "imu2angles on the trial: $(cat err.txt)"
 [ "$(grep -vc '^#' angles.tsv)" -eq 2432 ] || die "2432 rows (the trial's samples): $(grep -vc '^#' angles.tsv)"
 pass "2432 rows of angles"
@@ -77,5 +77,5 @@ awk -F'\t' 'BEGIN { OFS = "\t" } NR == 7 { $3 = "0.5,0.5,0.5,x" } { print }' "$D
 expect_fail 1 "cal_bad.sto:7:3: column 'pelvis_imu': expected a quaternion" \
 	imu2angles -S cal_bad.sto -H torso_imu:z "$D/walking_orientations.sto"
 expect_fail 2 "give either -s T0:T1 or -S FILE" imu2angles -s 0:1 -S cal_bad.sto "$D/walking_orientations.sto"
-expect_fail 2 "-R: expected three angles" imu2angles -O 1,2 "$D/walking_orientations.sto"
+expect_fail 2 "-O: expected three angles" imu2angles -O 1,2 "$D/walking_orientations.sto"
 echo "$N_OK checks"

@@ -11,7 +11,7 @@ invdyn -V | grep -q "^invdyn (msk)" || die "-V"
 pass "-V"
 expect_fail 2 "usage:" invdyn -k
 expect_fail 2 "exclude each other" invdyn -x a.xml -y b.tsv m.tsv
-expect_fail 2 "-d goes with -x" invdyn -D a.mot m.tsv
+expect_fail 2 "-D goes with -x" invdyn -D a.mot m.tsv
 expect_fail 2 "go with -S" invdyn -a 0.3 m.tsv
 expect_fail 2 "-a: a number in \[0, 1\]" invdyn -S -a 1.5 m.tsv
 expect_fail 2 "-t: T0:T1" invdyn -t 2:1 m.tsv

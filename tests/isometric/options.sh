@@ -6,7 +6,7 @@ pass "-h"
 isometric -V | grep -q "^isometric (msk)" || die "-V"
 pass "-V"
 expect_fail 2 "usage:" isometric -x
-expect_fail 2 "-c COORD or -g GROUP" isometric
+expect_fail 2 "-j COORD or -g GROUP" isometric
 expect_fail 2 "exclude each other" isometric -g knee-flexion -M bflh_r
 expect_fail 2 "activation must be a number in \[0, 1\]" isometric -g knee-flexion -a 1.5
 expect_fail 2 "activation must be" isometric -g knee-flexion -a x

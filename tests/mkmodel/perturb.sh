@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: BSD-2-Clause
-# mkmodel -P/-R: seeded perturbation of F0, lopt, lts (Monte Carlo): the same
+# mkmodel -P/-S: seeded perturbation of F0, lopt, lts (Monte Carlo): the same
 # seed gives the same model file byte for byte, another seed another; the
 # factors against the unperturbed summary stay within 1 -+ 3 SD and both legs
-# agree; -P 0 is the unperturbed model; bad -P/-R are usage errors.
+# agree; -P 0 is the unperturbed model; bad -P/-S are usage errors.
 . "$TESTDIR/../lib.sh"
 mkmodel -q -P 0.1 -S 7 -o a.msk default || die "mkmodel -P -S 7"
 mkmodel -q -P 0.1:0.1:0.1 -S 7 -o b.msk default || die "mkmodel -P -S 7 (b)"
@@ -14,8 +14,8 @@ mkmodel -s -n ./d.msk | grep -v '^##' > d.sum
 mkmodel -s -n ./z.msk | grep -v '^##' > z.sum
 cmp -s d.sum z.sum || die "-P 0: the muscles differ from the unperturbed model"; pass "-P 0: the unperturbed muscles"
 mkmodel -s -n ./a.msk > a.sum
-grep -q '^## source.*(perturbed: -P 0.1:0.1:0.1 -R 7)' a.sum || die "the source line does not name the perturbation"
-pass "the summary's source line names -P and -R"
+grep -q '^## source.*(perturbed: -P 0.1:0.1:0.1 -S 7)' a.sum || die "the source line does not name the perturbation"
+pass "the summary's source line names -P and -S"
 # per muscle and column (f0, lopt, lts): ratio within [0.7, 1.3], not all 1;
 # right and left rows of a name equal
 r=$(grep -v '^##' a.sum | awk -F'\t' 'NR == FNR { if (!/^#/) { f[$1] = $3; l[$1] = $4; t[$1] = $5 }; next }
@@ -31,9 +31,9 @@ asym=$(grep -v '^#' a.sum | awk -F'\t' '{ b = $1; sub(/_[rl]$/, "", b); v = $3 "
 expect_fail 2 "must each be in \[0, 0.3\]" mkmodel -n -P 0.31 default
 expect_fail 2 "-P: 'x' is not SD" mkmodel -n -P x default
 expect_fail 2 "-P: '0.1:0.1' is not SD" mkmodel -n -P 0.1:0.1 default
-expect_fail 2 "-R: '-1' is not a seed" mkmodel -n -P 0.1 -S -1 default
-expect_fail 2 "-R: '4294967296' is not a seed" mkmodel -n -P 0.1 -S 4294967296 default
-expect_fail 2 "-R needs -P" mkmodel -n -S 3 default
+expect_fail 2 "-S: '-1' is not a seed" mkmodel -n -P 0.1 -S -1 default
+expect_fail 2 "-S: '4294967296' is not a seed" mkmodel -n -P 0.1 -S 4294967296 default
+expect_fail 2 "-S needs -P" mkmodel -n -S 3 default
 expect_fail 2 "-P: .nan. is not SD" mkmodel -o bad.msk -P nan default
 [ ! -e bad.msk ] || die "a model file written after a bad -P"; pass "no model file after a bad -P"
 # F0 alone (-P 0.1:0:0): every muscle's equilibrium force scales with its F0,

@@ -8,9 +8,9 @@ pass "-h prints usage and an example, exit 0"
 momentarm -V | grep -q "^momentarm (msk)" || die "-V"
 pass "-V"
 expect_fail 2 "usage:" momentarm -x
-expect_fail 2 "-c COORD" momentarm
+expect_fail 2 "-j COORD" momentarm
 expect_fail 2 "usage:" momentarm -j knee_angle_r extra
-expect_fail 2 "-A takes no -c" momentarm -A -j knee_angle_r
+expect_fail 2 "-A takes no -j" momentarm -A -j knee_angle_r
 expect_fail 1 "unknown coordinate 'knee_r'" momentarm -j knee_r
 expect_fail 1 "unknown muscle, ligament or group 'nosuch_r'" momentarm -j knee_angle_r -M bflh_r,nosuch_r
 expect_fail 1 "follows 'knee_angle_r'" momentarm -j patellofemoral_r_tx
@@ -26,14 +26,14 @@ grep -q "warning: range -10:130 is outside knee_angle_r's limits 0:120; clipped 
 [ "$(col clip.tsv knee_angle_r | head -1)" = 0 ] && [ "$(col clip.tsv knee_angle_r | tail -1)" = 120 ] || die "clipped grid"
 [ "$(col clip.tsv knee_angle_r | wc -l)" -eq 25 ] || die "clipped rows"
 pass "range beyond the limits: warning, clipped to 0:120 on the 5 deg grid"
-# -L: r ~ -dL/dq from the printed lengths (central difference over 2 deg, cm/deg -> cm/rad)
-momentarm -j knee_angle_r -r 20:80:1 -M bfsh_r,semimem_r,vaslat_r -S > L.tsv || die "-L"
+# -S: r ~ -dL/dq from the printed lengths (central difference over 2 deg, cm/deg -> cm/rad)
+momentarm -j knee_angle_r -r 20:80:1 -M bfsh_r,semimem_r,vaslat_r -S > L.tsv || die "-S"
 for mu in bfsh_r semimem_r vaslat_r; do
 	col L.tsv $mu > r.txt; col L.tsv $mu.length > l.txt
 	paste r.txt l.txt | awk -v mu=$mu 'BEGIN { pi = 3.14159265358979 } { r[NR] = $1; l[NR] = $2 }
 		END { w = 0; for (k = 2; k < NR; k++) { fd = -(l[k+1] - l[k-1]) / (2 * pi / 180); d = fd - r[k]; if (d < 0) d = -d; if (d > w) w = d }
 		      if (w > 0.01) { print mu ": worst |fd - r| " w " cm"; exit 1 } }' || die "-L lengths inconsistent with r for $mu"
-	pass "-L: $mu moment arm = -dL/dq of the printed lengths within 0.01 cm"
+	pass "-S: $mu moment arm = -dL/dq of the printed lengths within 0.01 cm"
 done
 # -p changes a two-joint muscle, not a one-joint one
 momentarm -j knee_angle_r -r 40:40 -M semiten_r,bfsh_r -S > p0.tsv && momentarm -j knee_angle_r -r 40:40 -M semiten_r,bfsh_r -S -p hip_flexion_r=60 > p60.tsv || die "-p"

@@ -77,5 +77,5 @@ kill $srv; wait $srv 2> /dev/null
 # a damaged message: msk_state_t with nq = -1
 { oct $(fingerprint run.lcm); be64 1; dbl 0; be32 -1; } > bad.msg
 event 0 MSK_STATE bad.msg > bad.lcm
-expect_fail 1 "LCM MSK_STATE:1" timeout 20 mskview -l "file://$PWD/bad.lcm" -P $((port + 1)) -t 0
-expect_fail 2 "mode=" mskview -l "file://$PWD/run.lcm?mode=w" -P $((port + 1)) -t 0
+expect_fail 1 "LCM MSK_STATE:1" timeout 20 mskview -l "file://$PWD/bad.lcm" -P $((port + 1)) -Z 0
+expect_fail 2 "mode=" mskview -l "file://$PWD/run.lcm?mode=w" -P $((port + 1)) -Z 0
