@@ -294,11 +294,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'x': o->gfile = optarg; break;
 		case 'v': o->verbose = 1; break;
 		case 'q': o->quiet = 1; break;
-		case 'h': help();
-			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
-			exit(0);
-		case 'V': printf("gaitfit (msk) %s\n", MSK_VERSION); exit(0);
-		default: usage(stderr); return 2;
+		default: return tool_opt_end(ch, help, usage);
 		}
 		if (r) { usage(stderr); return r; }
 	}
@@ -1426,108 +1422,91 @@ out:
 	return ret;
 }
 
-int main(int argc, char **argv)
+/* Report mode: the reference (if any) and the SIM tables, every one in
+ * % cycle or all row by row, of one length; into *ref, *simp (o->nsim of
+ * them), *n points, *ncyc cycles pooled.  0, or 1 after the message. */
+static int load_tables(struct opts *o, char **joint, int nj, const double *hs_sim, int nhs_sim,
+                       const double *hs_ref, int nhs_ref, char **flip, int nflip,
+                       struct curves *ref, struct curves **simp, long *np, int *ncycp)
 {
-	struct opts o;
-	msk_err err;
-	msk_afile af, bf;
-	FILE *out = stdout;
-	char **joint = NULL, **flip = NULL, refpath[1100], defsim[] = "-";
-	char *stdin_only[1];
-	int nj = 0, nflip = 0, rc, ret = 1, i, j, c, opened = 0, bopened = 0, nhs_sim = 0, nhs_ref = 0, ncyc = 0;
-	double hs_sim[MAXHS], hs_ref[MAXHS], *all = NULL, *phase = NULL;
-	struct curves ref, *sim = NULL;
-	const char *refarg;
+	char refpath[1100];
+	const char *refarg = o->ref ? o->ref : o->table10;
+	struct curves *sim;
 	long n = 0;
+	int i, ncyc = 0;
 
-	memset(&ref, 0, sizeof ref);
-	msk_prov_set(argc, argv);
-	tool_signals();
-	if ((rc = parse(argc, argv, &o))) return rc;
-	memset(&err, 0, sizeof err);
-	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }
-	if (o.hs_ref && (rc = parse_times("-E", o.hs_ref, hs_ref, &nhs_ref))) { usage(stderr); return rc; }
-	if (split(o.joints, &joint, &nj) || !nj) { fprintf(stderr, PROG ": -j: no joints\n"); usage(stderr); return 2; }
-	if (o.table10 && t10_load(&o)) goto out;
-	if (o.fit) { ret = fit_main(&o, joint, nj, hs_ref, nhs_ref); goto out; }
-	if (o.walk) { ret = walk_main(&o, hs_ref, nhs_ref); goto out; }
-	if (o.flip && split(o.flip, &flip, &nflip)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	for (i = 0; i < nflip; i++)
-		if (!in_list(joint, nj, flip[i])) {
-			fprintf(stderr, PROG ": -X %s: '%s' is not one of the compared joints (-j %s)\n", o.flip, flip[i], o.joints);
-			usage(stderr); ret = 2; goto out;
-		}
-	if (o.nsim == 0) { stdin_only[0] = defsim; o.sim = stdin_only; o.nsim = 1; }
-	refarg = o.ref ? o.ref : o.table10;
 	if (refarg) {
 		if (!strchr(refarg, '/') && !strchr(refarg, '.'))
 			snprintf(refpath, sizeof refpath, "%s/data/gait_%s.tsv", msk_sharedir(), refarg);
 		else
 			snprintf(refpath, sizeof refpath, "%s", refarg);
-		if (load(refpath, joint, nj, hs_ref, nhs_ref, &o, NULL, 0, &ref)) goto out;
+		if (load(refpath, joint, nj, hs_ref, nhs_ref, o, NULL, 0, ref)) return 1;
 	}
-	if (!(sim = calloc((size_t)o.nsim, sizeof *sim))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	for (i = 0; i < o.nsim; i++) {
-		if (load(o.sim[i], joint, nj, hs_sim, nhs_sim, &o, flip, nflip, &sim[i])) goto out;
+	if (!(sim = *simp = calloc((size_t)o->nsim, sizeof *sim))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	for (i = 0; i < o->nsim; i++) {
+		if (load(o->sim[i], joint, nj, hs_sim, nhs_sim, o, flip, nflip, &sim[i])) return 1;
 		if (i == 0) n = sim[0].n;
 		if (sim[i].cyc != sim[0].cyc || sim[i].n != n) {
 			fprintf(stderr, PROG ": %s has %ld %s, %s %ld %s: tables of different lengths cannot be compared "
 			        "without cycle normalisation (a cycle[%%] column, -e or -H)\n",
 			        sim[i].file, sim[i].n, sim[i].cyc ? "cycle points" : "rows", sim[0].file, n,
 			        sim[0].cyc ? "cycle points" : "rows");
-			goto out;
+			return 1;
 		}
 		ncyc += sim[i].ncyc;
 	}
-	if (refarg && (ref.cyc != sim[0].cyc || ref.n != n)) {
-		if (ref.cyc != sim[0].cyc)
+	if (refarg && (ref->cyc != sim[0].cyc || ref->n != n)) {
+		if (ref->cyc != sim[0].cyc)
 			fprintf(stderr, PROG ": %s is %s but %s is %s: give heel strikes (-e, -E) or -H so that both are in %% cycle\n",
-			        ref.file, ref.cyc ? "in % cycle" : "not normalised", sim[0].file,
+			        ref->file, ref->cyc ? "in % cycle" : "not normalised", sim[0].file,
 			        sim[0].cyc ? "in % cycle" : "not normalised");
 		else
 			fprintf(stderr, PROG ": reference %s has %ld rows, %s has %ld: tables of different lengths cannot be "
 			        "compared without cycle normalisation (a cycle[%%] column, -e or -H)\n",
-			        ref.file, ref.n, sim[0].file, n);
-		goto out;
+			        ref->file, ref->n, sim[0].file, n);
+		return 1;
 	}
 	if (!refarg && !sim[0].cyc) {
 		fprintf(stderr, PROG ": %s: a band needs cycles: give heel strikes (-e) or -H, or a cycle[%%] column\n", sim[0].file);
-		goto out;
+		return 1;
 	}
-	/* pool: all[(j*ncyc + c)*n + i] */
-	all = malloc(sizeof(double) * (size_t)nj * (size_t)ncyc * (size_t)n);
-	phase = malloc(sizeof(double) * (size_t)n);
-	if (!all || !phase) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	for (j = 0; j < nj; j++) {
-		int cc = 0;
-		for (i = 0; i < o.nsim; i++)
-			for (c = 0; c < sim[i].ncyc; c++, cc++)
-				memcpy(all + ((size_t)j * ncyc + cc) * (size_t)n,
-				       sim[i].y + ((size_t)j * sim[i].ncyc + c) * (size_t)n, sizeof(double) * (size_t)n);
-	}
-	for (i = 0; i < n; i++) phase[i] = n > 1 ? 100.0 * i / (n - 1) : 0;
-	if (o.out) {
-		if (msk_afile_open(&af, o.out, &err)) { err_out(&err); goto out; }
+	*np = n; *ncycp = ncyc;
+	return 0;
+}
+
+/* Report mode's outputs: the report (with a reference) and the band, or
+ * the band alone; all of them or none.  0, or 1 after the message. */
+static int write_outputs(const struct opts *o, char **joint, int nj, const struct curves *ref,
+                         const struct curves *sim, const double *all, int ncyc, long n, double *phase)
+{
+	msk_err err;
+	msk_afile af, bf;
+	FILE *out = stdout;
+	int opened = 0, bopened = 0, ret = 1;
+
+	memset(&err, 0, sizeof err);
+	if (o->out) {
+		if (msk_afile_open(&af, o->out, &err)) { err_out(&err); goto out; }
 		out = af.fp; opened = 1;
 	}
-	if (!refarg) {
-		if (write_band(out, o.out, &o, joint, nj, all, ncyc, o.nsim)) goto out;
+	if (!o->ref && !o->table10) {
+		if (write_band(out, o->out, o, joint, nj, all, ncyc, o->nsim)) goto out;
 	} else {
 		char what[1400];
-		snprintf(what, sizeof what, "## gaitfit -f %s: %d simulated cycle%s from %d table%s, %s", ref.file, ncyc,
-		         ncyc == 1 ? "" : "s", o.nsim, o.nsim == 1 ? "" : "s",
+		snprintf(what, sizeof what, "## gaitfit -f %s: %d simulated cycle%s from %d table%s, %s", ref->file, ncyc,
+		         ncyc == 1 ? "" : "s", o->nsim, o->nsim == 1 ? "" : "s",
 		         sim[0].cyc ? "normalised to 0..100 % cycle (101 points)" : "compared row by row");
-		if (write_report(out, &o, joint, nj, &ref, all, ncyc, n, phase, what)) goto out;
-		if (o.band) {
+		if (write_report(out, o, joint, nj, ref, all, ncyc, n, phase, what)) goto out;
+		if (o->band) {
 			if (!sim[0].cyc) { fprintf(stderr, PROG ": -b: a band needs cycle-normalised tables (-e, -H or cycle[%%])\n"); goto out; }
-			if (msk_afile_open(&bf, o.band, &err)) { err_out(&err); goto out; }
+			if (msk_afile_open(&bf, o->band, &err)) { err_out(&err); goto out; }
 			bopened = 1;
-			if (write_band(bf.fp, o.band, &o, joint, nj, all, ncyc, o.nsim)) goto out;
+			if (write_band(bf.fp, o->band, o, joint, nj, all, ncyc, o->nsim)) goto out;
 		}
 	}
 	/* all outputs or none: every one written before any is committed */
-	if (opened && out == af.fp && (fflush(out) || ferror(out))) { fprintf(stderr, PROG ": %s: write error: %s\n", o.out, strerror(errno ? errno : EIO)); goto out; }
-	if (bopened && (fflush(bf.fp) || ferror(bf.fp))) { fprintf(stderr, PROG ": %s: write error: %s\n", o.band, strerror(errno ? errno : EIO)); goto out; }
+	if (opened && out == af.fp && (fflush(out) || ferror(out))) { fprintf(stderr, PROG ": %s: write error: %s\n", o->out, strerror(errno ? errno : EIO)); goto out; }
+	if (bopened && (fflush(bf.fp) || ferror(bf.fp))) { fprintf(stderr, PROG ": %s: write error: %s\n", o->band, strerror(errno ? errno : EIO)); goto out; }
 	if (opened) {
 		opened = 0;
 		if (msk_afile_commit(&af, &err)) { err_out(&err); goto out; }
@@ -1540,12 +1519,71 @@ int main(int argc, char **argv)
 out:
 	if (bopened) msk_afile_abort(&bf);
 	if (opened) msk_afile_abort(&af);
+	return ret;
+}
+
+/* Report mode: SIM tables (stdin without operands) against the reference,
+ * or their band without one.  The exit status. */
+static int compare_main(struct opts *o, char **joint, int nj, const double *hs_sim, int nhs_sim,
+                        const double *hs_ref, int nhs_ref)
+{
+	char **flip = NULL, defsim[] = "-";
+	char *stdin_only[1];
+	int nflip = 0, ret = 1, i, j, c, ncyc = 0;
+	double *all = NULL, *phase = NULL;
+	struct curves ref, *sim = NULL;
+	long n = 0;
+
+	memset(&ref, 0, sizeof ref);
+	if (o->flip && split(o->flip, &flip, &nflip)) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	for (i = 0; i < nflip; i++)
+		if (!in_list(joint, nj, flip[i])) {
+			fprintf(stderr, PROG ": -X %s: '%s' is not one of the compared joints (-j %s)\n", o->flip, flip[i], o->joints);
+			usage(stderr); ret = 2; goto out;
+		}
+	if (o->nsim == 0) { stdin_only[0] = defsim; o->sim = stdin_only; o->nsim = 1; }
+	if (load_tables(o, joint, nj, hs_sim, nhs_sim, hs_ref, nhs_ref, flip, nflip, &ref, &sim, &n, &ncyc)) goto out;
+	/* pool: all[(j*ncyc + c)*n + i] */
+	all = malloc(sizeof(double) * (size_t)nj * (size_t)ncyc * (size_t)n);
+	phase = malloc(sizeof(double) * (size_t)n);
+	if (!all || !phase) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	for (j = 0; j < nj; j++) {
+		int cc = 0;
+		for (i = 0; i < o->nsim; i++)
+			for (c = 0; c < sim[i].ncyc; c++, cc++)
+				memcpy(all + ((size_t)j * ncyc + cc) * (size_t)n,
+				       sim[i].y + ((size_t)j * sim[i].ncyc + c) * (size_t)n, sizeof(double) * (size_t)n);
+	}
+	for (i = 0; i < n; i++) phase[i] = n > 1 ? 100.0 * i / (n - 1) : 0;
+	ret = write_outputs(o, joint, nj, &ref, sim, all, ncyc, n, phase);
+out:
+	if (sim) for (i = 0; i < o->nsim; i++) free(sim[i].y);
+	free(sim); free(ref.y); free(all); free(phase);
+	free_split(flip, nflip);
+	return ret;
+}
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	char **joint = NULL;
+	int nj = 0, rc, ret, nhs_sim = 0, nhs_ref = 0;
+	double hs_sim[MAXHS], hs_ref[MAXHS];
+
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &o))) return rc;
+	if (o.hs_sim && (rc = parse_times("-e", o.hs_sim, hs_sim, &nhs_sim))) { usage(stderr); return rc; }
+	if (o.hs_ref && (rc = parse_times("-E", o.hs_ref, hs_ref, &nhs_ref))) { usage(stderr); return rc; }
+	if (split(o.joints, &joint, &nj) || !nj) { fprintf(stderr, PROG ": -j: no joints\n"); usage(stderr); return 2; }
+	if (o.table10 && t10_load(&o)) ret = 1;
+	else if (o.fit) ret = fit_main(&o, joint, nj, hs_ref, nhs_ref);
+	else if (o.walk) ret = walk_main(&o, hs_ref, nhs_ref);
+	else ret = compare_main(&o, joint, nj, hs_sim, nhs_sim, hs_ref, nhs_ref);
 	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
 		fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
 		ret = 1;
 	}
-	if (sim) for (i = 0; i < o.nsim; i++) free(sim[i].y);
-	free(sim); free(ref.y); free(all); free(phase);
-	free_split(joint, nj); free_split(flip, nflip);
+	free_split(joint, nj);
 	return ret;
 }

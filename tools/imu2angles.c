@@ -170,11 +170,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'o': o->out = optarg; break;
 		case 'u': o->flush = 1; break;
 		case 'v': o->verbose = 1; break;
-		case 'h': help();
-			if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
-			exit(0);
-		case 'V': printf("imu2angles (msk) %s\n", MSK_VERSION); exit(0);
-		default: usage(stderr); return 2;
+		default: return tool_opt_end(ch, help, usage);
 		}
 	}
 	if (optind + 1 < argc) { usage(stderr); return 2; }

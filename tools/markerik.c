@@ -102,9 +102,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'u': o->flush = 1; break;
 		case 'q': o->quiet = 1; break;
 		case 'v': o->verbose = 1; break;
-		case 'h': help(); exit(msk_cli_stdout_status() ? (fprintf(stderr, PROG ": write error\n"), 1) : 0);
-		case 'V': printf("markerik (msk) %s\n", MSK_VERSION); exit(msk_cli_stdout_status() ? 1 : 0);
-		default: usage(stderr); return 2;
+		default: return tool_opt_end(ch, help, usage);
 		}
 	}
 	if (optind < argc) o->trc = argv[optind++];

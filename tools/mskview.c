@@ -131,9 +131,7 @@ static int parse(int argc, char **argv, struct opts *o)
 		case 'Z': if (tool_num("-Z", optarg, -1, 1e6, &o->linger)) { usage(stderr); return 2; } break;
 		case 'q': o->quiet = 1; break;
 		case 'v': o->verbose = 1; break;
-		case 'h': help(); exit(0);
-		case 'V': printf(PROG " " MSK_VERSION "\n"); exit(0);
-		default: usage(stderr); return 2;
+		default: return tool_opt_end(ch, help, usage);
 		}
 	}
 	if (optind < argc) o->motion = argv[optind++];

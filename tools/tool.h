@@ -95,4 +95,19 @@ static inline void tool_old_letter(int old, int now, const char *why)
 	fprintf(stderr, PROG ": note: -%c is deprecated (%s); use -%c\n", old, why, now);
 }
 
+/* The end of every tool's option switch: -h prints the help on stdout and
+ * exits 0 (1 when stdout fails), -V the version likewise; any other letter
+ * is bad usage: the usage on stderr, 2. */
+static inline int tool_opt_end(int ch, void (*help)(void), void (*usage)(FILE *))
+{
+	if (ch == 'h' || ch == 'V') {
+		if (ch == 'h') help();
+		else printf(PROG " (msk) %s\n", MSK_VERSION);
+		if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
+		exit(0);
+	}
+	usage(stderr);
+	return 2;
+}
+
 #endif
