@@ -34,6 +34,24 @@ col() {
 		/^#/ { sub(/^# ?/, ""); for (i = 1; i <= NF; i++) { h = $i; sub(/\[.*$/, "", h); if ($i == n || h == n) c = i }; next }
 		c { print $c }' "$1"
 }
+# contact_setup TEND: the standing set-up of the ground-contact tests (the
+# default model, simulate -F -G): $lock, every coordinate without a range
+# but lumbar's, both legs; $pose, knees and ankles at 22 deg; zero.tsv, no
+# excitation up to TEND s; $hdr, a scene table's header; $low, the contact
+# spheres' lowest point at the start (a floor far below: start.tsv, the
+# per-sphere columns); $floor, 1 cm below it.
+contact_setup() {
+	share="$MSK_SHAREDIR/models/default"
+	lock=$(awk -F'\t' '!/^#/ && $10 == "-" && $1 !~ /^lumbar/ { print $1 }' "$share/coords.tsv" | sed 's/_r$//' | awk '{ print $0 "_r," $0 "_l" }' | paste -sd, -)
+	pose=knee_angle_r=22,knee_angle_l=22,ankle_angle_r=22,ankle_angle_l=22
+	printf '# time[s]\tpsoas_r.excitation\n0\t0\n%s\t0\n' "$1" > zero.tsv
+	hdr='# kind\tx[m]\ty[m]\tz[m]\tsx[m]\tsy[m]\tsz[m]\trz[deg]\trx[deg]\n'
+	printf "$hdr"'floor\t0\t-1\t0\t-\t-\t-\t0\t0\n' > deep.tsv
+	simulate -z -F -p $pose -K "$lock" -G deep.tsv -t 0 -s s1_,s2_,s3_,s4_,s5_,s6_ zero.tsv > start.tsv || die "start"
+	low=$(awk -F'\t' '/^##/ { next } /^#/ { for (i = 1; i <= NF; i++) if ($i ~ /point_y/) c[i] = 1; next } { for (i in c) if (m == "" || $i < m) m = $i } END { printf "%.10g", m }' start.tsv)
+	[ -n "$low" ] || die "no sphere points"
+	floor=$(awk -v l="$low" 'BEGIN { printf "%.10g", l - 0.01 }')
+}
 # skip REASON  (exit 77: counted as skipped, not failed)
 skip() { echo "skipped: $*"; exit 77; }
 # the reference material beside the clone (../shared), when present

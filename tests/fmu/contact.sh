@@ -8,16 +8,7 @@
 # the restore) bit for bit, also through serialise / deserialise.
 . "$TESTDIR/../lib.sh"
 . "$TESTDIR/setup.inc"
-share="$MSK_SHAREDIR/models/default"
-lock=$(awk -F'\t' '!/^#/ && $10 == "-" && $1 !~ /^lumbar/ { print $1 }' "$share/coords.tsv" | sed 's/_r$//' | awk '{ print $0 "_r," $0 "_l" }' | paste -sd, -)
-pose=knee_angle_r=22,knee_angle_l=22,ankle_angle_r=22,ankle_angle_l=22
-printf '# time[s]\tpsoas_r.excitation\n0\t0\n3\t0\n' > zero.tsv
-hdr='# kind\tx[m]\ty[m]\tz[m]\tsx[m]\tsy[m]\tsz[m]\trz[deg]\trx[deg]\n'
-printf "$hdr"'floor\t0\t-1\t0\t-\t-\t-\t0\t0\n' > deep.tsv
-simulate -z -F -p $pose -K "$lock" -G deep.tsv -t 0 -s s1_,s2_,s3_,s4_,s5_,s6_ zero.tsv > start.tsv || die "start"
-low=$(awk -F'\t' '/^##/ { next } /^#/ { for (i = 1; i <= NF; i++) if ($i ~ /point_y/) c[i] = 1; next } { for (i in c) if (m == "" || $i < m) m = $i } END { printf "%.10g", m }' start.tsv)
-[ -n "$low" ] || die "no sphere points"
-floor=$(awk -v l="$low" 'BEGIN { printf "%.10g", l - 0.01 }')
+contact_setup 3
 printf "$hdr"'floor\t0\t%s\t0\t-\t-\t-\t0\t0\n' "$floor" > level.tsv
 printf "$hdr"'floor\t0\t%s\t0\t-\t-\t-\t4\t0\n' "$(awk -v l="$low" 'BEGIN { printf "%.10g", l - 0.005 }')" > slope.tsv
 simulate -z -F -p $pose -K "$lock" -G level.tsv -t 2 -d 0.001 -s time,r_ground,l_ground zero.tsv > level_sim.tsv || die "simulate level"

@@ -52,16 +52,20 @@ gen() {
 		}
 	}'
 }
+# torques.tsv from id.tsv: <coord>_moment -> <coord>.torque, the
+# coordinates motion.tsv moves (14 of them)
+torque_table() {
+	awk -F'\t' 'NR == FNR { if (FNR == 1) { sub(/^# /, ""); for (i = 2; i <= NF; i++) { hm = $i; sub(/\[.*/, "", hm); inm[hm] = 1 } } next }
+		/^##/ { next }
+		/^#/ { sub(/^# /, ""); n = split($0, h, "\t"); printf "# time[s]"
+			for (i = 2; i <= n; i++) if (h[i] ~ /_moment\[/) { nm = h[i]; sub(/_moment\[.*/, "", nm); if (nm in inm) { printf "\t%s.torque[N*m]", nm; keep[i] = 1; nk++ } }
+			printf "\n"; next }
+		{ printf "%s", $1; for (i = 2; i <= n; i++) if (keep[i]) printf "\t%s", $i; printf "\n" }
+		END { if (nk != 14) { print "roundtrip: " nk " torque columns, want 14" > "/dev/stderr"; exit 1 } }' motion.tsv id.tsv > torques.tsv
+}
 gen m > motion.tsv
 invdyn -m ./nomus -W -f -1 -q motion.tsv > id.tsv 2> id.err || die "invdyn: $(cat id.err)"
-# <coord>_moment -> <coord>.torque (the free coordinates: the motion's)
-awk -F'\t' 'NR == FNR { if (FNR == 1) { sub(/^# /, ""); for (i = 2; i <= NF; i++) { hm = $i; sub(/\[.*/, "", hm); inm[hm] = 1 } } next }
-	/^##/ { next }
-	/^#/ { sub(/^# /, ""); n = split($0, h, "\t"); printf "# time[s]"
-		for (i = 2; i <= n; i++) if (h[i] ~ /_moment\[/) { nm = h[i]; sub(/_moment\[.*/, "", nm); if (nm in inm) { printf "\t%s.torque[N*m]", nm; keep[i] = 1; nk++ } }
-		printf "\n"; next }
-	{ printf "%s", $1; for (i = 2; i <= n; i++) if (keep[i]) printf "\t%s", $i; printf "\n" }
-	END { if (nk != 14) { print "roundtrip: " nk " torque columns, want 14" > "/dev/stderr"; exit 1 } }' motion.tsv id.tsv > torques.tsv || die "torque table"
+torque_table || die "torque table"
 simulate -m ./nomus -P -j 0 -T -k 0.001 -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q torques.tsv > fwd.tsv 2> fwd.err || die "simulate: $(cat fwd.err)"
 # RMS over all coordinates and rows up to T, and the largest difference (deg)
 cmp_upto() {
@@ -102,13 +106,7 @@ pass "negated torques: $2 deg off within 0.1 s (the check can fail)"
 AMP="25 10 15 30 15 10 10"; export AMP
 gen m > motion.tsv
 invdyn -m ./nomus -W -f -1 -q motion.tsv > id.tsv 2> id.err || die "invdyn 3-D: $(cat id.err)"
-awk -F'\t' 'NR == FNR { if (FNR == 1) { sub(/^# /, ""); for (i = 2; i <= NF; i++) { hm = $i; sub(/\[.*/, "", hm); inm[hm] = 1 } } next }
-	/^##/ { next }
-	/^#/ { sub(/^# /, ""); n = split($0, h, "\t"); printf "# time[s]"
-		for (i = 2; i <= n; i++) if (h[i] ~ /_moment\[/) { nm = h[i]; sub(/_moment\[.*/, "", nm); if (nm in inm) { printf "\t%s.torque[N*m]", nm; keep[i] = 1; nk++ } }
-		printf "\n"; next }
-	{ printf "%s", $1; for (i = 2; i <= n; i++) if (keep[i]) printf "\t%s", $i; printf "\n" }
-	END { if (nk != 14) { print "roundtrip: " nk " torque columns, want 14" > "/dev/stderr"; exit 1 } }' motion.tsv id.tsv > torques.tsv || die "3-D torque table"
+torque_table || die "3-D torque table"
 for k in 0.001 0.0005 0.00025; do
 	simulate -m ./nomus -P -j 0 -T -k $k -d 0.01 -t 0.5 -p "$(gen p)" -w "$(gen w)" -q torques.tsv > fwd$k.tsv 2> fwd.err || die "simulate 3-D, h = $k: $(cat fwd.err)"
 done

@@ -11,15 +11,7 @@
 . "$TESTDIR/browser.shlib"
 br_find
 command -v python3 > /dev/null || skip "no python3 to read the page's scene graph"
-share="$MSK_SHAREDIR/models/default"
-lock=$(awk -F'\t' '!/^#/ && $10 == "-" && $1 !~ /^lumbar/ { print $1 }' "$share/coords.tsv" | sed 's/_r$//' | awk '{ print $0 "_r," $0 "_l" }' | paste -sd, -)
-pose=knee_angle_r=22,knee_angle_l=22,ankle_angle_r=22,ankle_angle_l=22
-printf '# time[s]\tpsoas_r.excitation\n0\t0\n1\t0\n' > zero.tsv
-hdr='# kind\tx[m]\ty[m]\tz[m]\tsx[m]\tsy[m]\tsz[m]\trz[deg]\trx[deg]\n'
-printf "$hdr"'floor\t0\t-1\t0\t-\t-\t-\t0\t0\n' > deep.tsv
-simulate -z -F -p $pose -K "$lock" -G deep.tsv -t 0 -s s1_,s2_,s3_,s4_,s5_,s6_ zero.tsv > start.tsv || die "start"
-low=$(awk -F'\t' '/^##/ { next } /^#/ { for (i = 1; i <= NF; i++) if ($i ~ /point_y/) c[i] = 1; next } { for (i in c) if (m == "" || $i < m) m = $i } END { printf "%.10g", m }' start.tsv)
-floor=$(awk -v l="$low" 'BEGIN { printf "%.10g", l - 0.01 }')
+contact_setup 1
 printf "$hdr"'floor\t0\t%s\t0\t-\t-\t-\t0\t0\nbox\t0.8\t%s\t0.3\t0.4\t0.1\t0.5\t30\t0\n' "$floor" "$floor" > level.tsv
 run="simulate -z -F -p $pose -K $lock -G level.tsv -t 0.3 -d 0.1 zero.tsv"
 $run > stand.tsv 2> err.txt || die "standing run: $(cat err.txt)"
