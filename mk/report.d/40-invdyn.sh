@@ -7,16 +7,8 @@
 # shipped normal and pathological (PwMS) cycles.  Needs MSK_BIN, MSK_SHAREDIR
 # and ../shared for subject01; gnuplot optional.
 set -eu
-B=${MSK_BIN:?}
-S=${MSK_SHAREDIR:?}
-O=report/invdyn
-ref=$(cd "$(dirname "$0")/../../.." && pwd)/shared/reference/opensim
-mkdir -p "$O"
-echo "== inverse dynamics (invdyn): subject01 walk1, $O/ =="
-if [ ! -f "$ref/subject01_walk1_ik.mot" ] || [ ! -f "$ref/gait2392_pipeline/subject01_walk1_grf.xml" ]; then
-	echo "  (no ../shared/reference/opensim here: skipped)"
-	exit 0
-fi
+. "$(dirname "$0")/subject01.inc"
+report_subject01 report/invdyn "inverse dynamics (invdyn): subject01 walk1"
 X=$ref/gait2392_pipeline/subject01_walk1_grf.xml
 IK=$ref/subject01_walk1_ik.mot
 HS0=0.6182; HS1=1.8522   # right heel strikes (share/data/README)
