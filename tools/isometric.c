@@ -238,15 +238,7 @@ int main(int argc, char **argv)
 	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
 	memset(&err, 0, sizeof err);
-	if ((rc = msk_model_open(o.model, &m, &err))) {
-		msk_err_format(&err, buf, sizeof buf);
-		fprintf(stderr, PROG ": %s\n", buf);
-		return 1;
-	}
-	q = malloc(sizeof(double) * (size_t)m->ncoord);
-	if (!q) goto out;
-	msk_model_default_q(m, q);
-	if (o.pose && (rc = tool_pose(m, o.pose, q, 0, 'p'))) { ret = rc; goto out; }
+	if ((rc = tool_model_pose(o.model, o.pose, &m, &q))) { ret = rc; goto out; }
 	if ((rc = select_work(&o, m, &mus, &nm, &skipped, &c, &g))) goto out;
 	cc = &m->coord[c];
 	{

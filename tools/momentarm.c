@@ -429,15 +429,7 @@ int main(int argc, char **argv)
 	if (!o.flush) setvbuf(stdout, NULL, _IOFBF, 1 << 16);
 	memset(&err, 0, sizeof err);
 	memset(&x, 0, sizeof x);
-	if ((rc = msk_model_open(o.model, &m, &err))) {
-		msk_err_format(&err, buf, sizeof buf);
-		fprintf(stderr, PROG ": %s\n", buf);
-		return 1;
-	}
-	q = malloc(sizeof(double) * (size_t)m->ncoord);
-	if (!q) goto out;
-	msk_model_default_q(m, q);
-	if (o.pose && (rc = tool_pose(m, o.pose, q, 0, 'p'))) { ret = rc; goto out; }
+	if ((rc = tool_model_pose(o.model, o.pose, &m, &q))) { ret = rc; goto out; }
 	x.o = &o; x.m = m; x.q = q; x.out = stdout;
 	if (o.list && parse_list(m, o.list, &x.e, &x.ne)) goto out;
 	if (o.out) {

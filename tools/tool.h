@@ -110,4 +110,18 @@ static inline int tool_opt_end(int ch, void (*help)(void), void (*usage)(FILE *)
 	return 2;
 }
 
+/* The model of -m and the posture of -p: *mp opened, *qp allocated with the
+ * model's defaults, then -p on them; 0, or the exit status after the message
+ * (1: the model, or memory; 2: a malformed -p).  The caller frees both. */
+static inline int tool_model_pose(const char *model, const char *pose, msk_model **mp, double **qp)
+{
+	msk_err err;
+	memset(&err, 0, sizeof err);
+	*qp = NULL;
+	if (msk_model_open(model, mp, &err)) { tool_err(&err); return 1; }
+	if (!(*qp = malloc(sizeof(double) * (size_t)(*mp)->ncoord))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	msk_model_default_q(*mp, *qp);
+	return pose ? tool_pose(*mp, pose, *qp, 0, 'p') : 0;
+}
+
 #endif
