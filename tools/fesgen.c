@@ -594,10 +594,7 @@ int main(int argc, char **argv)
 	ret = 0;
 out:
 	if (opened) msk_afile_abort(&af);
-	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
-		ret = 1;
-	}
+	ret = tool_stdout_close(ret);
 	msk_profile_free(g.prof);
 	free(g.sel); free(g.col); free(g.pcol); free(g.role); free(g.amp); free(g.tdel); free(g.wid);
 	msk_model_free(g.m);

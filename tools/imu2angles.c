@@ -1006,10 +1006,7 @@ static int finish(struct run *r)
 			if (msk_afile_commit(&r->af, &r->err)) { msk_err_format(&r->err, msg, sizeof msg); fprintf(stderr, PROG ": %s\n", msg); ret = 1; }
 		} else msk_afile_abort(&r->af);
 	}
-	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
-		ret = 1;
-	}
+	ret = tool_stdout_close(ret);
 	if (op->lcm) lcm_destroy(op->lcm);
 	if (r->pub) lcm_destroy(r->pub);
 	free(op->coord); free(op->row); free(op->qprev); free(op->cname);

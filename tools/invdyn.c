@@ -388,10 +388,7 @@ int main(int argc, char **argv)
 	if (!o.quiet && !o.weld) residuals(m, r, L);
 	ret = o.size ? write_sizing(&o, m, r, prov) : write_series(&o, m, r, prov);
 out:
-	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
-		ret = 1;
-	}
+	ret = tool_stdout_close(ret);
 	msk_msgs_clear(&warn);
 	free(hold);
 	msk_invdyn_res_free(r);

@@ -218,63 +218,58 @@ static int select_work(const struct opts *o, const msk_model *m, int **mus, int 
 	return 0;
 }
 
-int main(int argc, char **argv)
+/* What to sweep: the muscles (-g, -M, or every one crossing the
+ * coordinate) and the coordinate c with its grid lo, st, nk (-r).  0, or
+ * the exit status after the message. */
+static int iso_setup(const struct opts *o, const msk_model *m, int **mus, int *nm, int *c, int *g,
+                     double *lo, double *st, int *nk)
 {
-	struct opts o;
-	msk_model *m = NULL;
-	msk_err err;
-	msk_afile af;
-	FILE *out = stdout;
-	int *mus = NULL, *stat = NULL, *warned = NULL;
-	int nm = 0, rc, ret = 1, i, k, nk, c = -1, g = -1, opened = 0, skipped = 0, nc = 0, n;
-	double *q = NULL, *mact = NULL, *mpas = NULL, *row = NULL;
-	char **lab = NULL;
-	msk_wr *w = NULL;
-	double lo, st;
 	const msk_coord *cc;
-	char buf[1400];
-
-	msk_prov_set(argc, argv);
-	tool_signals();
-	if ((rc = parse(argc, argv, &o))) return rc;
-	memset(&err, 0, sizeof err);
-	if ((rc = tool_model_pose(o.model, o.pose, &m, &q))) { ret = rc; goto out; }
-	if ((rc = select_work(&o, m, &mus, &nm, &skipped, &c, &g))) goto out;
-	cc = &m->coord[c];
+	int i, skipped = 0;
+	if (select_work(o, m, mus, nm, &skipped, c, g)) return 1;
+	cc = &m->coord[*c];
 	{
 		msk_msgs w = { 0 };
 		msk_err e;
-		int gr = msk_cli_grid(cc, o.range, &lo, &st, &nk, &w, &e);
+		int gr = msk_cli_grid(cc, o->range, lo, st, nk, &w, &e);
 		tool_warnings(&w);
 		if (gr) {
 			fprintf(stderr, PROG ": %s\n", e.msg);
 			if (gr == MSK_EPARSE) usage(stderr);
-			if (gr != MSK_EINVAL) ret = 2;
-			goto out;
+			return gr != MSK_EINVAL ? 2 : 1;
 		}
 	}
-	if (!o.group && !o.list) {
+	if (!o->group && !o->list) {
 		for (i = 0; i < m->nmus; i++)
-			if (!m->mus[i].placeholder && msk_path_crosses(m, 0, i, c) && add_mus(&mus, &nm, i)) goto out;
-		if (nm == 0) { fprintf(stderr, PROG ": no muscle crosses %s\n", cc->name); goto out; }
+			if (!m->mus[i].placeholder && msk_path_crosses(m, 0, i, *c) && add_mus(mus, nm, i)) return 1;
+		if (*nm == 0) { fprintf(stderr, PROG ": no muscle crosses %s\n", cc->name); return 1; }
 	}
-	if (nm == 0) { fprintf(stderr, PROG ": no muscle to evaluate\n"); goto out; }
-	for (i = 0; i < nm; i++)
-		if (!msk_path_crosses(m, 0, mus[i], c))
-			fprintf(stderr, PROG ": warning: %s does not cross %s (moment 0)\n", m->mus[mus[i]].name, cc->name);
-	if (skipped && o.verbose)
+	if (*nm == 0) { fprintf(stderr, PROG ": no muscle to evaluate\n"); return 1; }
+	for (i = 0; i < *nm; i++)
+		if (!msk_path_crosses(m, 0, (*mus)[i], *c))
+			fprintf(stderr, PROG ": warning: %s does not cross %s (moment 0)\n", m->mus[(*mus)[i]].name, cc->name);
+	if (skipped && o->verbose)
 		fprintf(stderr, PROG ": %d placeholder element(s) left out (patlig: 1 N, not a muscle)\n", skipped);
+	return 0;
+}
+
+/* The sweep's table on out: per angle the total, active and passive moments
+ * and each muscle's.  0, or 1 after the message. */
+static int iso_sweep(const struct opts *o, const msk_model *m, double *q, const int *mus, int nm, int c, int g,
+                     double lo, double st, int nk, FILE *out)
+{
+	const msk_coord *cc = &m->coord[c];
+	int *stat = NULL, *warned = NULL;
+	int rc, ret = 1, i, k, nc = 4 + nm, n;
+	double *mact = NULL, *mpas = NULL, *row = NULL;
+	char **lab = NULL, buf[1400];
+	msk_wr *w = NULL;
+
 	mact = malloc(sizeof(double) * (size_t)nm);
 	mpas = malloc(sizeof(double) * (size_t)nm);
 	stat = malloc(sizeof(int) * (size_t)nm);
 	warned = calloc((size_t)nm, sizeof(int));
 	if (!mact || !mpas || !stat || !warned) goto out;
-	if (o.out) {
-		if (msk_afile_open(&af, o.out, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
-		out = af.fp;
-		opened = 1;
-	}
-	nc = 4 + nm;
 	if (!(lab = calloc((size_t)nc, sizeof *lab)) || !(row = malloc(sizeof(double) * (size_t)nc))) goto out;
 	for (i = 0; i < nc; i++) if (!(lab[i] = malloc(MSK_NAME + 16))) goto out;
 	snprintf(lab[0], MSK_NAME + 16, "%s[deg]", cc->name);
@@ -282,14 +277,14 @@ int main(int argc, char **argv)
 	snprintf(lab[2], MSK_NAME + 16, "active[N*m]");
 	snprintf(lab[3], MSK_NAME + 16, "passive[N*m]");
 	for (i = 0; i < nm; i++) snprintf(lab[4 + i], MSK_NAME + 16, "%s[N*m]", m->mus[mus[i]].name);
-	if (!(w = msk_wr_new(out, msk_table_format_for_name(o.out), nc, (const char *const *)lab, 1))) {
+	if (!(w = msk_wr_new(out, msk_table_format_for_name(o->out), nc, (const char *const *)lab, 1))) {
 		fprintf(stderr, PROG ": cannot set up the output table (a muscle named twice in -M?)\n");
 		goto out;
 	}
-	msk_wr_flush_each(w, o.flush);
-	n = snprintf(buf, sizeof buf, "isometric -m %s -j %s -r %g:%g:%g -a %g", o.model, cc->name, lo, lo + (nk - 1) * st, st, o.act);
-	if (o.group && n < (int)sizeof buf) n += snprintf(buf + n, sizeof buf - (size_t)n, " -g %s", m->group[g].name);
-	if (o.pose && n < (int)sizeof buf) snprintf(buf + n, sizeof buf - (size_t)n, " -p %s", o.pose);
+	msk_wr_flush_each(w, o->flush);
+	n = snprintf(buf, sizeof buf, "isometric -m %s -j %s -r %g:%g:%g -a %g", o->model, cc->name, lo, lo + (nk - 1) * st, st, o->act);
+	if (o->group && n < (int)sizeof buf) n += snprintf(buf + n, sizeof buf - (size_t)n, " -g %s", m->group[g].name);
+	if (o->pose && n < (int)sizeof buf) snprintf(buf + n, sizeof buf - (size_t)n, " -p %s", o->pose);
 	msk_wr_comment(w, buf);
 	snprintf(buf, sizeof buf, "moment = sum over muscles of r F^T (static fibre-tendon equilibrium), about +%s; "
 	        "r = moment of a unit tension along the path (tangent points held), h = 0.5 deg", cc->name);
@@ -298,7 +293,7 @@ int main(int argc, char **argv)
 	for (k = 0; k < nk; k++) {
 		double x = lo + k * st, ta = 0, tp = 0;
 		q[c] = x * MSK_RAD_PER_DEG;
-		if ((rc = msk_iso_eval(m, c, q, o.act, 0, nm, mus, NULL, NULL, mact, mpas, stat))) {
+		if ((rc = msk_iso_eval(m, c, q, o->act, 0, nm, mus, NULL, NULL, mact, mpas, stat))) {
 			fprintf(stderr, PROG ": path evaluation failed at %s = %g deg: %s\n", cc->name, x, msk_strerror(rc));
 			goto out;
 		}
@@ -314,27 +309,52 @@ int main(int argc, char **argv)
 		row[0] = x; row[1] = ta + tp; row[2] = ta; row[3] = tp;
 		for (i = 0; i < nm; i++) row[4 + i] = mact[i] + mpas[i];
 		if (msk_wr_row(w, row)) break;
-		if (o.verbose && (k % 20 == 0 || k == nk - 1))
+		if (o->verbose && (k % 20 == 0 || k == nk - 1))
 			fprintf(stderr, PROG ": %d/%d angles\n", k + 1, nk);
 	}
 	rc = tool_close_table(w);
 	w = NULL;
-	if (rc) goto out;
+	if (!rc) ret = 0;
+out:
+	if (w) msk_wr_close(w);
+	if (lab) for (i = 0; i < nc; i++) free(lab[i]);
+	free(lab); free(row);
+	free(mact); free(mpas); free(stat); free(warned);
+	return ret;
+}
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	msk_model *m = NULL;
+	msk_err err;
+	msk_afile af;
+	FILE *out = stdout;
+	int *mus = NULL;
+	int nm = 0, rc, ret = 1, nk, c = -1, g = -1, opened = 0;
+	double *q = NULL, lo, st;
+
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &o))) return rc;
+	memset(&err, 0, sizeof err);
+	if ((rc = tool_model_pose(o.model, o.pose, &m, &q))) { ret = rc; goto out; }
+	if ((rc = iso_setup(&o, m, &mus, &nm, &c, &g, &lo, &st, &nk))) { ret = rc; goto out; }
+	if (o.out) {
+		if (msk_afile_open(&af, o.out, &err)) { tool_err(&err); goto out; }
+		out = af.fp;
+		opened = 1;
+	}
+	if (iso_sweep(&o, m, q, mus, nm, c, g, lo, st, nk, out)) goto out;
 	if (opened) {
 		opened = 0;
-		if (msk_afile_commit(&af, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
+		if (msk_afile_commit(&af, &err)) { tool_err(&err); goto out; }
 	}
 	ret = 0;
 out:
 	if (opened) msk_afile_abort(&af);
-	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));   /* else said */
-		ret = 1;
-	}
-	if (w) msk_wr_close(w);
-	if (lab) for (i = 0; i < nc; i++) free(lab[i]);
-	free(lab); free(row);
-	free(q); free(mact); free(mpas); free(stat); free(warned); free(mus);
+	ret = tool_stdout_close(ret);
+	free(q); free(mus);
 	msk_model_free(m);
 	return ret;
 }

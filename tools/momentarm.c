@@ -446,10 +446,7 @@ int main(int argc, char **argv)
 	ret = 0;
 out:
 	if (opened) msk_afile_abort(&af);
-	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));   /* else said */
-		ret = 1;
-	}
+	ret = tool_stdout_close(ret);
 	free(q); free(x.e);
 	msk_model_free(m);
 	return ret;

@@ -124,4 +124,15 @@ static inline int tool_model_pose(const char *model, const char *pose, msk_model
 	return pose ? tool_pose(*mp, pose, *qp, 0, 'p') : 0;
 }
 
+/* The end of main: ret, or 1 when stdout cannot be flushed and closed (the
+ * message only when ret is 0: a failure before has said its own). */
+static inline int tool_stdout_close(int ret)
+{
+	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
+		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
+		return 1;
+	}
+	return ret;
+}
+
 #endif
