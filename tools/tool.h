@@ -88,4 +88,51 @@ static inline void tool_signals(void)
 	}
 }
 
+/* An option letter given up for msk's one-letter-one-meaning rule (README,
+ * "Options"): the old spelling still works, with this note on stderr. */
+static inline void tool_old_letter(int old, int now, const char *why)
+{
+	fprintf(stderr, PROG ": note: -%c is deprecated (%s); use -%c\n", old, why, now);
+}
+
+/* The end of every tool's option switch: -h prints the help on stdout and
+ * exits 0 (1 when stdout fails), -V the version likewise; any other letter
+ * is bad usage: the usage on stderr, 2. */
+static inline int tool_opt_end(int ch, void (*help)(void), void (*usage)(FILE *))
+{
+	if (ch == 'h' || ch == 'V') {
+		if (ch == 'h') help();
+		else printf(PROG " (msk) %s\n", MSK_VERSION);
+		if (msk_cli_stdout_status()) { fprintf(stderr, PROG ": write error\n"); exit(1); }
+		exit(0);
+	}
+	usage(stderr);
+	return 2;
+}
+
+/* The model of -m and the posture of -p: *mp opened, *qp allocated with the
+ * model's defaults, then -p on them; 0, or the exit status after the message
+ * (1: the model, or memory; 2: a malformed -p).  The caller frees both. */
+static inline int tool_model_pose(const char *model, const char *pose, msk_model **mp, double **qp)
+{
+	msk_err err;
+	memset(&err, 0, sizeof err);
+	*qp = NULL;
+	if (msk_model_open(model, mp, &err)) { tool_err(&err); return 1; }
+	if (!(*qp = malloc(sizeof(double) * (size_t)(*mp)->ncoord))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	msk_model_default_q(*mp, *qp);
+	return pose ? tool_pose(*mp, pose, *qp, 0, 'p') : 0;
+}
+
+/* The end of main: ret, or 1 when stdout cannot be flushed and closed (the
+ * message only when ret is 0: a failure before has said its own). */
+static inline int tool_stdout_close(int ret)
+{
+	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
+		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
+		return 1;
+	}
+	return ret;
+}
+
 #endif
