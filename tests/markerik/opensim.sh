@@ -45,7 +45,7 @@ near "$3" 0 1e-8 "46 markers x 10 frames at OpenSim's IK poses: msk's positions 
 
 # 2
 os ik "$reg" "$trc" "$H/Tasks_IK.xml" 0 0.05 1e-8 os8.mot > os_ik.log 2>&1 || die "OpenSim IK: $(tail -3 os_ik.log)"
-markerik -q -m "$reg" -s "$H/Setup_IK.xml" -r 0:0.05 -o msk.mot 2>err.txt || die "markerik: $(cat err.txt)"
+markerik -q -m "$reg" -s "$H/Setup_IK.xml" -t 0:0.05 -o msk.mot 2>err.txt || die "markerik: $(cat err.txt)"
 # largest difference over the frames: rotations [deg], translations [m] (names *_t[xyz])
 modiff() {
 	awk 'FNR == 1 { f++ } /^endheader/ { h[f] = FNR + 1; next } h[f] && FNR == h[f] { for (i = 1; i <= NF; i++) nm[f, i] = $i; nc[f] = NF; next }
@@ -78,7 +78,7 @@ awk '/<IKTaskSet/ { p = 1 } p { print } /<\/IKTaskSet>/ { p = 0 }' "$H/Setup_Sca
 [ "$(grep -c '<IKCoordinateTask' scale_tasks.xml)" -eq 19 ] || die "Setup_Scale.xml's IKTaskSet: $(grep -c '<IKCoordinateTask' scale_tasks.xml) coordinate tasks, 19 expected"
 os ik "$H/outputReference/subject02_scaled.osim" "$H/subject02_static.trc" scale_tasks.xml 0.5 0.55 1e-8 st_os8.mot > st_ik.log 2>&1 \
 	|| die "OpenSim IK on the static trial: $(tail -3 st_ik.log)"
-markerik -q -m "$H/outputReference/subject02_scaled.osim" -k scale_tasks.xml -r 0.5:0.55 -o st_msk.mot "$H/subject02_static.trc" 2>err.txt \
+markerik -q -m "$H/outputReference/subject02_scaled.osim" -K scale_tasks.xml -t 0.5:0.55 -o st_msk.mot "$H/subject02_static.trc" 2>err.txt \
 	|| die "markerik on the static trial: $(cat err.txt)"
 set -- $(modiff st_msk.mot st_os8.mot)
 [ "$1" -eq 4 ] && [ "$2" -eq 4 ] && [ "$3" -eq 0 ] || die "static: frames msk $1, OpenSim $2, coordinates msk lacks $3"
