@@ -1596,6 +1596,14 @@ static int read_muscle(ctx *c, xmlNode *n)
 		if ((rc = msk_attr(c, n, "lmt_max", &mu.lmt_max)) < 0) return rc;
 		if ((rc = msk_attr(c, n, "mass", &mu.mass)) < 0) return rc;
 		if ((rc = msk_attr(c, n, "pcsa", &mu.pcsa)) < 0) return rc;
+		/* msk's time constants and activation floor (the Schutte and
+		 * DeGroote classes carry them otherwise or not at all) */
+		if ((rc = msk_attr(c, n, "tau_act", &mu.tau_act)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "tau_deact", &mu.tau_deact)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "amin", &mu.amin)) < 0) return rc;
+		/* msk's own law written as its nearest class (msk's exporter) */
+		if ((rc = msk_attr(c, n, "paper_law", &v)) < 0) return rc;
+		if (!rc && v != 0) msk_mtu_curves_init(&mu.cv, MSK_CURVES_PAPER);
 		if ((rc = msk_attr(c, n, "recruit", &v)) < 0) return rc;
 		if (!rc) mu.recruit = v != 0 ? MSK_RECRUIT_FES : MSK_RECRUIT_NATURAL;
 		if ((rc = msk_attr(c, n, "placeholder", &v)) < 0) return rc;

@@ -638,21 +638,59 @@ static void path(wctx *c, const char *who, int p0, int np, int w0, int nw)
 /* ---------------------------------------------------------------- forces */
 
 /* The OpenSim muscle class of a muscle, and the parameters of its force
- * law.  msk's Hill law (lib/muscle.c, paper eq. 1-3) is Thelen 2003's curve
- * family with the Thelen2003Muscle constants of OpenSim's gait2392 model:
- * KshapeActive 0.5 (F^L Gaussian), KshapePassive 4 and FmaxMuscleStrain 0.6
- * (F^PE), FmaxTendonStrain 0.033 (F^T, the paper's 3.3 %), Af 0.3, Flen 1.8
- * and fv_linear_extrap_threshold 0.95 (F^V); msk's small departures from
- * OpenSim's Thelen2003Muscle (C1 blends at l = 1 and at tendon slack within
- * 0.001 f0, the same force-velocity slope on both sides of v = 0, a vmax that
- * does not depend on activation) are those its header lists.  A model with
- * several curve families picks the class here, one case per family. */
-enum { CLASS_THELEN = 0 };
+ * law: each imported curve family is written as its own class with the
+ * curve parameters the importer read (lib/osim.c read_curves), so export
+ * then import gives the same family and every parameter back:
+ *   thelen    Thelen2003Muscle (KshapeActive ... Flen);
+ *   schutte   Schutte1993Muscle_Deprecated: its splines (SimmSpline, the
+ *             algorithm of OpenSim's NaturalCubicSpline), damping, and the
+ *             activation constants (time_scale, activation1, activation2)
+ *             that the importer turns back into tau_act and tau_deact;
+ *   millard   Millard2012EquilibriumMuscle: the four curve objects with the
+ *             22 parameters, fiber_damping;
+ *   degroote  DeGrooteFregly2016Muscle: its three curve parameters,
+ *             fiber_damping.
+ * msk's own law (lib/muscle.c, paper eq. 1-3; family 0) has no OpenSim
+ * class: it is Thelen 2003's curve family with the Thelen2003Muscle
+ * constants of OpenSim's gait2392 model (KshapeActive 0.5, KshapePassive 4,
+ * FmaxMuscleStrain 0.6, FmaxTendonStrain 0.033 = the paper's 3.3 %, Af 0.3,
+ * Flen 1.8, fv_linear_extrap_threshold 0.95), so it is written as that
+ * class; what differs is reported with numbers (paper_vs_thelen). */
+enum { CLASS_THELEN = 0, CLASS_SCHUTTE, CLASS_MILLARD, CLASS_DEGROOTE };
 
 static int muscle_class(const msk_muscle *u)
 {
-	(void)u;
+	switch (u->cv.family) {
+	case MSK_CURVES_SCHUTTE: return CLASS_SCHUTTE;
+	case MSK_CURVES_MILLARD: return CLASS_MILLARD;
+	case MSK_CURVES_DEGROOTE: return CLASS_DEGROOTE;
+	}
 	return CLASS_THELEN;
+}
+
+/* OpenSim's Thelen2003Muscle curves with the paper law's constants
+ * (opensim-core Thelen2003Muscle.cpp calcfpe, calcfse, and the force-
+ * velocity curve its calcdlceN inverts, at full activation), against
+ * msk's: the largest differences (x f0) of the passive curve over
+ * l = 1..1.6 lopt, the tendon over strain 0..0.05 and the force-velocity
+ * multiplier over v = -1..0.7 vmax (below OpenSim's linear extrapolation)
+ * into d[0..2].  The active force-length curve is the same Gaussian. */
+static void paper_vs_thelen(double d[3])
+{
+	const double kpe = 4, e0m = 0.6, e0t = 0.033, af = 0.3, flen = 1.8;
+	const double etoe = 99 * e0t * exp(3.0) / (166 * exp(3.0) - 67), ftoe = 0.33, klin = 1.712 / e0t;
+	const double kv = (2 + 2 / af) / (flen - 1);
+	int i;
+	d[0] = d[1] = d[2] = 0;
+	for (i = 0; i <= 600; i++) {
+		double l = 1 + i * 0.001, e = i * 0.05 / 600, v = -1 + i * 1.7 / 600, f;
+		f = (exp(kpe * (l - 1) / e0m) - 1) / (exp(kpe) - 1);
+		d[0] = fmax(d[0], fabs(f - msk_mtu_fpe(l, NULL)));
+		f = e > etoe ? klin * (e - etoe) + ftoe : e > 0 ? ftoe / (exp(3.0) - 1) * (exp(3 * e / etoe) - 1) : 0;
+		d[1] = fmax(d[1], fabs(f - msk_mtu_ft(e, NULL)));
+		f = v <= 0 ? (1 + v) / (1 - v / af) : (1 + kv * flen * v) / (1 + kv * v);
+		d[2] = fmax(d[2], fabs(f - msk_mtu_fv(v, NULL)));
+	}
 }
 
 /* the muscle fields no OpenSim class holds, as msk: attributes */
@@ -666,45 +704,112 @@ static void msk_attrs_muscle(wctx *c, const msk_muscle *u)
 	msk_attr(c, "mass", u->mass);
 	msk_attr(c, "pcsa", u->pcsa);
 	msk_attr(c, "placeholder", u->placeholder);
+	/* the time constants and the floor of the activation as msk has them
+	 * (the Schutte class's constants are derived; DeGroote has no floor) */
+	msk_attr(c, "tau_act", u->tau_act);
+	msk_attr(c, "tau_deact", u->tau_deact);
+	msk_attr(c, "amin", u->amin);
+	if (u->cv.family == MSK_CURVES_PAPER) msk_attr(c, "paper_law", 1);
+}
+
+/* a Schutte curve (knots x, y) as its SimmSpline */
+static void spline_el(wctx *c, const char *tag, const msk_curve *k)
+{
+	open_el(c, tag, NULL);
+	if (k->n) {
+		open_el(c, "SimmSpline", "function");
+		nums_el(c, "x", k->x, k->n);
+		nums_el(c, "y", k->y, k->n);
+		close_el(c);
+	}
+	close_el(c);
+}
+
+/* the parameters of family fam held by element elem (NULL: the muscle) */
+static void curve_pars(wctx *c, const msk_mcurves *cv, const char *elem)
+{
+	int i, np = msk_mtu_curves_npar(cv->family);
+	for (i = 0; i < np; i++) {
+		const char *el, *nm = msk_mtu_curves_par(cv->family, i, &el, NULL);
+		if (nm && (el ? elem && !strcmp(el, elem) : !elem)) num_el(c, nm, cv->par[i]);
+	}
 }
 
 static void muscle(wctx *c, const msk_muscle *u)
 {
+	static const char *tag[] = { "Thelen2003Muscle", "Schutte1993Muscle_Deprecated",
+		"Millard2012EquilibriumMuscle", "DeGrooteFregly2016Muscle" };
+	int k = muscle_class(u);
 	what(c, "muscle '%s'", u->name);
-	switch (muscle_class(u)) {
+	open_el(c, tag[k], u->name);
+	msk_attrs_muscle(c, u);
+	bool_el(c, "appliesForce", 1);
+	path(c, u->name, u->p0, u->np, u->w0, u->nw);
+	what(c, "muscle '%s'", u->name);
+	num_el(c, "optimal_force", 1);
+	num_el(c, "max_isometric_force", u->f0);
+	num_el(c, "optimal_fiber_length", u->lopt);
+	num_el(c, "tendon_slack_length", u->lts);
+	num_el(c, "pennation_angle_at_optimal", u->alpha0);
+	num_el(c, "max_contraction_velocity", u->vmax);
+	switch (k) {
+	case CLASS_SCHUTTE: {
+		/* Schutte 1993: da/dt = (u - a)(a1 u + a2) / time_scale; the
+		 * importer's tau_act = ts/(a1 + a2), tau_deact = ts/a2 */
+		double ts = 0.1, a2 = ts / u->tau_deact;
+		num_el(c, "time_scale", ts);
+		num_el(c, "activation1", fmax(0, ts / u->tau_act - a2));
+		num_el(c, "activation2", a2);
+		num_el(c, "damping", u->damping);
+		spline_el(c, "tendon_force_length_curve", &u->cv.ft);
+		spline_el(c, "active_force_length_curve", &u->cv.fl);
+		spline_el(c, "passive_force_length_curve", &u->cv.fpe);
+		spline_el(c, "force_velocity_curve", &u->cv.fv);
+		break;
+	}
+	case CLASS_MILLARD: {
+		static const char *el[] = { "ActiveForceLengthCurve", "ForceVelocityCurve",
+			"FiberForceLengthCurve", "TendonForceLengthCurve" };
+		int i;
+		num_el(c, "fiber_damping", u->damping);
+		num_el(c, "activation_time_constant", u->tau_act);
+		num_el(c, "deactivation_time_constant", u->tau_deact);
+		num_el(c, "minimum_activation", u->amin);
+		for (i = 0; i < 4; i++) {
+			char nm[MSK_NAME + 32];
+			snprintf(nm, sizeof nm, "%s_%s", u->name, el[i]);
+			open_el(c, el[i], nm);
+			curve_pars(c, &u->cv, el[i]);
+			close_el(c);
+		}
+		break;
+	}
+	case CLASS_DEGROOTE:
+		num_el(c, "activation_time_constant", u->tau_act);
+		num_el(c, "deactivation_time_constant", u->tau_deact);
+		num_el(c, "fiber_damping", u->damping);
+		curve_pars(c, &u->cv, NULL);
+		break;
 	case CLASS_THELEN:
 	default:
-		open_el(c, "Thelen2003Muscle", u->name);
-		msk_attrs_muscle(c, u);
-		bool_el(c, "appliesForce", 1);
-		path(c, u->name, u->p0, u->np, u->w0, u->nw);
-		what(c, "muscle '%s'", u->name);
-		num_el(c, "optimal_force", 1);
-		num_el(c, "max_isometric_force", u->f0);
-		num_el(c, "optimal_fiber_length", u->lopt);
-		num_el(c, "tendon_slack_length", u->lts);
-		num_el(c, "pennation_angle_at_optimal", u->alpha0);
-		num_el(c, "max_contraction_velocity", u->vmax);
-		{
-			/* a Thelen-family muscle (imported) writes its own constants
-			 * (msk_model.h: par[] = KshapeActive, KshapePassive,
-			 * FmaxMuscleStrain, FmaxTendonStrain, Af, Flen); every other
-			 * muscle the paper law's, which are Thelen's with these */
-			const double *p = u->cv.family == MSK_CURVES_THELEN ? u->cv.par : NULL;
-			num_el(c, "FmaxTendonStrain", p ? p[3] : 0.033);
-			num_el(c, "FmaxMuscleStrain", p ? p[2] : 0.6);
-			num_el(c, "KshapeActive", p ? p[0] : 0.5);
-			num_el(c, "KshapePassive", p ? p[1] : 4);
-			num_el(c, "Af", p ? p[4] : 0.3);
-			num_el(c, "Flen", p ? p[5] : 1.8);
+		if (u->cv.family == MSK_CURVES_THELEN) {
+			curve_pars(c, &u->cv, NULL);
+		} else {
+			/* the paper law's constants (above) */
+			num_el(c, "FmaxTendonStrain", 0.033);
+			num_el(c, "FmaxMuscleStrain", 0.6);
+			num_el(c, "KshapeActive", 0.5);
+			num_el(c, "KshapePassive", 4);
+			num_el(c, "Af", 0.3);
+			num_el(c, "Flen", 1.8);
 		}
 		num_el(c, "fv_linear_extrap_threshold", 0.95);
 		num_el(c, "activation_time_constant", u->tau_act);
 		num_el(c, "deactivation_time_constant", u->tau_deact);
 		num_el(c, "minimum_activation", u->amin);
-		close_el(c);
 		break;
 	}
+	close_el(c);
 }
 
 static void ligament(wctx *c, const msk_ligament *l)
@@ -763,16 +868,30 @@ static void forces(wctx *c)
 	open_set(c, "ForceSet", "forceset");
 	for (i = 0; i < m->nmus; i++) muscle(c, &m->mus[i]);
 	{
-		/* the curve families the one exported class cannot carry: reported,
-		 * not dropped silently (their curves are msk's eq. 1-3 in the file) */
-		static const char *fam[MSK_CURVES_N] = { NULL, NULL, "Schutte1993Muscle splines",
-			"Millard2012EquilibriumMuscle curves", "DeGrooteFregly2016Muscle curves" };
-		int k, nf[MSK_CURVES_N] = { 0 };
-		for (i = 0; i < m->nmus; i++)
-			if (m->mus[i].cv.family > 0 && m->mus[i].cv.family < MSK_CURVES_N) nf[m->mus[i].cv.family]++;
-		for (k = 0; k < MSK_CURVES_N; k++)
-			if (fam[k] && nf[k])
-				report(c, "%d muscles' own %s (written as Thelen2003Muscle with the paper law's constants)", nf[k], fam[k]);
+		/* what each class does not carry as msk has it */
+		int npaper = 0, nschutte = 0, ndeg = 0;
+		for (i = 0; i < m->nmus; i++) {
+			int f = m->mus[i].cv.family;
+			npaper += f == MSK_CURVES_PAPER;
+			nschutte += f == MSK_CURVES_SCHUTTE;
+			ndeg += f == MSK_CURVES_DEGROOTE && m->mus[i].amin != 0;
+		}
+		if (npaper) {
+			double d[3];
+			paper_vs_thelen(d);
+			report(c, "%d muscle%s: msk's Hill law (paper eq. 1-3) has no OpenSim class: written as Thelen2003Muscle "
+			       "with its constants, whose curves differ from msk's by at most %.2g f0 (passive force-length, "
+			       "1-1.6 lopt), %.2g f0 (tendon, strain 0-5 %%) and %.2g (force-velocity multiplier, -1 to 0.7 vmax: "
+			       "Thelen's lengthening slope is twice msk's), the active force-length is the same; OpenSim's Thelen "
+			       "also scales vmax by 0.25 + 0.75 a", npaper, npaper == 1 ? "" : "s", d[0], d[1], d[2]);
+		}
+		if (nschutte)
+			report(c, "%d muscle%s: Schutte1993Muscle_Deprecated's activation law is (u - a)(a1 u + a2)/time_scale, "
+			       "msk's Thelen's: written with the same rise and decay time constants at u = 1 and u = 0 "
+			       "(msk's kept as msk:tau_act, msk:tau_deact)", nschutte, nschutte == 1 ? "" : "s");
+		if (ndeg)
+			report(c, "%d muscle%s: DeGrooteFregly2016Muscle has no minimum activation (kept as msk:amin)",
+			       ndeg, ndeg == 1 ? "" : "s");
 	}
 	for (i = 0; i < m->nlig; i++) ligament(c, &m->lig[i]);
 	contact_forces(c);
@@ -803,7 +922,7 @@ static void forces(wctx *c)
 		msk_muscle_defaults(&d);
 		if (u->recruit != d.recruit || u->u_rec != d.u_rec || u->slow_frac != d.slow_frac) nrec++;
 		if (u->lmt_max != 0 || u->mass != 0 || u->pcsa != 0) nmeta++;
-		if (u->damping != 0) { ndamp++; damp = u->damping; }
+		if (u->damping != 0 && muscle_class(u) == CLASS_THELEN) { ndamp++; damp = u->damping; }
 	}
 	if (ndamp)
 		report(c, "%d muscle%s: the parallel fibre damping (normalised, e.g. %s; Millard 2013's, used by "
