@@ -746,7 +746,7 @@ static void muscle(wctx *c, const msk_muscle *u)
 	bool_el(c, "appliesForce", 1);
 	path(c, u->name, u->p0, u->np, u->w0, u->nw);
 	what(c, "muscle '%s'", u->name);
-	num_el(c, "optimal_force", 1);
+	if (k != CLASS_DEGROOTE) num_el(c, "optimal_force", 1);  /* DeGroote refuses it */
 	num_el(c, "max_isometric_force", u->f0);
 	num_el(c, "optimal_fiber_length", u->lopt);
 	num_el(c, "tendon_slack_length", u->lts);
