@@ -97,6 +97,7 @@ const char *msk_progress_line(msk_progress *p, double done);
 #include "msk_model.h"
 #include "msk_motion.h"
 #include "msk_muscle.h"
+#include "msk_passive.h"
 #include "msk_wrap.h"
 #include "msk_kin.h"
 #include "msk_contact.h"

@@ -107,32 +107,17 @@ typedef struct msk_sim_opts {
 #define MSK_SIM_MAX_STEPS 1000000000000L
 #define MSK_SIM_FAST_STEP 0.004     /* default step of the fast mode, s */
 #define MSK_SIM_PATH_TOL (0.5 * 3.14159265358979323846 / 180)
-#define MSK_SIM_STOP_K 2000.0
-#define MSK_SIM_STOP_D 20.0
+#define MSK_SIM_STOP_K MSK_PASSIVE_STOP_K
+#define MSK_SIM_STOP_D MSK_PASSIVE_STOP_D
 
-/* Passive joint moments (msk_sim_opts.no_passive = 0).  Coordinates whose
- * name (without _r/_l) is in the table get the passive elastic moment of
- * the non-muscular tissues plus viscous damping (N m, q in rad, msk signs):
- *   tau(q, qd) = k1 exp(k2 (q - th2)) + k3 exp(k4 (q - th1)) - klin q - d qd
- * hip, knee, ankle, subtalar: Anderson 1999 / Anderson & Pandy 2001
- * double exponentials as tabulated by Falisse et al. 2019 (J R Soc
- * Interface 16:20190402, PredSim PassiveMomentsData), d = 0.1 N m s/rad
- * (Falisse 2019); the knee converted to flexion-positive; mtp: the linear
- * spring of Falisse et al. 2022 (PLoS ONE 17:e0256311), klin = 25 N m/rad,
- * d = 2 N m s/rad.  Applied through ODE angular motors as a linearly
- * implicit spring-damper (stable at any step, see lib/sim_passive.c).
- * Joint stops (clamped coordinates, paper Table 6) are ODE stops that act
- * as a one-sided spring-damper (stop_k, stop_d) beyond the range. */
-typedef struct msk_sim_passive {
-	const char *coord;      /* coordinate name without the side suffix */
-	double k[4];            /* k1 (N m), k2 (1/rad), k3 (N m), k4 (1/rad) */
-	double th[2];           /* th1, th2 (rad) */
-	double klin;            /* N m/rad */
-	double damp;            /* N m s/rad */
-} msk_sim_passive;
-/* The table (terminated by coord == NULL) and the elastic passive moment of
- * coordinate c of a model at q (N m; 0 when not in the table or disabled). */
-extern const msk_sim_passive msk_sim_passive_table[];
+/* Passive joint moments (msk_sim_opts.no_passive = 0): the coordinates
+ * whose name (without _r/_l) is in msk_passive_table get its elastic moment
+ * plus viscous damping (msk_passive.h), applied through ODE angular motors
+ * as a linearly implicit spring-damper (stable at any step, see
+ * lib/sim_passive.c).  Joint stops (clamped coordinates, paper Table 6) are
+ * ODE stops that act as a one-sided spring-damper (stop_k, stop_d) beyond
+ * the range.  The elastic passive moment of coordinate c of a model at q
+ * (N m; 0 when not in the table or disabled): */
 double msk_sim_passive_moment(const msk_sim *s, int c, double q);
 
 void msk_sim_opts_default(msk_sim_opts *o);

@@ -1787,6 +1787,31 @@ static int read_contact(ctx *c, xmlNode *n)
 	return 0;
 }
 
+/* An ExpressionBasedCoordinateForce of msk's exporter (msk:passive 1: the
+ * passive joint moment, 2: the joint stops of a coordinate; lib/passive.c)
+ * is msk's simulator's own law, which it applies by coordinate name: taken
+ * when its expression is msk's for that coordinate (msk_passive_expr),
+ * else (or any other expression) reported as not mapped. */
+static int read_passive(ctx *c, xmlNode *n)
+{
+	char q[MSK_NAME + 8], e[1024], want[1024];
+	double v;
+	int rc = msk_attr(c, n, "passive", &v), ic;
+	const msk_coord *co;
+	if (rc < 0) return rc;
+	kid_str(n, "coordinate", q, sizeof q);
+	kid_str(n, "expression", e, sizeof e);
+	ic = msk_model_coord(c->m, q);
+	co = ic >= 0 ? &c->m->coord[ic] : NULL;
+	want[0] = 0;
+	if (!rc && co && (v == 1 || (v == 2 && co->clamped)))
+		msk_passive_expr(v == 1 ? msk_passive_find(q) : NULL, co->lo, co->hi, MSK_PASSIVE_STOP_K,
+		                 MSK_PASSIVE_STOP_D, want, sizeof want);
+	if (v == 1 && !msk_passive_find(q)) want[0] = 0;
+	if (!want[0] || strcmp(e, want)) unmapped(c, tag(n));
+	return 0;
+}
+
 static int read_forces(ctx *c)
 {
 	xmlNode *fs = kid(c->model, "ForceSet"), *n;
@@ -1796,6 +1821,7 @@ static int read_forces(ctx *c)
 		if (is_muscle_tag(t)) rc = read_muscle(c, n);
 		else if (!strcmp(t, "Ligament") || !strcmp(t, "Blankevoort1991Ligament")) rc = read_ligament(c, n);
 		else if (!strcmp(t, "SmoothSphereHalfSpaceForce")) rc = read_contact(c, n);
+		else if (!strcmp(t, "ExpressionBasedCoordinateForce")) rc = read_passive(c, n);
 		else { unmapped(c, t); rc = 0; }
 		if (rc) return rc;
 	}

@@ -860,6 +860,48 @@ static void contact_forces(wctx *c)
 	}
 }
 
+/* The passive joint moments and the joint stops msk's simulator applies
+ * (msk_passive.h; lib/sim_passive.c) as ExpressionBasedCoordinateForce:
+ * OpenSim evaluates the same law exactly (msk_passive_expr; Lepton's exp,
+ * min, max and step).  CoordinateLimitForce is not used: its stops ramp
+ * in over a transition and its damping acts whichever way the joint moves,
+ * where msk's stop is a spring-damper that only pushes.  Written for the
+ * free rotational coordinates (not locked, not coupled); msk's importer
+ * recognises them by msk:passive (lib/osim.c). */
+static void passive_forces(wctx *c)
+{
+	const msk_model *m = c->m;
+	int i, k, npas = 0, nstop = 0;
+	char expr[640], nm[MSK_NAME + 16];
+	for (i = 0; i < m->ncoord; i++) {
+		const msk_coord *co = &m->coord[i];
+		const msk_passive *p = msk_passive_find(co->name);
+		if (co->type != MSK_COORD_ROT || co->locked || co->indep >= 0) continue;
+		for (k = 0; k < 2; k++) {
+			if (k == 0 ? !p : !co->clamped) continue;
+			what(c, "coordinate '%s'", co->name);
+			if (!(k == 0 || (isfinite(co->lo) && isfinite(co->hi)))) {
+				xfail(c, MSK_ERANGE, "%s: range not finite: no OpenSim file written", c->what);
+				return;
+			}
+			msk_passive_expr(k == 0 ? p : NULL, co->lo, co->hi, MSK_PASSIVE_STOP_K, MSK_PASSIVE_STOP_D,
+			                 expr, sizeof expr);
+			snprintf(nm, sizeof nm, "%s_%s", co->name, k == 0 ? "passive" : "stop");
+			open_el(c, "ExpressionBasedCoordinateForce", nm);
+			msk_attr(c, "passive", k == 0 ? 1 : 2);
+			bool_el(c, "appliesForce", 1);
+			str_el(c, "coordinate", co->name);
+			str_el(c, "expression", expr);
+			close_el(c);
+			if (k == 0) npas++; else nstop++;
+		}
+	}
+	if (npas + nstop)
+		report(c, "%d passive joint moments and %d joint stops of msk's simulator written as "
+		       "ExpressionBasedCoordinateForce (the same law; OpenSim applies them whatever simulate -P "
+		       "or its stop options say)", npas, nstop);
+}
+
 static void forces(wctx *c)
 {
 	const msk_model *m = c->m;
@@ -895,6 +937,7 @@ static void forces(wctx *c)
 	}
 	for (i = 0; i < m->nlig; i++) ligament(c, &m->lig[i]);
 	contact_forces(c);
+	passive_forces(c);
 	close_el(c);            /* objects */
 	open_el(c, "groups", NULL);
 	for (i = 0; i < m->ngroup; i++) {
@@ -1019,8 +1062,6 @@ static void document(wctx *c)
 		report(c, "%d path%s: msk's wrapping of every crossing segment (model.tsv wrap_segments all, with "
 		       "points inside an ellipsoid lifted onto it) has no OpenSim form: OpenSim wraps the first "
 		       "crossing segment (kept as msk:all_segments for msk)", c->nallseg, c->nallseg == 1 ? "" : "s");
-	report(c, "passive joint moments and joint stops are the simulator's (lib/sim_passive.c, "
-	       "simulate -P), not the model's: no CoordinateLimitForce written");
 }
 
 /* ---------------------------------------------------------------- entry points */

@@ -5,31 +5,12 @@
 
 #include <string.h>
 
-/* ---- passive joint moments ----
- * Anderson 1999 double exponentials in the form and with the numbers of
- * Falisse et al. 2019 (PredSim PassiveMomentsData.m: K, theta), which use
- * OpenSim gait2392 signs; msk's knee is flexion-positive (Arnold), so the
- * knee entry is K(-q) mirrored: tau'(q) = -tau(-q).  mtp: Falisse 2022's
- * linear spring (25 N m/rad, 2 N m s/rad) instead of the exponential of
- * 2019, whose 0-deg lower wall (set for stance on the ground) would pin the
- * free toes. */
-const msk_sim_passive msk_sim_passive_table[] = {
-	{ "hip_flexion", { -2.44, 5.05, 1.51, -21.88 }, { -0.6981, 1.81 }, 0, 0.1 },
-	{ "hip_adduction", { -0.03, 14.94, 0.03, -14.94 }, { -0.5, 0.5 }, 0, 0.1 },
-	{ "hip_rotation", { -0.03, 14.94, 0.03, -14.94 }, { -0.92, 0.92 }, 0, 0.1 },
-	{ "knee_angle", { -11.03, 11.33, 6.09, -33.94 }, { -0.13, 2.4 }, 0, 0.1 },
-	{ "ankle_angle", { -2.03, 38.11, 0.18, -12.12 }, { -0.74, 0.52 }, 0, 0.1 },
-	{ "subtalar_angle", { -60.21, 16.32, 60.21, -16.32 }, { -0.65, 0.65 }, 0, 0.1 },
-	{ "mtp_angle", { 0, 0, 0, 0 }, { 0, 0 }, 25, 2 },
-	{ NULL, { 0, 0, 0, 0 }, { 0, 0 }, 0, 0 }
-};
+/* ---- passive joint moments: the table and the law are lib/passive.c's ---- */
 
 /* elastic passive moment at q and its stiffness K = -dtau/dq */
 static double pas_tau(const struct pas *p, double q, double *K)
 {
-	double e1 = p->k[0] * exp(p->k[1] * (q - p->th[1])), e2 = p->k[2] * exp(p->k[3] * (q - p->th[0]));
-	if (K) *K = -(p->k[1] * e1 + p->k[3] * e2) + p->klin;
-	return e1 + e2 - p->klin * q;
+	return msk_passive_moment(p->k, p->th, p->klin, q, K);
 }
 
 double msk_sim_passive_moment(const msk_sim *s, int c, double q)
@@ -45,22 +26,16 @@ void sim_pas_setup(msk_sim *s)
 	int c, k;
 	for (c = 0; c < m->ncoord; c++) {
 		struct pas *p = &s->pas[c];
-		const char *nm = m->coord[c].name;
-		size_t n = strlen(nm);
+		const msk_passive *t = msk_passive_find(m->coord[c].name);
 		memset(p, 0, sizeof *p);
 		if (!s->cfree[c] || m->coord[c].type != MSK_COORD_ROT) continue;
-		if (n > 2 && nm[n - 2] == '_' && (nm[n - 1] == 'r' || nm[n - 1] == 'l')) n -= 2;
-		if (!s->o.no_passive)
-			for (k = 0; msk_sim_passive_table[k].coord; k++) {
-				const msk_sim_passive *t = &msk_sim_passive_table[k];
-				if (strlen(t->coord) == n && !strncmp(t->coord, nm, n)) {
-					p->on = 1;
-					memcpy(p->k, t->k, sizeof p->k);
-					memcpy(p->th, t->th, sizeof p->th);
-					p->klin = t->klin;
-					p->damp = t->damp;
-				}
-			}
+		if (!s->o.no_passive && t) {
+			p->on = 1;
+			memcpy(p->k, t->k, sizeof p->k);
+			memcpy(p->th, t->th, sizeof p->th);
+			p->klin = t->klin;
+			p->damp = t->damp;
+		}
 		if (s->o.damping >= 0) { p->damp = s->o.damping; if (s->o.damping > 0) p->on = 1; }
 	}
 	/* fast mode: the stops of the re-aimed hinges and the ball joints are

@@ -26,9 +26,9 @@ ma() { "$PY" "$TESTDIR/osim_ma.py" "$@"; }
 mkmodel -q -x default.osim default || die "export"
 ma default.osim knee_angle_r 0:0:1 bflh_r > os.tsv 2> err.txt || die "OpenSim cannot load default.osim: $(tail -3 err.txt)"
 got=$(sed -n 's/^## counts\t//p' os.tsv)
-# bodies 14, joints 14, coordinates 23, muscles 90, forces 90 + 20 ligaments + 12 contact, markers 39, geometry 12 + floor
-[ "$got" = "14 14 23 90 122 39 13" ] || die "OpenSim's counts of default.osim: $got"
-pass "OpenSim 4.6 loads default.osim: 14 bodies, 14 joints, 23 coordinates, 90 muscles, 122 forces, 39 markers, 13 contact geometries"
+# bodies 14, joints 14, coordinates 23, muscles 90, forces 90 + 20 ligaments + 12 contact + 14 passive moments + 14 stops, markers 39, geometry 12 + floor
+[ "$got" = "14 14 23 90 150 39 13" ] || die "OpenSim's counts of default.osim: $got"
+pass "OpenSim 4.6 loads default.osim: 14 bodies, 14 joints, 23 coordinates, 90 muscles, 150 forces, 39 markers, 13 contact geometries"
 
 # 2
 cp -r "$MSK_SHAREDIR/models/default" first
