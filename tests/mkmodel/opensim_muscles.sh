@@ -7,8 +7,10 @@
 # activation (active force-length + passive + tendon) and at 0.01 (the
 # classes' activation floor: passive + tendon), knee 0-90 deg:
 # 1. a generated model (the default model with curves records):
-#    DeGrooteFregly2016Muscle to 3e-4 f0 (bflh_r, 1.3e-4 at knee 0; semiten_r
-#    0.002 f0: 0.0012 measured, not understood yet);
+#    DeGrooteFregly2016Muscle to 3e-4 f0 (bflh_r 1.3e-4 and semiten_r 2.5e-4
+#    at knee 0, where the moment arm changes fastest: msk's force is taken as
+#    isometric's moment over momentarm's arm, the paths' lengths agree to
+#    1e-7 m);
 #    Thelen2003Muscle (OpenSim's
 #    default constants) and msk's own law written as Thelen2003Muscle within
 #    the 0.002 f0 of msk's C1 blends of Thelen's passive and tendon curves
@@ -48,7 +50,12 @@ compare() {
 # worst |msk - OpenSim| / f0 over the lines of muscles matching $1 (awk regexp): "worst muscle act deg"
 worst() { awk -v re="$1" '$1 ~ re { d = $4 - $5; if (d < 0) d = -d; d /= $6; n++; if (d >= w) { w = d; l = $1 " a=" $2 " " $3 "deg" } } END { printf "%.3g %d %s\n", w, n, l }'; }
 
-# 1
+# 1: with OpenSim's wrapping rule (model.tsv wrap_segments first), so that the paths have OpenSim's lengths
+cp -r "$MSK_SHAREDIR/models/default" first
+sed 's/^wrap_segments	all/wrap_segments	first/' "$MSK_SHAREDIR/models/default/model.tsv" > first/model.tsv
+grep -q '^wrap_segments	first' first/model.tsv || die "model.tsv has no wrap_segments line"
+mkmodel -q -o first.msk ./first || die "first: build"
+src=first.msk
 end=$(grep -n '^end$' "$src" | cut -d: -f1)
 awk -v l="$end" 'NR == l { print "curves vasint_r thelen 6 0.45 5 0.6 0.04 0.25 1.4"; print "curves bflh_r degroote 3 0.6 0.049 1.2"
 	print "curves semiten_r degroote 3 0.5 0.04 1" } { print }' "$src" > x.msk
@@ -57,8 +64,7 @@ compare ./x.msk x.osim knee_angle_r 0:90:30 vasint_r,bflh_r,semiten_r,vaslat_r,r
 [ "$(wc -l < all.txt)" -eq 48 ] || die "$(wc -l < all.txt) states compared, want 48: $(head -3 all.txt)"
 set -- $(worst '^vasint_r$' < all.txt); near "$1" 0 0.002 "Thelen2003Muscle (vasint_r, OpenSim's constants), $2 states: OpenSim's tendon force = msk's within msk's C1 blends of the Thelen curves (worst $3 $4 $5) [f0]"
 set -- $(worst '^bflh_r$' < all.txt); near "$1" 0 3e-4 "DeGrooteFregly2016Muscle (bflh_r), $2 states: OpenSim's = msk's (worst $3 $4 $5) [f0]"
-# semiten_r (wrapped path, other curve parameters): 0.0012 f0 at most, not understood yet (issue 12 report)
-set -- $(worst '^semiten_r$' < all.txt); near "$1" 0 0.002 "DeGrooteFregly2016Muscle (semiten_r), $2 states: OpenSim's = msk's (worst $3 $4 $5) [f0]"
+set -- $(worst '^semiten_r$' < all.txt); near "$1" 0 3e-4 "DeGrooteFregly2016Muscle (semiten_r, other curve parameters), $2 states: OpenSim's = msk's (worst $3 $4 $5) [f0]"
 set -- $(worst '^(vaslat_r|recfem_r|bfsh_r)$' < all.txt); near "$1" 0 0.002 "msk's own law as Thelen2003Muscle (vaslat_r, recfem_r, bfsh_r), $2 states: within the reported curve differences (worst $3 $4 $5) [f0]"
 
 osim="$SHARED/reference/opensim/Arnold2010_pelvisFixed.osim"
