@@ -20,10 +20,14 @@
  *                default model, paper eq. 6-8, is three coordinates of a
  *                CustomJoint coupled to knee_angle by PolynomialFunctions,
  *                which is how OpenSim's own knee models carry a patella);
- *   muscles      <ForceSet>, the OpenSim class that matches the model's Hill
- *                law (muscle_class below: Thelen2003Muscle with the constants
+ *   muscles      <ForceSet>, each in the OpenSim class of its curves
+ *                (muscle_class below: Thelen2003Muscle, Schutte1993Muscle_
+ *                Deprecated, Millard2012EquilibriumMuscle, DeGrooteFregly2016
+ *                Muscle; msk's own law as Thelen2003Muscle with the constants
  *                of lib/muscle.c), GeometryPath with PathPoint,
  *                ConditionalPathPoint, MovingPathPoint and the PathWrapSet;
+ *   passive      the passive joint moments and joint stops of msk's
+ *                simulator (msk_passive.h) as ExpressionBasedCoordinateForce;
  *   ligaments    Blankevoort1991Ligament: OpenSim's class for the paper's
  *                eq. 4-5 (Blankevoort 1991), the same curve exactly
  *                (transition_strain = 2 el, slack_length = l0; OpenSim's
@@ -40,9 +44,9 @@
  * Numbers are written with 17 significant digits, so every double reads
  * back bit for bit.  What OpenSim cannot hold (msk-only muscle fields such
  * as the FES recruitment, wrapping of every crossing segment, functions of
- * another joint's coordinate, the passive joint moments of lib/sim_passive.c
- * which are the simulator's, not the model's) is listed in rep, one line per
- * kind, never dropped silently.
+ * another joint's coordinate, how msk's own muscle law differs from
+ * Thelen2003Muscle) is listed in rep, one line per kind, never dropped
+ * silently.
  */
 #include "msk.h"
 
