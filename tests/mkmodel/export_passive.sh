@@ -34,31 +34,31 @@ pass "an edited expression is reported as not mapped"
 [ "${MSK_SAN:-0}" = 1 ] && { echo "skipped: OpenSim part (runs in Python: tested in the plain build's pass)"; exit 0; }
 ROOT=$(cd "$TESTDIR/../.." && pwd)
 PY=$(cd "$ROOT" && MSK_OSIM_VENV=$ROOT/build/venv-opensim sh mk/opensim.sh) || { echo "skipped: OpenSim part (pip install opensim cannot be installed)"; exit 0; }
-# FORCE COORD STATES K1 K2 K3 K4 TH1 TH2 KLIN D (passive) or FORCE COORD STATES stop
+S=-0.6:0,-0.6:5,-0.6:-5,-0.5:0,-0.1:1,-0.1:30,0:0,0.3:1,1:-2,1.6:0.5,2.0:0,2.2:1,2.2:-20,2.2:-200,2.3:0
+"$PY" "$TESTDIR/osim_coordforce.py" d.osim "$S" hip_flexion_r_passive knee_angle_r_passive ankle_angle_l_passive \
+	mtp_angle_r_passive knee_angle_r_stop hip_flexion_l_stop 2> err.txt > os.tsv || die "OpenSim: $(tail -3 err.txt)"
+# FORCE K1 K2 K3 K4 TH1 TH2 KLIN D (passive) or FORCE stop -> "worst-relative-difference states engaged"
 check() {
-	"$PY" "$TESTDIR/osim_coordforce.py" d.osim "$1" "$2" "$3" 2> err.txt > os.tsv || die "OpenSim $1: $(tail -3 err.txt)"
-	shift 3
-	awk -v P="$*" 'BEGIN { n = split(P, p, " ") } !/^#/ { q = $1; v = $2
-		if (p[1] == "stop") { f = 0; K = 2000; D = 20
-			if (q > $5) { f = -(K * (q - $5) + D * v); if (f > 0) f = 0 }
-			if (q < $4) { f = K * ($4 - q) - D * v; if (f < 0) f = 0 } }
-		else f = p[1] * exp(p[2] * (q - p[6])) + p[3] * exp(p[4] * (q - p[5])) - p[7] * q - p[8] * v
-		d = $3 - f; if (d < 0) d = -d; s = (f < 0 ? -f : f); if (s < 1) s = 1; if (d / s > w) w = d / s; k++; if ($3 != 0) nz++ }
+	awk -v P="$*" 'BEGIN { n = split(P, p, " ") } $1 == p[1] { q = $2; v = $3
+		if (p[2] == "stop") { f = 0; K = 2000; D = 20
+			if (q > $6) { f = -(K * (q - $6) + D * v); if (f > 0) f = 0 }
+			if (q < $5) { f = K * ($5 - q) - D * v; if (f < 0) f = 0 } }
+		else f = p[2] * exp(p[3] * (q - p[7])) + p[4] * exp(p[5] * (q - p[6])) - p[8] * q - p[9] * v
+		d = $4 - f; if (d < 0) d = -d; s = (f < 0 ? -f : f); if (s < 1) s = 1; if (d / s > w) w = d / s; k++; if ($4 != 0) nz++ }
 		END { printf "%.3g %d %d\n", w, k, nz }' os.tsv
 }
-S=-0.5:0,0:0,0.3:1,1:-2,1.6:0.5,2.3:0
-set -- $(check hip_flexion_r_passive hip_flexion_r $S -2.44 5.05 1.51 -21.88 -0.6981 1.81 0 0.1)
+set -- $(check hip_flexion_r_passive -2.44 5.05 1.51 -21.88 -0.6981 1.81 0 0.1)
 near "$1" 0 1e-9 "hip_flexion_r passive moment, $2 states: OpenSim = Falisse 2019 (relative)"
-set -- $(check knee_angle_r_passive knee_angle_r $S -11.03 11.33 6.09 -33.94 -0.13 2.4 0 0.1)
+set -- $(check knee_angle_r_passive -11.03 11.33 6.09 -33.94 -0.13 2.4 0 0.1)
 near "$1" 0 1e-9 "knee_angle_r passive moment, $2 states: OpenSim = Falisse 2019, knee flexion-positive (relative)"
-set -- $(check ankle_angle_l_passive ankle_angle_l $S -2.03 38.11 0.18 -12.12 -0.74 0.52 0 0.1)
+set -- $(check ankle_angle_l_passive -2.03 38.11 0.18 -12.12 -0.74 0.52 0 0.1)
 near "$1" 0 1e-9 "ankle_angle_l passive moment, $2 states: OpenSim = Falisse 2019 (relative)"
-set -- $(check mtp_angle_r_passive mtp_angle_r $S 0 0 0 0 0 0 25 2)
+set -- $(check mtp_angle_r_passive 0 0 0 0 0 0 25 2)
 near "$1" 0 1e-9 "mtp_angle_r passive moment, $2 states: OpenSim = Falisse 2022's 25 N m/rad, 2 N m s/rad spring (relative)"
-T=-0.6:0,-0.6:5,-0.6:-5,-0.1:1,-0.1:30,0.5:0,2.0:0,2.2:1,2.2:-20,2.2:-200
-set -- $(check knee_angle_r_stop knee_angle_r $T stop)
+set -- $(check knee_angle_r_stop stop)
 near "$1" 0 1e-9 "knee_angle_r stop, $2 states ($3 engaged): OpenSim = the one-sided spring-damper (relative)"
-set -- $(check hip_flexion_l_stop hip_flexion_l $T stop)
+[ "$3" -ge 4 ] || die "knee_angle_r: only $3 states beyond the range"
+set -- $(check hip_flexion_l_stop stop)
 near "$1" 0 1e-9 "hip_flexion_l stop, $2 states ($3 engaged): OpenSim = the one-sided spring-damper (relative)"
 [ "$3" -ge 4 ] || die "hip_flexion_l: only $3 states beyond the range"
 exit 0

@@ -79,12 +79,12 @@ if [ -f "$osim" ]; then
 	mkmodel -q -i "$raj" -o raj.msk && mkmodel -q -i "$raj" -x raj.osim || die "Rajagopal: import, export"
 	sed 's/<ignore_tendon_compliance>true</<ignore_tendon_compliance>false</' "$raj" > rajel.osim
 	M=recfem_r,bflh_r,vasint_r,gasmed_r,semimem_r P=hip_flexion_r=0,ankle_angle_r=0
-	"$PY" "$TESTDIR/osim_force.py" raj.osim knee_angle_r 0:90:30 $M 1,0.01 $P 2> err.txt | grep -v '^#' > a.dat || die "OpenSim on the export: $(tail -3 err.txt)"
+	compare ./raj.msk raj.osim knee_angle_r 0:90:30 $M $P > all.txt
+	cp os.dat a.dat
 	"$PY" "$TESTDIR/osim_force.py" rajel.osim knee_angle_r 0:90:30 $M 1,0.01 $P 2> err.txt | grep -v '^#' > b.dat || die "OpenSim on the original: $(tail -3 err.txt)"
 	[ "$(wc -l < a.dat)" -eq 8 ] || die "Rajagopal: rows"
 	w=$(paste a.dat b.dat | awk '{ for (i = 3; i <= 7; i++) { d = ($i - $(i + 7)) / ($(i + 7) > 1 ? $(i + 7) : 1); if (d < 0) d = -d; if (d > w) w = d } } END { printf "%.3g", w }')
 	near "$w" 0 1e-6 "Rajagopal 2016, Millard2012EquilibriumMuscle: OpenSim on msk's export = OpenSim on the original, 40 states (relative)"
-	compare ./raj.msk raj.osim knee_angle_r 0:90:30 $M $P > all.txt
 	echo "## known: msk's Millard evaluation vs OpenSim's, $(worst . < all.txt | awk '{ print $2 " states, worst " $1 " f0 (" $3 " " $4 " " $5 ")" }')"
 else
 	echo "skipped: Arnold 2010 and Rajagopal 2016 parts (no ../shared/reference)"
