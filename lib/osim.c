@@ -1795,19 +1795,20 @@ static int read_contact(ctx *c, xmlNode *n)
 static int read_passive(ctx *c, xmlNode *n)
 {
 	char q[MSK_NAME + 8], e[1024], want[1024];
-	double v;
+	double v = 0;
 	int rc = msk_attr(c, n, "passive", &v), ic;
 	const msk_coord *co;
+	const msk_passive *p;
 	if (rc < 0) return rc;
 	kid_str(n, "coordinate", q, sizeof q);
 	kid_str(n, "expression", e, sizeof e);
 	ic = msk_model_coord(c->m, q);
 	co = ic >= 0 ? &c->m->coord[ic] : NULL;
+	p = msk_passive_find(q);
 	want[0] = 0;
-	if (!rc && co && (v == 1 || (v == 2 && co->clamped)))
-		msk_passive_expr(v == 1 ? msk_passive_find(q) : NULL, co->lo, co->hi, MSK_PASSIVE_STOP_K,
-		                 MSK_PASSIVE_STOP_D, want, sizeof want);
-	if (v == 1 && !msk_passive_find(q)) want[0] = 0;
+	if (!rc && co && ((v == 1 && p) || (v == 2 && co->clamped)))
+		msk_passive_expr(v == 1 ? p : NULL, co->lo, co->hi, MSK_PASSIVE_STOP_K, MSK_PASSIVE_STOP_D,
+		                 want, sizeof want);
 	if (!want[0] || strcmp(e, want)) unmapped(c, tag(n));
 	return 0;
 }
