@@ -1596,6 +1596,14 @@ static int read_muscle(ctx *c, xmlNode *n)
 		if ((rc = msk_attr(c, n, "lmt_max", &mu.lmt_max)) < 0) return rc;
 		if ((rc = msk_attr(c, n, "mass", &mu.mass)) < 0) return rc;
 		if ((rc = msk_attr(c, n, "pcsa", &mu.pcsa)) < 0) return rc;
+		/* msk's time constants and activation floor (the Schutte and
+		 * DeGroote classes carry them otherwise or not at all) */
+		if ((rc = msk_attr(c, n, "tau_act", &mu.tau_act)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "tau_deact", &mu.tau_deact)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "amin", &mu.amin)) < 0) return rc;
+		/* msk's own law written as its nearest class (msk's exporter) */
+		if ((rc = msk_attr(c, n, "paper_law", &v)) < 0) return rc;
+		if (!rc && v != 0) msk_mtu_curves_init(&mu.cv, MSK_CURVES_PAPER);
 		if ((rc = msk_attr(c, n, "recruit", &v)) < 0) return rc;
 		if (!rc) mu.recruit = v != 0 ? MSK_RECRUIT_FES : MSK_RECRUIT_NATURAL;
 		if ((rc = msk_attr(c, n, "placeholder", &v)) < 0) return rc;
@@ -1779,6 +1787,32 @@ static int read_contact(ctx *c, xmlNode *n)
 	return 0;
 }
 
+/* An ExpressionBasedCoordinateForce of msk's exporter (msk:passive 1: the
+ * passive joint moment, 2: the joint stops of a coordinate; lib/passive.c)
+ * is msk's simulator's own law, which it applies by coordinate name: taken
+ * when its expression is msk's for that coordinate (msk_passive_expr),
+ * else (or any other expression) reported as not mapped. */
+static int read_passive(ctx *c, xmlNode *n)
+{
+	char q[MSK_NAME + 8], e[1024], want[1024];
+	double v = 0;
+	int rc = msk_attr(c, n, "passive", &v), ic;
+	const msk_coord *co;
+	const msk_passive *p;
+	if (rc < 0) return rc;
+	kid_str(n, "coordinate", q, sizeof q);
+	kid_str(n, "expression", e, sizeof e);
+	ic = msk_model_coord(c->m, q);
+	co = ic >= 0 ? &c->m->coord[ic] : NULL;
+	p = msk_passive_find(q);
+	want[0] = 0;
+	if (!rc && co && ((v == 1 && p) || (v == 2 && co->clamped)))
+		msk_passive_expr(v == 1 ? p : NULL, co->lo, co->hi, MSK_PASSIVE_STOP_K, MSK_PASSIVE_STOP_D,
+		                 want, sizeof want);
+	if (!want[0] || strcmp(e, want)) unmapped(c, tag(n));
+	return 0;
+}
+
 static int read_forces(ctx *c)
 {
 	xmlNode *fs = kid(c->model, "ForceSet"), *n;
@@ -1788,6 +1822,7 @@ static int read_forces(ctx *c)
 		if (is_muscle_tag(t)) rc = read_muscle(c, n);
 		else if (!strcmp(t, "Ligament") || !strcmp(t, "Blankevoort1991Ligament")) rc = read_ligament(c, n);
 		else if (!strcmp(t, "SmoothSphereHalfSpaceForce")) rc = read_contact(c, n);
+		else if (!strcmp(t, "ExpressionBasedCoordinateForce")) rc = read_passive(c, n);
 		else { unmapped(c, t); rc = 0; }
 		if (rc) return rc;
 	}
