@@ -30,7 +30,7 @@ awk -v l="$end" 'NR == l {
 	print "curve gasmed_r ft 3 0 0 0.02 0.4 0.04 1" } { print }' "$src" > x.msk
 # soleus and gasmed: damping and time constants of their own (Schutte's activation constants are derived)
 awk '$1 == "muscle" && ($2 == "soleus_r" || $2 == "gasmed_r") { $14 = 0.015; $15 = 0.05; $17 = 0.05 } { print }' x.msk > x2.msk && mv x2.msk x.msk
-mkmodel -c ./x.msk 2> err.txt || die "the generated model is refused: $(cat err.txt)"
+mkmodel -n ./x.msk 2> err.txt || die "the generated model is refused: $(cat err.txt)"
 mkmodel -x x.osim ./x.msk 2> rep.txt || die "export: $(cat rep.txt)"
 for el in '<Thelen2003Muscle name="vasint_r"' '<DeGrooteFregly2016Muscle name="bflh_r"' \
 	'<Millard2012EquilibriumMuscle name="recfem_r"' '<Schutte1993Muscle_Deprecated name="soleus_r"' \

@@ -32,9 +32,9 @@ src="$MSK_SHAREDIR/models/default.msk"
 
 # compare MODEL OSIM COORD RANGE MUSCLES POSE -> lines "muscle act deg msk_N opensim_N f0"
 compare() {
-	momentarm -m "$1" -c "$3" -r "$4" -M "$5" -p "$6" 2>/dev/null | grep -v '^#' > ma.dat || die "momentarm $1"
+	momentarm -m "$1" -j "$3" -r "$4" -M "$5" -p "$6" 2>/dev/null | grep -v '^#' > ma.dat || die "momentarm $1"
 	for a in 1 0.01; do
-		isometric -m "$1" -c "$3" -r "$4" -M "$5" -p "$6" -a $a 2>/dev/null | grep -v '^#' |
+		isometric -m "$1" -j "$3" -r "$4" -M "$5" -p "$6" -a $a 2>/dev/null | grep -v '^#' |
 			awk -v a=$a '{ printf "%s\t%s", a, $1; for (i = 5; i <= NF; i++) printf "\t%s", $i; print "" }'
 	done > iso.dat
 	[ -s iso.dat ] || die "isometric $1"
