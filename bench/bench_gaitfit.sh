@@ -54,6 +54,10 @@ if [ -f "$O/subject01_walk1_ik.mot" ]; then
 	printf 'gaitfit -W (whole cycle, subject01 walk1): %.1f s wall, %s s of the fit; worst angle RMSE %s deg; GRF RMSE vertical %s, fore-aft %s %%BW; residual force RMS %s N, moment RMS %s N*m; peak reserve %s %% of the net moment; exit %d; load %s -> %s\n' \
 		"$(echo $(( (t1 - t0) / 1000000 )) | awk '{ print $1 / 1000 }')" "$(w seconds)" "$worst" "$(w grf_rmse.vertical)" "$(w grf_rmse.fore_aft)" \
 		"$(w residual_force.rms)" "$(w residual_moment.rms)" "$(w reserve.peak_ratio)" "$rc" "$load0" "$load1"
+	# every figure of the report with its bound (issue 10's targets) and
+	# whether it is met, and how many are, beside the swing-only fit above
+	awk -F'\t' '!/^#/ && NF >= 5 && $4 != "-" { n++; if ($5 == "yes") ok++; s = s sprintf(" %s %s%s (%s %s)", $1, $2, $3, $4, $5 == "yes" ? "met" : "MISSED") }
+		END { printf "gaitfit -W figures, %d of %d bounds met:%s\n", ok, n, s }' "$tmp/wrep.tsv"
 else
 	echo "gaitfit -W: skipped (no ../shared/reference/opensim)"
 fi
