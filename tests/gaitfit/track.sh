@@ -3,7 +3,8 @@
 # heel strike: 80 control intervals, seconds) tracks every free coordinate of
 # both legs and the free pelvis; bad input: missing coordinate, ground
 # reactions not covering the cycle, no heel strike, bounds that cannot be met,
-# non-convergence (exit 1, best tables written).  Needs ../shared.
+# non-convergence (exit 1, best tables written); the plates' columns of the
+# ground-reaction table against the force-plate file.  Needs ../shared.
 . "$TESTDIR/../lib.sh"
 O=$SHARED/reference/opensim
 [ -f "$O/subject01_walk1_ik.mot" ] && [ -f "$O/gait2392_pipeline/subject01_walk1_grf.xml" ] || skip "no ../shared reference (subject01 walk1)"
@@ -32,6 +33,17 @@ awk -F'\t' '!/^#/ { for (i = 2; i <= NF; i++) if ($i < 0 || $i > 1) bad = 1 } EN
 pass "excitations in [0, 1]"
 grep -q '^## msk-state: -k 0.0005' exc.tsv || die "msk-state line"; pass "msk-state line with the step"
 for f in w.ref.tsv w.muscles.tsv w.grf.tsv w.residuals.tsv fit.msk; do [ -s "$f" ] || die "$f missing"; done; pass "-O tables and -M model written"
+# the plates' columns of the ground-reaction table are the force plates at the
+# first frame (the .mot linearly interpolated; right foot ground_force_vy,
+# left 1_ground_force_vy): a swapped foot or column would miss by hundreds of N
+M=$O/gait2392_pipeline/subject01_walk1_grf.mot
+t0=$(awk -F'\t' '!/^#/ { print $1; exit }' w.grf.tsv)
+for c in plate_ground_force_vy:ground_force_vy plate_1_ground_force_vy:1_ground_force_vy; do
+	want=$(awk -v t="$t0" -v n="${c#*:}" '/endheader/ { f = 1; next } f && !h { for (i = 1; i <= NF; i++) if ($i == n) k = i; h = 1; next }
+		f && $1 + 0 >= t { print (pt == "" ? $k : pv + (t - pt) / ($1 - pt) * ($k - pv)); exit } f { pt = $1; pv = $k }' "$M")
+	[ -n "$want" ] || die "test set-up: ${c#*:} at $t0 s in $M"
+	near "$(col w.grf.tsv "${c%%:*}" | head -1)" "$want" 2 "${c%%:*} at $t0 s = the plates' ${c#*:}"
+done
 # the reference column of the states file starts at the reference: pelvis_tx within 1 mm at t0
 near "$(col st.tsv pelvis_tx | head -1)" "$(col w.ref.tsv pelvis_tx | head -1)" 0.001 "initial pelvis_tx = reference"
 # not converged: an accept bound no fit meets -> exit 1, tables still written
