@@ -5,8 +5,12 @@
  * same process: pelvis fixed (the baseline), pelvis free without contact,
  * and pelvis free standing on the floor on its 12 contact spheres (knees
  * and ankles at 22 deg, dropped 1 cm); both modes (default 1 ms, fast 4 ms).
- * The free runs restart every second (the flailing model falls; only the
- * feet touch the floor) and every step is counted.
+ * Every run restarts every second (the flailing free model falls; only the
+ * feet touch the floor) and every step is counted; the three runs take
+ * turns second by second (fixed, free, free with contact, fixed, ...), so
+ * a change in the machine's load falls on all three alike (the machine is
+ * shared: the ratios, not the times, are the figures), and the ratios of
+ * the single seconds give their spread.
  *   bench_contact [SECONDS]   one line per run, then the ratios */
 #include "msk.h"
 #include "msk_sim.h"
@@ -18,44 +22,76 @@
 #include <string.h>
 #include <time.h>
 
-/* kind 0 fixed pelvis, 1 free, 2 free with contact; returns the wall time per step (us) */
-static double run(const msk_model *m, const msk_surr *S, double T, int kind, msk_scene *sc, const double *q0)
+/* kind 0 fixed pelvis, 1 free, 2 free with contact: second rep of the
+ * pulse trains (the excitation of [rep, rep + T1]) from the start pose;
+ * adds the CPU time and the steps */
+static int run1(const msk_model *m, const msk_surr *S, double T1, int kind, msk_scene *sc, const double *q0, int rep, double *cpu, long *steps)
 {
-	double wall = 0, *u = calloc((size_t)m->nmus, sizeof(double));
-	long steps = 0;
-	int rep, nrep = kind ? (int)ceil(T) : 1;
-	for (rep = 0; rep < nrep; rep++) {
-		msk_sim *s = NULL;
-		msk_sim_opts o;
-		msk_err err;
-		long n, ns;
-		double t0;
-		int i, rc = 0;
-		msk_sim_opts_default(&o);
-		if (S) { o.fast = 1; o.surr = S; o.step = MSK_SIM_FAST_STEP; }
-		o.q0 = q0;
-		o.free_pelvis = kind > 0;
-		o.scene = kind == 2 ? sc : NULL;
-		memset(u, 0, sizeof(double) * (size_t)m->nmus);
-		if (msk_sim_new(m, &o, &s, &err) || msk_sim_start(s, u, &err)) { fprintf(stderr, "bench_contact: %s\n", err.msg); free(u); return NAN; }
-		ns = (long)floor((kind ? fmin(1.0, T - rep) : T) / o.step + 0.5);
-		t0 = bench_process_cpu();
-		for (n = 1; n <= ns && !rc; n++) {
-			double t = n * o.step;
-			for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, t - o.step, t);
-			msk_sim_set_excitation(s, u);
-			rc = msk_sim_step(s, &err);
-		}
-		wall += bench_process_cpu() - t0;
-		steps += n - 1;
-		if (rc) fprintf(stderr, "bench_contact: %s (kept the %ld steps before it)\n", err.msg, n - 1);
-		msk_sim_free(s);
+	double *u = calloc((size_t)m->nmus, sizeof(double)), t0;
+	msk_sim *s = NULL;
+	msk_sim_opts o;
+	msk_err err;
+	long n, ns;
+	int i, rc = 0;
+	msk_sim_opts_default(&o);
+	if (S) { o.fast = 1; o.surr = S; o.step = MSK_SIM_FAST_STEP; }
+	o.q0 = q0;
+	o.free_pelvis = kind > 0;
+	o.scene = kind == 2 ? sc : NULL;
+	if (!u || msk_sim_new(m, &o, &s, &err) || msk_sim_start(s, u, &err)) { fprintf(stderr, "bench_contact: %s\n", u ? err.msg : "out of memory"); free(u); return -1; }
+	ns = (long)floor(T1 / o.step + 0.5);
+	t0 = bench_process_cpu();
+	for (n = 1; n <= ns && !rc; n++) {
+		double t = rep + n * o.step;
+		for (i = 0; i < m->nmus; i++) u[i] = bench_pulse_mean(i, t - o.step, t);
+		msk_sim_set_excitation(s, u);
+		rc = msk_sim_step(s, &err);
 	}
+	*cpu += bench_process_cpu() - t0;
+	*steps += n - 1;
+	if (rc) fprintf(stderr, "bench_contact: %s (kept the %ld steps before it)\n", err.msg, n - 1);
+	msk_sim_free(s);
 	free(u);
-	printf("contact%s: %s, %ld steps of %g ms in %.3f s CPU: %.2f us per step\n", S ? " -f" : "",
-	       kind == 0 ? "pelvis fixed" : kind == 1 ? "pelvis free, no contact" : "pelvis free, 12 contact spheres on the floor",
-	       steps, (S ? MSK_SIM_FAST_STEP : MSK_SIM_STEP) * 1e3, wall, 1e6 * wall / (double)steps);
-	return 1e6 * wall / (double)steps;
+	return 0;
+}
+
+static int cmp_d(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return x < y ? -1 : x > y; }
+
+/* one mode: the three runs in turns, second by second */
+static void runs(const msk_model *m, const msk_surr *S, double T, msk_scene *sc, const double *q0)
+{
+	static const char *what[3] = { "pelvis fixed", "pelvis free, no contact", "pelvis free, 12 contact spheres on the floor" };
+	double cpu[3] = { 0, 0, 0 }, us[3], *rf, *rx;
+	long steps[3] = { 0, 0, 0 };
+	int rep, k, nrep = (int)ceil(T), nr = 0;
+	const char *f = S ? " -f" : "";
+	rf = malloc(sizeof(double) * (size_t)(nrep + 1));
+	rx = malloc(sizeof(double) * (size_t)(nrep + 1));
+	if (!rf || !rx) { free(rf); free(rx); return; }
+	for (rep = 0; rep < nrep; rep++) {
+		double c1[3] = { 0, 0, 0 }, T1 = fmin(1.0, T - rep);
+		long s1[3] = { 0, 0, 0 };
+		int bad = 0;
+		for (k = 0; k < 3; k++) bad |= run1(m, S, T1, k, sc, q0, rep, &c1[k], &s1[k]) || !s1[k];
+		if (bad) continue;
+		for (k = 0; k < 3; k++) { cpu[k] += c1[k]; steps[k] += s1[k]; }
+		rx[nr] = (c1[2] / (double)s1[2]) / (c1[0] / (double)s1[0]);
+		rf[nr++] = (c1[2] / (double)s1[2]) / (c1[1] / (double)s1[1]);
+	}
+	for (k = 0; k < 3; k++) {
+		us[k] = steps[k] ? 1e6 * cpu[k] / (double)steps[k] : NAN;
+		printf("contact%s: %s, %ld steps of %g ms in %.3f s CPU: %.2f us per step\n", f, what[k], steps[k],
+		       (S ? MSK_SIM_FAST_STEP : MSK_SIM_STEP) * 1e3, cpu[k], us[k]);
+	}
+	printf("contact%s: cost per step in this run: free + contact / fixed %.3f, free + contact / free %.3f (target: at most 1.25)\n",
+	       f, us[2] / us[0], us[2] / us[1]);
+	if (nr) {
+		qsort(rf, (size_t)nr, sizeof *rf, cmp_d);
+		qsort(rx, (size_t)nr, sizeof *rx, cmp_d);
+		printf("contact%s: the %d single seconds: free + contact / free median %.3f (%.3f to %.3f), / fixed median %.3f (%.3f to %.3f)\n",
+		       f, nr, rf[nr / 2], rf[0], rf[nr - 1], rx[nr / 2], rx[0], rx[nr - 1]);
+	}
+	free(rf); free(rx);
 }
 
 int main(int argc, char **argv)
@@ -83,12 +119,7 @@ int main(int argc, char **argv)
 	o0[1] = low - 0.01;
 	msk_scene_set_floor(sc, o0, 0, 0);
 	if (msk_surr_new(m, NULL, &S, &err)) { fprintf(stderr, "bench_contact: %s\n", err.msg); return 1; }
-	for (mode = 0; mode < 2; mode++) {
-		const msk_surr *s = mode ? S : NULL;
-		double a = run(m, s, T, 0, sc, q0), b = run(m, s, T, 1, sc, q0), c = run(m, s, T, 2, sc, q0);
-		printf("contact%s: cost per step in this run: free + contact / fixed %.3f, free + contact / free %.3f (target: at most 1.25)\n",
-		       mode ? " -f" : "", c / a, c / b);
-	}
+	for (mode = 0; mode < 2; mode++) runs(m, mode ? S : NULL, T, sc, q0);
 	msk_surr_free(S);
 	msk_scene_free(sc);
 	msk_model_free(m);

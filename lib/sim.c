@@ -469,7 +469,9 @@ static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 	sim_gyro(s);
 	memcpy(qd0, s->qd, sizeof(double) * (size_t)m->ncoord);
 	if ((rc = check_before_step(s, err))) return rc;
+	sim_contact_mass(s);
 	dWorldStep(s->w, s->h);
+	sim_contact_after(s);
 	s->t += s->h;
 	/* 3-4. read back, project */
 	sim_extract(s);

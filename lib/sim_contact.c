@@ -12,10 +12,10 @@
  * sum Q_k d_k on the child and its reaction on the parent (the dual basis,
  * as the fast mode's joint torques).
  *
- * A contact in touch (normal force above 1 mN) gets three ODE rows that make
+ * A contact in touch (normal force above 1 mN) gets three rows that make
  * the force law linearly implicit, as the passive moments are
- * (sim_passive.c, pas_motor): ODE solves each row's force
- * lambda = (c - J v_{n+1/2}) / cfm with the bodies' next velocities, and
+ * (sim_passive.c, pas_motor): each row's force is solved with the bodies'
+ * next velocities,
  *   normal:   lambda = fn(d_n, v_{n-1/2}) - g (vs_{n+1/2} - vs_{n-1/2}),
  *             g = dfn/dvn / 2 + h dfn/dd / 2   (vs the separation speed;
  *             centred damping, the stiffness acting on the speed change:
@@ -28,15 +28,18 @@
  *             1.2 kg block chattered, and the free model's subtalar joint
  *             diverged within 32 ms); where c is ~0 (the Coulomb range)
  *             the friction is applied as it is.
- * (cfm = 1/g, c = v_{n-1/2} + f_0 / g.)  Each row is a distance joint
- * (dJointCreateDBall) from the contact point to a world point 1 m away
- * along the normal, the slip and the direction across it: its Jacobian is
- * the point's velocity along that line, and its row is unbounded, so ODE
- * factors it instead of pivoting it in its LCP (ODE's contact joint has a
- * bounded normal row: measured 1.3-1.8x the contact cost).  The price: the
- * normal row can pull during the one step in which a sphere leaves the
+ * The rows of all contacts on one body enter ODE's step as at most three
+ * unbounded rows (distance joints, dJointCreateDBall) and a change of the
+ * body's inertia for the step, which carry the same linear system
+ * (body_rows below: ODE factors the dense matrix of all its rows, O(m^3),
+ * so 3 rows per contact, 36 for two standing feet, made a fast-mode step
+ * 1.6 x as dear; unbounded rows, because ODE factors them instead of
+ * pivoting them in its LCP: ODE's contact joint, with a bounded normal
+ * row, measured 1.3-1.8x the contact cost).  The price of unbounded rows:
+ * the normal row can pull during the one step in which a sphere leaves the
  * floor (the law is re-linearised every step).
- * The applied forces are read back from the joints' feedback. */
+ * After the step each contact's force is its rows' law at the body's new
+ * velocity: what ODE applied (sim_contact_after). */
 #include "sim_impl.h"
 
 #include <stdlib.h>
@@ -44,16 +47,30 @@
 
 #define MAXC 8          /* contacts of one sphere (the floor and boxes) */
 
+/* one contact's rows (body_rows): per row (normal, slip, across) its
+ * direction, gain, explicit force and the point's speed along it at t_n */
+struct crow {
+	int host;               /* ODE body (0: none) */
+	int imp;                /* bit r: row r is implicit */
+	double rho[3];          /* contact point - the body's centre of mass at t_n */
+	double d[3][3], g[3], f[3], vel[3];
+};
+
 struct sim_ct {
 	int n;                  /* spheres (0 without a scene) */
 	double (*x)[3], (*f)[3], *fn;
-	dJointGroupID jg;       /* this step's contact rows (DBall joints) */
+	dJointGroupID jg;       /* this step's contact rows (DBall joints, angular motors) */
 	int nc;                 /* contacts of this step */
+	int nrow;               /* ODE rows of this step's contacts */
 	int *csph;              /* per contact: sphere */
-	double (*cx)[3], (*cfe)[3], *cfn;   /* contact point, explicit force (no joint), normal force */
+	double (*cx)[3], (*cfe)[3], *cfn;   /* contact point, force (as applied, after the step), normal force */
 	double (*cn)[3];        /* normal */
-	dJointFeedback *fb;     /* three per contact: its rows' forces */
-	int *cj;                /* 1: rows (force from fb), 0: explicit */
+	struct crow *row;       /* per contact: its rows */
+	int nh, *hb, *hidx;     /* bodies that carry spheres: count, ODE body; per sphere its index there */
+	double (*hD)[36], (*hW)[6];   /* per such body: D and Wc of body_rows */
+	double (*hS)[9];        /* per such body: its rotational damping S (world) */
+	dMass *hm;              /* per such body: its mass and inertia */
+	int *hon;               /* per such body: any implicit row this step */
 	char *side;             /* per sphere: 'r', 'l' or 0 */
 	double *tau;            /* applied external torques [ncoord] */
 	int *tj, *tk;           /* per coordinate: joint and axis (-1: cannot take a torque) */
@@ -94,9 +111,16 @@ int sim_contact_setup(msk_sim *s, msk_err *err)
 	c->cfe = calloc((size_t)c->n * MAXC, sizeof *c->cfe);
 	c->cn = calloc((size_t)c->n * MAXC, sizeof *c->cn);
 	c->cfn = calloc((size_t)c->n * MAXC, sizeof *c->cfn);
-	c->fb = calloc((size_t)c->n * MAXC * 3, sizeof *c->fb);
-	c->cj = calloc((size_t)c->n * MAXC, sizeof *c->cj);
-	if (!c->x || !c->f || !c->fn || !c->side || !c->csph || !c->cx || !c->cfe || !c->cn || !c->cfn || !c->fb || !c->cj ||
+	c->row = calloc((size_t)c->n * MAXC, sizeof *c->row);
+	c->hb = calloc((size_t)c->n, sizeof *c->hb);
+	c->hidx = calloc((size_t)c->n, sizeof *c->hidx);
+	c->hD = calloc((size_t)c->n, sizeof *c->hD);
+	c->hW = calloc((size_t)c->n, sizeof *c->hW);
+	c->hon = calloc((size_t)c->n, sizeof *c->hon);
+	c->hS = calloc((size_t)c->n, sizeof *c->hS);
+	c->hm = calloc((size_t)c->n, sizeof *c->hm);
+	if (!c->x || !c->f || !c->fn || !c->side || !c->csph || !c->cx || !c->cfe || !c->cn || !c->cfn || !c->row ||
+	    !c->hb || !c->hidx || !c->hD || !c->hW || !c->hon || !c->hS || !c->hm ||
 	    !(c->jg = dJointGroupCreate(0)))
 		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
 	for (i = 0; i < c->n; i++) {
@@ -106,6 +130,13 @@ int sim_contact_setup(msk_sim *s, msk_err *err)
 		double x[3];
 		msk_contact_pt cp[MAXC];
 		int nc, k2;
+		c->hidx[i] = -1;
+		if (s->b[sp->body].host) {
+			int hb = s->b[sp->body].host, h;
+			for (h = 0; h < c->nh && c->hb[h] != hb; h++) ;
+			if (h == c->nh) { dBodyGetMass(s->b[hb].id, &c->hm[h]); c->hb[c->nh++] = hb; }
+			c->hidx[i] = h;
+		}
 		if (L > 2 && bn[L - 2] == '_' && (bn[L - 1] == 'r' || bn[L - 1] == 'l')) c->side[i] = bn[L - 1];
 		if (s->b[sp->body].kind == B_DRIVEN)
 			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "contact sphere %s: body %s is driven by another coordinate (not supported)", sp->name, bn);
@@ -131,10 +162,244 @@ void sim_contact_free(msk_sim *s)
 	if (!c) return;
 	if (c->jg) dJointGroupDestroy(c->jg);
 	free(c->x); free(c->f); free(c->fn); free(c->side);
-	free(c->csph); free(c->cx); free(c->cfe); free(c->cn); free(c->cfn); free(c->fb); free(c->cj);
+	free(c->csph); free(c->cx); free(c->cfe); free(c->cn); free(c->cfn); free(c->row);
+	free(c->hb); free(c->hidx); free(c->hD); free(c->hW); free(c->hon); free(c->hS); free(c->hm);
 	free(c->tau); free(c->tj); free(c->tk);
 	free(c);
 	s->ct = NULL;
+}
+
+/* ---- the contact rows of one body ----
+ * Every implicit row r of the contacts on one ODE body is a force lambda_r
+ * along the unit direction d_r at the contact point x_r,
+ *   lambda_r = f_r + g_r (a_r . V_n - a_r . V_{n+1}),  a_r = (d_r, rho_r x d_r),
+ * V = (v, w) the body's twist (the velocity of its centre of mass p and its
+ * angular velocity), rho_r = x_r - p.  Their sum is the body wrench
+ *   W = Wc + D (V_n - V_{n+1}),  Wc = sum f_r a_r,  D = sum g_r a_r a_r^T,
+ * and that is all the step sees of them: D is 6 x 6, so a few rows whose
+ * gains and Jacobians factor D carry exactly the same linear system as
+ * the 3 rows per contact.  With D = [A B; B^T C] in 3 x 3 blocks (force /
+ * linear velocity first):
+ *   D = T diag(A, S) T^T,  T = [I 0; N I],  N = B^T A^+,  S = C - N B
+ * (B's columns lie in A's range, so A A^+ B = B).  diag(0, S) is a
+ * rotational damping about the centre of mass: it is added to the body's
+ * inertia for the step, h S (sim_contact_mass), no row at all.  The rest
+ * is the rows (u_k, N u_k) for any u_k with sum u_k u_k^T = A; ODE's
+ * one-body rows are lines (a distance joint's (d, r x d): linear and
+ * angular part orthogonal), so the u_k are chosen with u_k . N u_k = 0:
+ * u_k = Z o_k, A = Z Z^T, o_k an orthonormal basis with a zero diagonal of
+ * K = sym(Z^T N Z).  Such a basis exists because trace K = trace B =
+ * sum g_r d_r . (rho_r x d_r) = 0 (every contact row is a line), and is
+ * built in sym_zero_diag.  So a body in contact costs ODE at most 3 rows
+ * (two standing feet 12, not 36).  The explicit parts: Wc = sum_k l_k w_k
+ * over the rows' Jacobians l_k plus a plain wrench for the rest.
+ * Tested: the spheres' forces against the block's momentum change
+ * (test_contact); the cost in bench/README.md. */
+
+/* eigenpairs of the symmetric 3 x 3 matrix A (row-major, destroyed):
+ * cyclic Jacobi; w the eigenvalues, V's columns the unit eigenvectors */
+static void sym3_eig(double A[9], double w[3], double V[9])
+{
+	int sweep, p, q, k;
+	for (k = 0; k < 9; k++) V[k] = k % 4 == 0;
+	for (sweep = 0; sweep < 30; sweep++) {
+		double off = fabs(A[1]) + fabs(A[2]) + fabs(A[5]), scale = fabs(A[0]) + fabs(A[4]) + fabs(A[8]);
+		if (!(off > 1e-15 * scale)) break;
+		for (p = 0; p < 2; p++)
+			for (q = p + 1; q < 3; q++) {
+				double apq = A[3 * p + q], th, t, cs, sn;
+				if (apq == 0) continue;
+				th = (A[3 * q + q] - A[3 * p + p]) / (2 * apq);
+				t = (th >= 0 ? 1 : -1) / (fabs(th) + sqrt(th * th + 1));
+				cs = 1 / sqrt(t * t + 1); sn = t * cs;
+				for (k = 0; k < 3; k++) {   /* A <- A G (columns p, q) */
+					double akp = A[3 * k + p], akq = A[3 * k + q];
+					A[3 * k + p] = cs * akp - sn * akq; A[3 * k + q] = sn * akp + cs * akq;
+				}
+				for (k = 0; k < 3; k++) {   /* A <- G^T A (rows p, q) */
+					double apk = A[3 * p + k], aqk = A[3 * q + k];
+					A[3 * p + k] = cs * apk - sn * aqk; A[3 * q + k] = sn * apk + cs * aqk;
+				}
+				for (k = 0; k < 3; k++) {
+					double vkp = V[3 * k + p], vkq = V[3 * k + q];
+					V[3 * k + p] = cs * vkp - sn * vkq; V[3 * k + q] = sn * vkp + cs * vkq;
+				}
+			}
+	}
+	for (k = 0; k < 3; k++) w[k] = A[4 * k];
+}
+
+/* An orthonormal basis O (columns, n x n, n <= 3, row-major 3 x 3) in
+ * which the symmetric, trace-free n x n matrix K (in a 3 x 3 array) has a
+ * zero diagonal.  n = 2: K = [a b; b -a], a rotation by t with
+ * a cos 2t + b sin 2t = 0.  n = 3: K's eigenvalues k_i >= k_m >= k_j
+ * (k_i >= 0 >= k_j); x = cos f e_i + sin f e_j with k_i cos^2 f + k_j
+ * sin^2 f = 0, then y = -sin f e_i + cos f e_j and z = e_m span the rest,
+ * where K = diag(-k_m, k_m), and (y + z, z - y) / sqrt 2 have zero diagonal. */
+static void sym_zero_diag(const double K[9], int n, double O[9])
+{
+	int k;
+	for (k = 0; k < 9; k++) O[k] = k % 4 == 0;
+	if (n == 2) {
+		double t = 0.5 * atan2(K[0], -K[1]), cs = cos(t), sn = sin(t);
+		O[0] = cs; O[3] = sn; O[1] = -sn; O[4] = cs;
+	} else if (n == 3) {
+		double A[9], w[3], V[9], cf, sf;
+		int i = 0, j = 0, mm;
+		memcpy(A, K, sizeof A);
+		sym3_eig(A, w, V);
+		for (k = 1; k < 3; k++) { if (w[k] > w[i]) i = k; if (w[k] < w[j]) j = k; }
+		if (i == j || !(w[i] - w[j] > 0)) return;
+		mm = 3 - i - j;
+		cf = sqrt(-w[j] / (w[i] - w[j])); sf = sqrt(w[i] / (w[i] - w[j]));
+		if (!(cf <= 1)) cf = 1;
+		if (!(sf <= 1)) sf = 1;
+		for (k = 0; k < 3; k++) {
+			double x = cf * V[3 * k + i] + sf * V[3 * k + j], y = -sf * V[3 * k + i] + cf * V[3 * k + j], z = V[3 * k + mm];
+			O[3 * k] = x; O[3 * k + 1] = (y + z) * M_SQRT1_2; O[3 * k + 2] = (z - y) * M_SQRT1_2;
+		}
+	}
+}
+
+/* forward substitution with the n x n lower-triangular Lk (3 x 3 array) */
+static void lsolve(const double Lk[9], int n, const double *x, double *y)
+{
+	int i, k;
+	for (i = 0; i < n; i++) {
+		double v = x[i];
+		for (k = 0; k < i; k++) v -= Lk[3 * i + k] * y[k];
+		y[i] = v / Lk[4 * i];
+	}
+}
+
+/* the rows of the h-th body that carries spheres, from its D and Wc; see
+ * above.  A = Z Z^T by a semidefinite Cholesky factor Z (3 x na, the
+ * pivots below 1e-12 of A's largest diagonal dropped), G = Z^+ B (na x 3),
+ * so N Z = G^T, K = sym(G Z), S = C - G^T G, N F = G^T Z^+ F. */
+static void body_rows(msk_sim *s, int h)
+{
+	struct sim_ct *c = ct(s);
+	const double *D = c->hD[h], *Wc = c->hW[h];
+	dBodyID id = s->b[c->hb[h]].id;
+	const dReal *pc = dBodyGetPosition(id), *v0 = dBodyGetLinearVel(id), *w0 = dBodyGetAngularVel(id);
+	double A[9], B[9], Lc[9] = { 0 }, Lk[9] = { 0 }, Z[9] = { 0 }, G[9], K[9], O[9], *S = c->hS[h];
+	double F[3], Fr[3], Tr[3], y[3], amax = 0;
+	int i, j, k, na = 0, kept[3];
+	for (i = 0; i < 3; i++) {
+		for (j = 0; j < 3; j++) { A[3 * i + j] = D[6 * i + j]; B[3 * i + j] = D[6 * i + 3 + j]; S[3 * i + j] = D[6 * (3 + i) + 3 + j]; }
+		F[i] = Fr[i] = Wc[i]; Tr[i] = Wc[3 + i];
+		if (A[4 * i] > amax) amax = A[4 * i];
+	}
+	/* Z: the kept columns of the semidefinite Cholesky factor */
+	for (j = 0; j < 3; j++) {
+		double d = A[4 * j];
+		for (k = 0; k < j; k++) d -= Lc[3 * j + k] * Lc[3 * j + k];
+		if (!(d > 1e-12 * amax)) continue;
+		Lc[4 * j] = sqrt(d);
+		for (i = j + 1; i < 3; i++) {
+			double v = A[3 * i + j];
+			for (k = 0; k < j; k++) v -= Lc[3 * i + k] * Lc[3 * j + k];
+			Lc[3 * i + j] = v / Lc[4 * j];
+		}
+		kept[na++] = j;
+	}
+	for (i = 0; i < 3; i++)
+		for (k = 0; k < na; k++) Z[3 * i + k] = Lc[3 * i + kept[k]];
+	for (i = 0; i < na; i++)
+		for (k = 0; k < na; k++) Lk[3 * i + k] = Z[3 * kept[i] + k];
+	/* G = Z^+ B, y = Z^+ F */
+	for (j = 0; j < 3; j++) {
+		double b[3], g[3];
+		for (i = 0; i < na; i++) b[i] = B[3 * kept[i] + j];
+		lsolve(Lk, na, b, g);
+		for (i = 0; i < na; i++) G[3 * i + j] = g[i];
+	}
+	{
+		double b[3];
+		for (i = 0; i < na; i++) b[i] = F[kept[i]];
+		lsolve(Lk, na, b, y);
+	}
+	/* K = sym(G Z) */
+	for (i = 0; i < na; i++)
+		for (j = 0; j < na; j++) {
+			double a = 0, bb = 0;
+			for (k = 0; k < 3; k++) { a += G[3 * i + k] * Z[3 * k + j]; bb += G[3 * j + k] * Z[3 * k + i]; }
+			K[3 * i + j] = 0.5 * (a + bb);
+		}
+	sym_zero_diag(K, na, O);
+	/* the line rows (u_k, N u_k), gain 1, explicit part w_k = o_k . y */
+	for (k = 0; k < na; k++) {
+		double u[3], nu[3], d[3], mo[3], r[3], x[3], w = 0, sl, vel, cv, lev;
+		dJointID jd;
+		for (i = 0; i < 3; i++) {
+			u[i] = nu[i] = 0;
+			for (j = 0; j < na; j++) { u[i] += Z[3 * i + j] * O[3 * j + k]; nu[i] += G[3 * j + i] * O[3 * j + k]; }
+		}
+		for (j = 0; j < na; j++) w += O[3 * j + k] * y[j];
+		sl = msk_v3_norm(u);
+		if (!(sl > 0)) continue;
+		for (i = 0; i < 3; i++) { d[i] = u[i] / sl; mo[i] = nu[i] / sl; }
+		/* the line's point: r x d = mo (mo . d = 0 to rounding) */
+		msk_v3_cross(d, mo, r);
+		for (i = 0; i < 3; i++) x[i] = pc[i] + r[i];
+		{
+			double wv[3] = { w0[0], w0[1], w0[2] };
+			msk_v3_cross(wv, r, mo);
+		}
+		vel = d[0] * v0[0] + d[1] * v0[1] + d[2] * v0[2] + msk_v3_dot(d, mo);
+		/* the unit row's force sl lambda_k = sl w + sl^2 (J V_n - J V_{n+1}):
+		 * a distance joint to a point lev behind the line, target
+		 * distance lev + h cv (ERP 1), CFM 1 / sl^2 */
+		cv = vel + w / sl;
+		lev = 1 + 2 * s->h * fabs(cv);
+		jd = dJointCreateDBall(s->w, c->jg);
+		dJointAttach(jd, id, 0);
+		dJointSetDBallAnchor1(jd, x[0], x[1], x[2]);
+		dJointSetDBallAnchor2(jd, x[0] - lev * d[0], x[1] - lev * d[1], x[2] - lev * d[2]);
+		dJointSetDBallDistance(jd, lev + s->h * cv);
+		dJointSetDBallParam(jd, dParamERP, 1);
+		dJointSetDBallParam(jd, dParamCFM, 1 / (sl * sl));
+		for (i = 0; i < 3; i++) { Fr[i] -= w * u[i]; Tr[i] -= w * nu[i]; }
+		c->nrow++;
+	}
+	/* S = C - G^T G: the rotational damping about the centre of mass,
+	 * carried by the body's inertia in the step (sim_contact_mass) */
+	for (i = 0; i < 3; i++)
+		for (j = 0; j < 3; j++) for (k = 0; k < na; k++) S[3 * i + j] -= G[3 * k + i] * G[3 * k + j];
+	for (i = 0; i < 3; i++)
+		for (j = i + 1; j < 3; j++) S[3 * i + j] = S[3 * j + i] = 0.5 * (S[3 * i + j] + S[3 * j + i]);
+	/* the rest of Wc (its rotational part, and rounding) as a plain wrench */
+	dBodyAddForce(id, Fr[0], Fr[1], Fr[2]);
+	dBodyAddTorque(id, Tr[0], Tr[1], Tr[2]);
+}
+
+/* just before dWorldStep: the bodies with contact rows get the inertia
+ * I + h R^T S R (body frame), which makes the rotational damping S
+ * implicit in ODE's own solve: (M + h diag(0, S)) (V_{n+1} - V_n) is what
+ * the step solves for; ODE uses the inertia nowhere else in the step (its
+ * gyroscopic term is off: sim_gyro, which has run, uses the real one).
+ * sim_contact_after puts the real inertia back. */
+void sim_contact_mass(msk_sim *s)
+{
+	struct sim_ct *c = ct(s);
+	int h, i, j, k, l;
+	if (!c) return;
+	for (h = 0; h < c->nh; h++) {
+		dBodyID id;
+		const dReal *R;
+		dMass dm;
+		if (!c->hon[h]) continue;
+		id = s->b[c->hb[h]].id;
+		R = dBodyGetRotation(id);
+		dm = c->hm[h];
+		for (i = 0; i < 3; i++)
+			for (j = 0; j < 3; j++) {
+				double v = 0;
+				for (k = 0; k < 3; k++) for (l = 0; l < 3; l++) v += R[4 * k + i] * c->hS[h][3 * k + l] * R[4 * l + j];
+				dm.I[4 * i + j] += s->h * v;
+			}
+		dBodySetMass(id, &dm);
+	}
 }
 
 /* step 1: contact forces and external torques of the state at t_n */
@@ -142,10 +407,12 @@ void sim_contact_forces(msk_sim *s)
 {
 	const msk_model *m = s->m;
 	struct sim_ct *c = ct(s);
-	int i, k, q;
+	int i, k, q, h;
 	if (!c) return;
 	if (c->jg) dJointGroupEmpty(c->jg);
 	c->nc = 0;
+	c->nrow = 0;
+	for (h = 0; h < c->nh; h++) { memset(c->hD[h], 0, sizeof c->hD[h]); memset(c->hW[h], 0, sizeof c->hW[h]); c->hon[h] = 0; }
 	for (i = 0; i < c->n; i++) {
 		const msk_csphere *sp = &m->sphere[i];
 		int host = s->b[sp->body].host, nc, j;
@@ -154,9 +421,10 @@ void sim_contact_forces(msk_sim *s)
 		msk_pose_apply(&s->P[sp->body], sp->loc, x);
 		nc = msk_scene_sphere(s->o.scene, x, sp->r, cp, MAXC);
 		for (j = 0; j < nc; j++) {
-			double v[3] = { 0, 0, 0 }, vs, v1, v2, t2[3], g;
+			double v[3] = { 0, 0, 0 }, t2[3], g;
 			msk_contact_lin L;
-			int ci = c->nc++;
+			int ci = c->nc++, r2, k2, hh = c->hidx[i];
+			struct crow *cr = &c->row[ci];
 			if (host) {
 				dVector3 pv;
 				dBodyGetPointVel(s->b[host].id, cp[j].x[0], cp[j].x[1], cp[j].x[2], pv);
@@ -167,62 +435,52 @@ void sim_contact_forces(msk_sim *s)
 			memcpy(c->cx[ci], cp[j].x, sizeof c->cx[ci]);
 			memcpy(c->cn[ci], cp[j].n, sizeof c->cn[ci]);
 			c->cfn[ci] = L.fn;
-			c->cj[ci] = 0;
 			for (k = 0; k < 3; k++) c->cfe[ci][k] = L.fn * cp[j].n[k] + L.ft[k];
+			cr->imp = 0;
 			if (!host) continue;
 			if (!(L.fn > 1e-3) || !c->jg) {
 				/* the smooth law's tail above the surface: an explicit force */
 				dBodyAddForceAtPos(s->b[host].id, c->cfe[ci][0], c->cfe[ci][1], c->cfe[ci][2], cp[j].x[0], cp[j].x[1], cp[j].x[2]);
 				continue;
 			}
+			/* three rows along the normal, the slip and across it:
+			 *   normal:   centred damping, the stiffness on the speed change;
+			 *   friction: the law's damping, fully implicit;
+			 * a row without damping to make implicit (the Coulomb
+			 * range) applies its force as it is */
+			msk_v3_cross(cp[j].n, L.t1, t2);
 			{
-				/* three rows, each a distance joint (dJointCreateDBall)
-				 * from the contact point to a world point 1 m away along
-				 * the normal, the slip direction and the one across it:
-				 * its row's Jacobian is the contact point's velocity along
-				 * that line, and DBall rows are unbounded, so ODE factors
-				 * them instead of pivoting them in its LCP.  The row solves
-				 * lambda = (c - J v_{n+1/2}) / cfm with c = (erp / h)
-				 * (target - distance): erp 1, target = distance + h c. */
-				double dir[3][3], vel[3], g3[3], f3[3];
-				int r2, k2;
-				msk_v3_cross(cp[j].n, L.t1, t2);
-				for (k2 = 0; k2 < 3; k2++) { dir[0][k2] = cp[j].n[k2]; dir[1][k2] = L.t1[k2]; dir[2][k2] = t2[k2]; }
-				vs = msk_v3_dot(v, cp[j].n);
-				v1 = msk_v3_dot(v, L.t1);
-				v2 = msk_v3_dot(v, t2);
-				/* normal: centred damping, stiffness on the speed change */
-				g = 0.5 * L.dfn_dvn + 0.5 * s->h * L.dfn_dd;
-				g3[0] = g > 1e-9 ? g : 1e-9;
-				g3[1] = L.c1;
-				g3[2] = L.c2;
-				vel[0] = vs; vel[1] = v1; vel[2] = v2;
-				f3[0] = L.fn; f3[1] = msk_v3_dot(L.ft, L.t1); f3[2] = 0;
-				for (r2 = 0; r2 < 3; r2++) {
-					dJointID jd;
-					double a2[3], tgt = 1 + s->h * (vel[r2] + f3[r2] / g3[r2]);
-					memset(&c->fb[3 * ci + r2], 0, sizeof c->fb[3 * ci + r2]);
-					if (g3[r2] < 1e-3 || !(tgt > 0.5 && tgt < 1.5)) {
-						/* no damping to make implicit (the Coulomb range)
-						 * or a target beyond the lever: the force as it is */
-						for (k2 = 0; k2 < 3; k2++) c->fb[3 * ci + r2].f1[k2] = f3[r2] * dir[r2][k2];
-						dBodyAddForceAtPos(s->b[host].id, f3[r2] * dir[r2][0], f3[r2] * dir[r2][1], f3[r2] * dir[r2][2], cp[j].x[0], cp[j].x[1], cp[j].x[2]);
-						continue;
-					}
-					jd = dJointCreateDBall(s->w, c->jg);
-					for (k2 = 0; k2 < 3; k2++) a2[k2] = cp[j].x[k2] - dir[r2][k2];
-					dJointAttach(jd, s->b[host].id, 0);
-					dJointSetDBallAnchor1(jd, cp[j].x[0], cp[j].x[1], cp[j].x[2]);
-					dJointSetDBallAnchor2(jd, a2[0], a2[1], a2[2]);
-					dJointSetDBallDistance(jd, tgt);
-					dJointSetDBallParam(jd, dParamERP, 1);
-					dJointSetDBallParam(jd, dParamCFM, 1 / g3[r2]);
-					dJointSetFeedback(jd, &c->fb[3 * ci + r2]);
+				const dReal *pc = dBodyGetPosition(s->b[host].id);
+				for (k2 = 0; k2 < 3; k2++) {
+					cr->d[0][k2] = cp[j].n[k2]; cr->d[1][k2] = L.t1[k2]; cr->d[2][k2] = t2[k2];
+					cr->rho[k2] = cp[j].x[k2] - pc[k2];
 				}
-				c->cj[ci] = 1;
+			}
+			g = 0.5 * L.dfn_dvn + 0.5 * s->h * L.dfn_dd;
+			cr->g[0] = g; cr->g[1] = L.c1; cr->g[2] = L.c2;
+			cr->f[0] = L.fn; cr->f[1] = msk_v3_dot(L.ft, L.t1); cr->f[2] = 0;
+			cr->host = host;
+			for (r2 = 0; r2 < 3; r2++) {
+				double a[6], *D = c->hD[hh], *W = c->hW[hh];
+				cr->vel[r2] = msk_v3_dot(v, cr->d[r2]);
+				if (!(cr->g[r2] >= 1e-3)) {
+					const double *dd = cr->d[r2];
+					double fr = cr->f[r2];
+					dBodyAddForceAtPos(s->b[host].id, fr * dd[0], fr * dd[1], fr * dd[2], cp[j].x[0], cp[j].x[1], cp[j].x[2]);
+					continue;
+				}
+				cr->imp |= 1 << r2;
+				memcpy(a, cr->d[r2], 3 * sizeof *a);
+				msk_v3_cross(cr->rho, cr->d[r2], a + 3);
+				for (k = 0; k < 6; k++) {
+					for (k2 = 0; k2 < 6; k2++) D[6 * k + k2] += cr->g[r2] * a[k] * a[k2];
+					W[k] += cr->f[r2] * a[k];
+				}
+				c->hon[hh] = 1;
 			}
 		}
 	}
+	for (h = 0; h < c->nh; h++) if (c->hon[h]) body_rows(s, h);
 	for (q = 0; q < m->ncoord; q++) {
 		double T = c->tau[q];
 		int jj = c->tj[q];
@@ -237,6 +495,35 @@ void sim_contact_forces(msk_sim *s)
 			for (k = 0; k < 3; k++) t[k] = T * J->dual[c->tk[q]][k];
 			if (hc) dBodyAddTorque(s->b[hc].id, t[0], t[1], t[2]);
 			if (hp) dBodyAddTorque(s->b[hp].id, -t[0], -t[1], -t[2]);
+		}
+	}
+}
+
+/* after dWorldStep: each contact's force as ODE applied it, from its rows
+ * and its body's V_{n+1} (the rows' law, body_rows) */
+void sim_contact_after(msk_sim *s)
+{
+	struct sim_ct *c = ct(s);
+	int ci, r, k, h;
+	if (!c) return;
+	for (h = 0; h < c->nh; h++) if (c->hon[h]) dBodySetMass(s->b[c->hb[h]].id, &c->hm[h]);
+	for (ci = 0; ci < c->nc; ci++) {
+		const struct crow *cr = &c->row[ci];
+		const dReal *lv, *av;
+		double vv[3];
+		if (!cr->imp) continue;
+		lv = dBodyGetLinearVel(s->b[cr->host].id);
+		av = dBodyGetAngularVel(s->b[cr->host].id);
+		{
+			double wr[3], w[3] = { av[0], av[1], av[2] };
+			msk_v3_cross(w, cr->rho, wr);
+			for (k = 0; k < 3; k++) vv[k] = lv[k] + wr[k];
+		}
+		for (k = 0; k < 3; k++) c->cfe[ci][k] = 0;
+		for (r = 0; r < 3; r++) {
+			double lam = cr->f[r];
+			if (cr->imp & (1 << r)) lam += cr->g[r] * (cr->vel[r] - msk_v3_dot(cr->d[r], vv));
+			for (k = 0; k < 3; k++) c->cfe[ci][k] += lam * cr->d[r][k];
 		}
 	}
 }
@@ -257,8 +544,6 @@ static void gather(const msk_sim *s)
 		for (k = 0; k < 3; k++) { c->f[i][k] = 0; c->x[i][k] = x[k] - sp->r * s->o.scene->n[k]; }
 		w[i] = 0;
 	}
-	for (ci = 0; ci < c->nc; ci++)
-		if (c->cj[ci]) for (k = 0; k < 3; k++) c->cfe[ci][k] = c->fb[3 * ci].f1[k] + c->fb[3 * ci + 1].f1[k] + c->fb[3 * ci + 2].f1[k];
 	for (ci = 0; ci < c->nc; ci++) {
 		int sp = c->csph[ci];
 		const double *f = c->cfe[ci];
@@ -390,6 +675,4 @@ void sim_contact_state(msk_sim *s, void (*blk)(void *io, void *x, size_t n), voi
 	blk(io, c->cfe, sizeof *c->cfe * mc);
 	blk(io, c->cn, sizeof *c->cn * mc);
 	blk(io, c->cfn, sizeof *c->cfn * mc);
-	blk(io, c->cj, sizeof *c->cj * mc);
-	blk(io, c->fb, sizeof *c->fb * 3 * mc);
 }

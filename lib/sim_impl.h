@@ -155,6 +155,8 @@ void sim_fast_forces(msk_sim *s);
 int sim_contact_setup(msk_sim *s, msk_err *err);
 void sim_contact_free(msk_sim *s);
 void sim_contact_forces(msk_sim *s);
+void sim_contact_mass(msk_sim *s);    /* just before dWorldStep: the contact bodies' step inertia */
+void sim_contact_after(msk_sim *s);   /* after dWorldStep: the contacts' forces as applied */
 /* the contact and torque part of the state bytes (sim_state.c's walker) */
 void sim_contact_state(msk_sim *s, void (*blk)(void *io, void *x, size_t n), void *io);
 

@@ -31,7 +31,7 @@
 #include <string.h>
 
 #define STATE_MAGIC 0x6d736b53u  /* "mskS" */
-#define STATE_VERSION 3u  /* 2: the last step's contacts and applied torques; 3: also the bodies' w before the last step (sim_gyro) */
+#define STATE_VERSION 4u  /* 2: the last step's contacts and applied torques; 3: also the bodies' w before the last step (sim_gyro); 4: the contacts' forces as applied instead of their rows' feedback */
 
 struct hdr { uint32_t magic, version, nc, nmus, nlig, nbody, njoint, fast; uint64_t size; };
 

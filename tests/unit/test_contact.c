@@ -195,6 +195,63 @@ static void sim_tests(void)
 		msk_scene_free(sc);
 		msk_model_free(m);
 	}
+	/* S1b. the spheres' forces are what moves the block: a block landing
+	 * tumbling (isotropic inertia, so no gyroscopic torque) on four
+	 * spheres, every step of the impact: M dv/h = M g + sum f and
+	 * I dw/h = sum (x - c) x f, the forces as msk_sim_sphere reports them.
+	 * The contacts of one body enter ODE's step as a few rows and a step
+	 * inertia that carry the same linear system as their per-sphere law
+	 * (lib/sim_contact.c, body_rows); this checks that what the law gives
+	 * per sphere is what ODE applied (to rounding) */
+	{
+		double loc[4][3] = { { -0.1, -0.45, -0.1 }, { 0.1, -0.45, -0.1 }, { -0.1, -0.45, 0.1 }, { 0.1, -0.45, 0.1 } };
+		double v0[6] = { 1, 2, 0.5, 0.3, 0, 0 }, M = 68, I = 5, h = 0.001, fmax = 0, tmax = 0, ef = 0, et = 0;
+		msk_model *m = block(M, I, 0.45 + R + 0.01, 0, 4, (const double (*)[3])loc, R, &p);
+		msk_scene *sc = msk_scene_new();
+		msk_sim_opts o;
+		msk_sim *s = NULL;
+		int k, rc, i, j;
+		msk_sim_opts_default(&o);
+		o.free_pelvis = 1; o.scene = sc; o.root_v0 = v0; o.step = h;
+		rc = msk_sim_new(m, &o, &s, &e);
+		if (rc) { ok(0, "tumbling block: %s", e.msg); return; }
+		for (k = 0; k < 200 && !rc; k++) {
+			msk_pose X;
+			double va[3], wa[3], vb[3], wb[3], F[3] = { 0, 0, 0 }, T[3] = { 0, 0, 0 }, df, dt;
+			msk_sim_body_pose(s, 1, &X);
+			msk_sim_body_vel(s, 1, X.p, va, wa);
+			rc = msk_sim_step(s, &e);
+			if (k < 2) continue;      /* the leapfrog start resets the first step's state */
+			/* the centre's velocity after the step */
+			{
+				msk_pose X1;
+				msk_sim_body_pose(s, 1, &X1);
+				msk_sim_body_vel(s, 1, X1.p, vb, wb);
+			}
+			for (i = 0; i < 4; i++) {
+				double x[3], f[3], fn, r[3], t[3];
+				msk_sim_sphere(s, i, x, f, &fn);
+				for (j = 0; j < 3; j++) { F[j] += f[j]; r[j] = x[j] - X.p[j]; }
+				msk_v3_cross(r, f, t);
+				for (j = 0; j < 3; j++) T[j] += t[j];
+			}
+			df = 0; dt = 0;
+			for (j = 0; j < 3; j++) {
+				double a = M * (vb[j] - va[j]) / h - M * (j == 1 ? -G : 0) - F[j], b = I * (wb[j] - wa[j]) / h - T[j];
+				df += a * a; dt += b * b;
+			}
+			if (sqrt(df) > ef) ef = sqrt(df);
+			if (sqrt(dt) > et) et = sqrt(dt);
+			if (msk_v3_norm(F) > fmax) fmax = msk_v3_norm(F);
+			if (msk_v3_norm(T) > tmax) tmax = msk_v3_norm(T);
+		}
+		ok(rc == 0 && fmax > 500 && tmax > 10, "tumbling block: 200 steps, the landing (largest contact force %.0f N, torque %.1f N m)", fmax, tmax);
+		ok(ef < 1e-9 * fmax, "tumbling block: M dv/h - M g = the spheres' force sum at every step (worst %.2g N)", ef);
+		ok(et < 1e-9 * tmax, "tumbling block: I dw/h = the spheres' moment sum about the centre at every step (worst %.2g N m)", et);
+		msk_sim_free(s);
+		msk_scene_free(sc);
+		msk_model_free(m);
+	}
 	/* S2. sliding at 1 m/s decelerates at mu g (mu_s = mu_d, no viscous friction,
 	 * a transition velocity far below the speed) */
 	{
