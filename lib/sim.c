@@ -375,7 +375,7 @@ static int check_before_step(const msk_sim *s, msk_err *err)
 		if (B->kind != B_DYN) continue;
 		v = dBodyGetLinearVel(B->id); w = dBodyGetAngularVel(B->id);
 		f = dBodyGetForce(B->id); t = dBodyGetTorque(B->id);
-		dBodyGetMass(B->id, &dm);
+		dm = B->dm;
 		for (i = 0; i < 3; i++) {
 			double a = f[i] / dm.mass + m->gravity[i];
 			/* ODE applies gravity as the force m g */
@@ -421,7 +421,7 @@ static void sim_gyro(msk_sim *s)
 			if (s->nstep > 0) wh[i] += 0.5 * (w[i] - B->wp[i]);
 			B->wp[i] = w[i];
 		}
-		dBodyGetMass(B->id, &dm);
+		dm = B->dm;
 		/* body frame */
 		for (i = 0; i < 3; i++) wl[i] = R[i] * wh[0] + R[4 + i] * wh[1] + R[8 + i] * wh[2];
 		for (i = 0; i < 3; i++) Iw[i] = dm.I[4 * i] * wl[0] + dm.I[4 * i + 1] * wl[1] + dm.I[4 * i + 2] * wl[2];
@@ -612,7 +612,7 @@ double msk_sim_energy(const msk_sim *s, double *kin, double *pot)
 		v = dBodyGetLinearVel(B->id); w = dBodyGetAngularVel(B->id); p = dBodyGetPosition(B->id);
 		Rd = dBodyGetRotation(B->id);
 		sim_from_ode_R(Rd, R);
-		dBodyGetMass(B->id, &dm);
+		dm = B->dm;
 		msk_m3_tvec(R, w, wl);
 		Iw[0] = dm.I[0] * wl[0] + dm.I[1] * wl[1] + dm.I[2] * wl[2];
 		Iw[1] = dm.I[4] * wl[0] + dm.I[5] * wl[1] + dm.I[6] * wl[2];

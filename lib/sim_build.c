@@ -218,6 +218,7 @@ int sim_build(msk_sim *s, msk_err *err)
 		dMassSetParameters(&dm, M, 0, 0, 0, I[0], I[4], I[8], I[1], I[2], I[5]);
 		if (!dMassCheck(&dm)) { free(qref); return msk_err_set(err, MSK_EINVAL, "", 0, 0, "body %s: inertia is not physical", m->body[b].name); }
 		dBodySetMass(B->id, &dm);
+		B->dm = dm;
 		/* the gyroscopic torque -w x (I w) is sim.c's (sim_gyro, second
 		 * order): ODE's implicit form of it damps rotation (the 3-D chain
 		 * of test_sim: 0.30 % energy error in 10 s at 0.25 ms, 0.054 %

@@ -69,7 +69,7 @@ struct sim_ct {
 	int nh, *hb, *hidx;     /* bodies that carry spheres: count, ODE body; per sphere its index there */
 	double (*hD)[36], (*hW)[6];   /* per such body: D and Wc of body_rows */
 	double (*hS)[9];        /* per such body: its rotational damping S (world) */
-	dMass *hm;              /* per such body: its mass and inertia */
+	int *hmod;              /* per such body: ODE holds its step inertia */
 	int *hon;               /* per such body: any implicit row this step */
 	char *side;             /* per sphere: 'r', 'l' or 0 */
 	double *tau;            /* applied external torques [ncoord] */
@@ -118,9 +118,9 @@ int sim_contact_setup(msk_sim *s, msk_err *err)
 	c->hW = calloc((size_t)c->n, sizeof *c->hW);
 	c->hon = calloc((size_t)c->n, sizeof *c->hon);
 	c->hS = calloc((size_t)c->n, sizeof *c->hS);
-	c->hm = calloc((size_t)c->n, sizeof *c->hm);
+	c->hmod = calloc((size_t)c->n, sizeof *c->hmod);
 	if (!c->x || !c->f || !c->fn || !c->side || !c->csph || !c->cx || !c->cfe || !c->cn || !c->cfn || !c->row ||
-	    !c->hb || !c->hidx || !c->hD || !c->hW || !c->hon || !c->hS || !c->hm ||
+	    !c->hb || !c->hidx || !c->hD || !c->hW || !c->hon || !c->hS || !c->hmod ||
 	    !(c->jg = dJointGroupCreate(0)))
 		return msk_err_set(err, MSK_ENOMEM, "", 0, 0, "out of memory");
 	for (i = 0; i < c->n; i++) {
@@ -134,7 +134,7 @@ int sim_contact_setup(msk_sim *s, msk_err *err)
 		if (s->b[sp->body].host) {
 			int hb = s->b[sp->body].host, h;
 			for (h = 0; h < c->nh && c->hb[h] != hb; h++) ;
-			if (h == c->nh) { dBodyGetMass(s->b[hb].id, &c->hm[h]); c->hb[c->nh++] = hb; }
+			if (h == c->nh) c->hb[c->nh++] = hb;
 			c->hidx[i] = h;
 		}
 		if (L > 2 && bn[L - 2] == '_' && (bn[L - 1] == 'r' || bn[L - 1] == 'l')) c->side[i] = bn[L - 1];
@@ -163,7 +163,7 @@ void sim_contact_free(msk_sim *s)
 	if (c->jg) dJointGroupDestroy(c->jg);
 	free(c->x); free(c->f); free(c->fn); free(c->side);
 	free(c->csph); free(c->cx); free(c->cfe); free(c->cn); free(c->cfn); free(c->row);
-	free(c->hb); free(c->hidx); free(c->hD); free(c->hW); free(c->hon); free(c->hS); free(c->hm);
+	free(c->hb); free(c->hidx); free(c->hD); free(c->hW); free(c->hon); free(c->hS); free(c->hmod);
 	free(c->tau); free(c->tj); free(c->tk);
 	free(c);
 	s->ct = NULL;
@@ -377,8 +377,9 @@ static void body_rows(msk_sim *s, int h)
  * I + h R^T S R (body frame), which makes the rotational damping S
  * implicit in ODE's own solve: (M + h diag(0, S)) (V_{n+1} - V_n) is what
  * the step solves for; ODE uses the inertia nowhere else in the step (its
- * gyroscopic term is off: sim_gyro, which has run, uses the real one).
- * sim_contact_after puts the real inertia back. */
+ * gyroscopic term is off; sim_gyro and msk_sim_energy use the real one,
+ * sbody.dm).  It stays in ODE's body until the body's next step without
+ * contact rows puts the real one back. */
 void sim_contact_mass(msk_sim *s)
 {
 	struct sim_ct *c = ct(s);
@@ -388,10 +389,14 @@ void sim_contact_mass(msk_sim *s)
 		dBodyID id;
 		const dReal *R;
 		dMass dm;
-		if (!c->hon[h]) continue;
 		id = s->b[c->hb[h]].id;
+		if (!c->hon[h]) {
+			if (c->hmod[h]) dBodySetMass(id, &s->b[c->hb[h]].dm);
+			c->hmod[h] = 0;
+			continue;
+		}
 		R = dBodyGetRotation(id);
-		dm = c->hm[h];
+		dm = s->b[c->hb[h]].dm;
 		for (i = 0; i < 3; i++)
 			for (j = 0; j < 3; j++) {
 				double v = 0;
@@ -399,6 +404,7 @@ void sim_contact_mass(msk_sim *s)
 				dm.I[4 * i + j] += s->h * v;
 			}
 		dBodySetMass(id, &dm);
+		c->hmod[h] = 1;
 	}
 }
 
@@ -504,9 +510,8 @@ void sim_contact_forces(msk_sim *s)
 void sim_contact_after(msk_sim *s)
 {
 	struct sim_ct *c = ct(s);
-	int ci, r, k, h;
+	int ci, r, k;
 	if (!c) return;
-	for (h = 0; h < c->nh; h++) if (c->hon[h]) dBodySetMass(s->b[c->hb[h]].id, &c->hm[h]);
 	for (ci = 0; ci < c->nc; ci++) {
 		const struct crow *cr = &c->row[ci];
 		const dReal *lv, *av;

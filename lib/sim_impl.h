@@ -35,6 +35,8 @@ typedef struct sbody {
 	dBodyID id;             /* B_DYN */
 	double c[3];            /* B_DYN: composite centre of mass in the body frame */
 	double mass;            /* B_DYN: composite mass */
+	dMass dm;               /* B_DYN: its mass and inertia (ODE's body holds a step inertia
+	                         * while it has contact rows: sim_contact_mass) */
 	double wp[3];           /* B_DYN: angular velocity (world) before the last step */
 	/* B_DRIVEN: derivative of the pose in the parent wrt the driving coordinate */
 	double dR[9], dp[3];
