@@ -35,6 +35,8 @@ typedef struct sbody {
 	dBodyID id;             /* B_DYN */
 	double c[3];            /* B_DYN: composite centre of mass in the body frame */
 	double mass;            /* B_DYN: composite mass */
+	dMass dm;               /* B_DYN: its mass and inertia (ODE's body holds a step inertia
+	                         * while it has contact rows: sim_contact_mass) */
 	double wp[3];           /* B_DYN: angular velocity (world) before the last step */
 	/* B_DRIVEN: derivative of the pose in the parent wrt the driving coordinate */
 	double dR[9], dp[3];
@@ -155,6 +157,8 @@ void sim_fast_forces(msk_sim *s);
 int sim_contact_setup(msk_sim *s, msk_err *err);
 void sim_contact_free(msk_sim *s);
 void sim_contact_forces(msk_sim *s);
+void sim_contact_mass(msk_sim *s);    /* just before dWorldStep: the contact bodies' step inertia */
+void sim_contact_after(msk_sim *s);   /* after dWorldStep: the contacts' forces as applied */
 /* the contact and torque part of the state bytes (sim_state.c's walker) */
 void sim_contact_state(msk_sim *s, void (*blk)(void *io, void *x, size_t n), void *io);
 
