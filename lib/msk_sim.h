@@ -20,7 +20,14 @@
  *             lumped into its parent, and forces on it are passed on by
  *             virtual work (to the parent body and to the driving coordinate);
  *   free      with msk_sim_opts.free_pelvis, the weld from ground to the root
- *             body becomes a free 6-DoF body.
+ *             body becomes a free 6-DoF body; so does a joint from ground
+ *             with six coordinates of its own, each axis an identity (or
+ *             negated) function of one, three rotations about independent
+ *             axes and three translations (OpenSim's ground_pelvis
+ *             CustomJoint): an ODE free body whose coordinates are read
+ *             back from its pose after every step (Newton on the joint's
+ *             kinematics, lib/sim_kin.c); without free_pelvis that joint is
+ *             welded at its coordinates' initial values.
  * Clamped coordinates get ODE joint stops at their range (soft, see
  * stop_k), passive joint moments act on the known lower-limb coordinates
  * (below).  Muscles and ligaments pull on the bodies at the points of their
@@ -183,7 +190,8 @@ const double *msk_sim_q(const msk_sim *s);
 const double *msk_sim_qd(const msk_sim *s);
 const double *msk_sim_qdd(const msk_sim *s);
 /* 1 when coordinate c is a degree of freedom of the simulation (not locked,
- * not coupled, not on a welded joint). */
+ * not coupled, not on a welded joint; a free root's own coordinates
+ * included). */
 int msk_sim_coord_free(const msk_sim *s, int c);
 
 typedef struct msk_sim_mus {
@@ -210,7 +218,9 @@ double msk_sim_energy(const msk_sim *s, double *kin, double *pot);
 
 /* Pose of body b in ground at the current state. */
 void msk_sim_body_pose(const msk_sim *s, int b, msk_pose *X);
-/* 1 when body b is the free root body (free_pelvis). */
+/* 1 when body b is the free root body (free_pelvis), 2 when that root
+ * carries its own six coordinates (an imported ground_pelvis CustomJoint:
+ * they are the state, msk_sim_coord_free; see "free" above). */
 int msk_sim_body_free(const msk_sim *s, int b);
 
 /* z-x-y body-fixed angles (OpenSim pelvis tilt, list, rotation) of R. */

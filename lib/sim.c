@@ -102,6 +102,14 @@ void msk_sim_opts_default(msk_sim_opts *o)
 	o->path_tol = MSK_SIM_PATH_TOL;
 }
 
+/* 1 when coordinate c is one of a free root's own coordinates (sjoint.fc):
+ * integrated through the root body, read back by sim_root_coords */
+int sim_coord_root(const msk_sim *s, int c)
+{
+	int j = s->m->coord[c].joint;
+	return j >= 0 && s->j[j].kind == J_FREE && s->j[j].fc[0] >= 0;
+}
+
 /* msk_sim_new's part that builds the ODE world (under the ODE guard) */
 static int sim_new_world(msk_sim *s, const void *arg, msk_err *err)
 {
@@ -155,7 +163,7 @@ static int sim_new_world(msk_sim *s, const void *arg, msk_err *err)
 		if (s->j[i].kind == J_HINGE) s->cfree[s->j[i].c[0]] = 1;
 		if (s->j[i].kind == J_BALL) for (k = 0; k < 3; k++) s->cfree[s->j[i].c[k]] = 1;
 	}
-	for (c = 0; c < nc; c++) if (!s->cfree[c]) s->qd[c] = 0;
+	for (c = 0; c < nc; c++) if (!s->cfree[c] && !sim_coord_root(s, c)) s->qd[c] = 0;
 	for (i = 0; i < m->njoint; i++) if (s->j[i].kind == J_FREE) s->froot = 1;
 	sim_pas_setup(s);
 	sim_pas_build(s);
@@ -473,6 +481,8 @@ static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 	s->t += s->h;
 	/* 3-4. read back, project */
 	sim_extract(s);
+	for (jj = 0; jj < m->njoint; jj++)
+		if (s->j[jj].kind == J_FREE && s->j[jj].fc[0] >= 0 && (rc = sim_root_coords(s, jj, err))) return rc;
 	if ((rc = check(s, err))) return rc;
 	for (c = 0; c < m->ncoord; c++) s->qdd[c] = (s->qd[c] - qd0[c]) / s->h;
 	if (s->nstep == 0) {
@@ -482,7 +492,7 @@ static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 		 * offset h a_0 / 2 that persists (an O(h) error), so after the first
 		 * step qd = (qd_0 + qd_1) / 2, q = q_1 - h (qd_1 - qd_0) / 2 */
 		for (c = 0; c < m->ncoord; c++) {
-			if (!s->cfree[c]) continue;
+			if (!s->cfree[c] && !sim_coord_root(s, c)) continue;
 			s->q[c] -= 0.5 * s->h * (s->qd[c] - qd0[c]);
 			s->qd[c] = 0.5 * (s->qd[c] + qd0[c]);
 		}
@@ -506,6 +516,7 @@ static int sim_step(msk_sim *s, const void *unused, msk_err *err)
 				const dReal *lv, *av;
 				msk_pose *X = &s->P[b];
 				if (m->body[b].joint < 0 || s->j[m->body[b].joint].kind != J_FREE) continue;
+				if (s->j[m->body[b].joint].fc[0] >= 0) continue;   /* its coordinates above */
 				lv = dBodyGetLinearVel(s->b[b].id);
 				av = dBodyGetAngularVel(s->b[b].id);
 				for (k = 0; k < 3; k++) {
@@ -557,7 +568,7 @@ double msk_sim_step_size(const msk_sim *s) { return s->h; }
 const double *msk_sim_q(const msk_sim *s) { return s->q; }
 const double *msk_sim_qd(const msk_sim *s) { return s->qd; }
 const double *msk_sim_qdd(const msk_sim *s) { return s->qdd; }
-int msk_sim_coord_free(const msk_sim *s, int c) { return c >= 0 && c < s->m->ncoord && s->cfree[c]; }
+int msk_sim_coord_free(const msk_sim *s, int c) { return c >= 0 && c < s->m->ncoord && (s->cfree[c] || sim_coord_root(s, c)); }
 
 void msk_sim_muscle(const msk_sim *s, int i, msk_sim_mus *o)
 {
@@ -628,7 +639,7 @@ void msk_sim_body_pose(const msk_sim *s, int b, msk_pose *X) { *X = s->P[b]; }
 int msk_sim_body_free(const msk_sim *s, int b)
 {
 	int j = s->m->body[b].joint;
-	return b > 0 && j >= 0 && s->j[j].kind == J_FREE;
+	return b > 0 && j >= 0 && s->j[j].kind == J_FREE ? (s->j[j].fc[0] >= 0 ? 2 : 1) : 0;
 }
 
 void msk_sim_body_vel(const msk_sim *s, int b, const double x[3], double v[3], double w[3])

@@ -21,6 +21,36 @@ static int fn_sign(const msk_fn *f)
 	       fabs(msk_fn_eval(f, -0.7, NULL, NULL) - 0.7) < 1e-14 ? -1 : 0;
 }
 static int root_coord(const msk_model *m, int c) { return m->coord[c].indep >= 0 ? m->coord[c].indep : c; }
+static double det3(const double a[3], const double b[3], const double c[3])
+{
+	double x[3];
+	msk_v3_cross(b, c, x);
+	return msk_v3_dot(a, x);
+}
+/* A joint from ground whose six axes are each an identity (or negated)
+ * function of its own independent coordinate, rotations about three
+ * independent axes by rotational coordinates, translations along three
+ * independent directions by translational ones (OpenSim's ground_pelvis
+ * CustomJoint, pelvis_tilt/list/rotation, tx/ty/tz): a free body whose
+ * six coordinates are a chart of its pose.  fc: the coordinates by axis. */
+static int root_chart(const msk_model *m, int jj, int fc[6])
+{
+	const msk_joint *jt = &m->joint[jj];
+	int k, i;
+	if (jt->parent != 0) return 0;
+	for (k = 0; k < 6; k++) {
+		const msk_taxis *ax = &jt->ax[k];
+		int c = ax->coord;
+		if (c < 0 || m->coord[c].joint != jj || m->coord[c].indep >= 0 || m->coord[c].locked || !fn_sign(&ax->fn) || msk_v3_norm(ax->axis) == 0) return 0;
+		if ((m->coord[c].type == MSK_COORD_ROT) != (k < 3)) return 0;
+		for (i = 0; i < k; i++) if (fc[i] == c) return 0;
+		fc[k] = c;
+	}
+	if (fabs(det3(jt->ax[0].axis, jt->ax[1].axis, jt->ax[2].axis)) < 1e-6 * msk_v3_norm(jt->ax[0].axis) * msk_v3_norm(jt->ax[1].axis) * msk_v3_norm(jt->ax[2].axis)
+	    || fabs(det3(jt->ax[3].axis, jt->ax[4].axis, jt->ax[5].axis)) < 1e-6 * msk_v3_norm(jt->ax[3].axis) * msk_v3_norm(jt->ax[4].axis) * msk_v3_norm(jt->ax[5].axis))
+		return 0;
+	return 1;
+}
 
 static int classify(msk_sim *s, msk_err *err)
 {
@@ -32,6 +62,7 @@ static int classify(msk_sim *s, msk_err *err)
 		int roots[6], nr = 0, other = -1, own = 0;
 		J->c[0] = J->c[1] = J->c[2] = -1;
 		J->drv = J->drvj = -1;
+		J->fc[0] = -1;
 		for (k = 0; k < 6; k++) {
 			int ac = jt->ax[k].coord, r, i;
 			if (ac < 0 || fn_const(&jt->ax[k].fn)) continue;
@@ -52,6 +83,12 @@ static int classify(msk_sim *s, msk_err *err)
 			J->kind = J_DRIVEN;
 			J->drv = other;
 			J->drvj = m->coord[other].joint;
+			continue;
+		}
+		if (nr == 6 && root_chart(m, jj, J->fc)) {
+			/* without free_pelvis: welded at its coordinates' initial values */
+			if (s->o.free_pelvis) J->kind = J_FREE;
+			else { J->kind = J_WELD; J->fc[0] = -1; }
 			continue;
 		}
 		if (nr == 1) {
@@ -104,6 +141,8 @@ static int classify(msk_sim *s, msk_err *err)
 			}
 			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: three rotations are supported only as identity (or negated) functions of independent coordinates about orthonormal axes with no translation", jt->name);
 		}
+		if (jt->parent == 0 && nr == 6)
+			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: 6 free coordinates from ground: supported as the free root only when each axis is an identity (or negated) function of its own coordinate, three rotations about independent axes, three translations along independent directions", jt->name);
 		return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: %d free coordinates: not supported", jt->name, nr);
 	}
 	return 0;

@@ -56,6 +56,9 @@ typedef struct sjoint {
 	double tau;             /* driven-body generalized force on this hinge, N m */
 	int exact;              /* hinge: a plain rotation about a fixed axis (no re-aiming) */
 	double qref;            /* exact hinge: coordinate value at ODE's zero angle */
+	int fc[6];              /* free root with its own coordinates (an imported
+	                         * ground_pelvis CustomJoint): r1 r2 r3 t1 t2 t3,
+	                         * read back from the body (sim_root_coords); fc[0] < 0: none */
 } sjoint;
 
 /* passive moment and stop of one coordinate (sim_passive.c) */
@@ -118,6 +121,9 @@ struct cpath {
 };
 
 
+/* sim.c */
+int sim_coord_root(const msk_sim *s, int c);
+
 /* sim_build.c */
 int sim_build(msk_sim *s, msk_err *err);
 
@@ -126,6 +132,7 @@ void sim_from_ode_R(const dReal *D, double R[9]);
 void sim_poses(const msk_sim *s, const double *q, const msk_pose *root, msk_pose *P);
 void sim_set_bodies(msk_sim *s, int init, const double *wroot, const double *vroot);
 void sim_hinge_axis(msk_sim *s, int jj);
+int sim_root_coords(msk_sim *s, int jj, msk_err *err);
 void sim_hinge_aim(msk_sim *s, int jj);
 void sim_driven_deriv(msk_sim *s);
 void sim_point_vel(const msk_sim *s, int b, const double x[3], double v[3], double dxdq[3]);

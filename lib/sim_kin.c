@@ -130,7 +130,18 @@ void sim_set_bodies(msk_sim *s, int init, const double *wroot, const double *vro
 	/* free root: its pose moves with its twist */
 	for (b = 1; b < m->nbody; b++) {
 		int j = m->body[b].joint;
-		if (j >= 0 && s->j[j].kind == J_FREE) {
+		if (j >= 0 && s->j[j].kind == J_FREE && s->j[j].fc[0] >= 0) {
+			/* a free root with its own coordinates: placed from them */
+			msk_pose X;
+			if (!init) continue;
+			msk_kin_joint(m, j, s->q, &X);
+			msk_pose_mul(&s->P[m->joint[j].parent], &X, &r0);
+			msk_kin_joint(m, j, qa, &X);
+			msk_pose_mul(&s->P[m->joint[j].parent], &X, &ra);
+			msk_kin_joint(m, j, qb, &X);
+			msk_pose_mul(&s->P[m->joint[j].parent], &X, &rb);
+			proot = &r0; pa = &ra; pb = &rb;
+		} else if (j >= 0 && s->j[j].kind == J_FREE) {
 			double Ra[9], Rb[9], wv[3], vo[3], d[3];
 			if (init) r0 = s->P[b];
 			else host_pose(s, b, &r0);
@@ -273,6 +284,55 @@ void sim_point_vel(const msk_sim *s, int b, const double x[3], double v[3], doub
 	}
 }
 
+
+/* A free root with its own six coordinates (sjoint.fc, parent ground):
+ * the coordinates that give the ODE body's pose, by Newton's method on
+ * msk_kin_joint from the last step's values (the orientation error as the
+ * rotation vector of R_ode R(q)', the position error of the child frame's
+ * origin; Jacobian columns msk_kin_joint_rate's (w, dp/dq), exact), then
+ * the speeds from the body's twist through the same Jacobian.  Converges in
+ * two or three iterations at a step's motion; MSK_EDIVERGE when the chart
+ * is singular there (gimbal lock of the three rotations). */
+int sim_root_coords(msk_sim *s, int jj, msk_err *err)
+{
+	const msk_model *m = s->m;
+	const sjoint *J = &s->j[jj];
+	const msk_joint *jt = &m->joint[jj];
+	msk_pose Xt, X;
+	double A[36], r[6], dq[6], E[9], Rt[9];
+	const dReal *w;
+	dVector3 v;
+	int it, k, i, done = 0;
+	host_pose(s, jt->child, &Xt);
+	for (it = 0; it < 30 && !done; it++) {
+		double n = 0, wk[3], vk[3];
+		for (k = 0; k < 6; k++) {
+			msk_kin_joint_rate(m, jj, s->q, J->fc[k], &X, wk, vk);
+			for (i = 0; i < 3; i++) { A[6 * i + k] = wk[i]; A[6 * (3 + i) + k] = vk[i]; }
+		}
+		for (i = 0; i < 3; i++) for (k = 0; k < 3; k++) Rt[3 * i + k] = X.R[3 * k + i];
+		msk_m3_mul(Xt.R, Rt, E);
+		r[0] = 0.5 * (E[7] - E[5]); r[1] = 0.5 * (E[2] - E[6]); r[2] = 0.5 * (E[3] - E[1]);
+		for (i = 0; i < 3; i++) r[3 + i] = Xt.p[i] - X.p[i];
+		if (msk_linalg_lstsq(A, 6, 6, r, dq)) break;
+		for (k = 0; k < 6; k++) { s->q[J->fc[k]] += dq[k]; n += dq[k] * dq[k]; }
+		if (n < 1e-26) done = 1;
+	}
+	if (!done) return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "t = %.6g s: joint %s: the free root's coordinates do not follow its pose (singular chart: gimbal lock of its rotations?)", s->t, jt->name);
+	{
+		double wk[3], vk[3];
+		for (k = 0; k < 6; k++) {
+			msk_kin_joint_rate(m, jj, s->q, J->fc[k], &X, wk, vk);
+			for (i = 0; i < 3; i++) { A[6 * i + k] = wk[i]; A[6 * (3 + i) + k] = vk[i]; }
+		}
+	}
+	w = dBodyGetAngularVel(s->b[jt->child].id);
+	dBodyGetPointVel(s->b[jt->child].id, X.p[0], X.p[1], X.p[2], v);
+	for (i = 0; i < 3; i++) { r[i] = w[i]; r[3 + i] = v[i]; }
+	if (msk_linalg_lstsq(A, 6, 6, r, dq)) return msk_err_set(err, MSK_EDIVERGE, "", 0, 0, "t = %.6g s: joint %s: singular chart of the free root", s->t, jt->name);
+	for (k = 0; k < 6; k++) s->qd[J->fc[k]] = dq[k];
+	return 0;
+}
 
 /* q, qd from the ODE bodies after a step */
 void sim_extract(msk_sim *s)

@@ -325,7 +325,7 @@ static int make_cols(const msk_model *m, const msk_sim *s, const char *sel, cons
 		rc |= add_col(v, n, sel, C_QDD, c, 0, "%s.accel[%s/s^2]", m->coord[c].name, u);
 	}
 	for (i = 1; i < m->nbody; i++)
-		if (msk_sim_body_free(s, i))
+		if (msk_sim_body_free(s, i) == 1)      /* 2: its own coordinates above */
 			for (k = 0; k < 6; k++) {
 				char nm[MSK_NAME + 16];
 				snprintf(nm, sizeof nm, "%s_%s", m->body[i].name, rootn[k]);

@@ -382,6 +382,177 @@ static void test_free_body(void)
 	   err_k[0] / err_k[1], err_l[0] / err_l[1]);
 }
 
+/* The chain of test_energy hanging from a free root with six coordinates of
+ * its own, as OpenSim's ground_pelvis CustomJoint writes it (rotations
+ * tilt z, list x, rotation y; translations x, y, z; identity functions):
+ * the simulation maps it to an ODE free body and reads the coordinates
+ * back from the body's pose (lib/sim_kin.c, sim_root_coords). */
+static msk_model *floating_chain(void)
+{
+	msk_model *m = msk_model_new();
+	msk_joint j;
+	int k, pel = add_body(m, "pelvis", 11.0, 0.02, 0.10, 0.09, 0.05);
+	int b1 = add_body(m, "thigh", 9.3, -0.17, 0.1339, 0.0351, 0.1412);
+	int b2 = add_body(m, "shank", 3.7, -0.1867, 0.0504, 0.0051, 0.0511);
+	static const char *rn[6] = { "pelvis_tilt", "pelvis_list", "pelvis_rotation", "pelvis_tx", "pelvis_ty", "pelvis_tz" };
+	memset(&j, 0, sizeof j);
+	snprintf(j.name, sizeof j.name, "ground_pelvis");
+	j.parent = 0; j.child = pel;
+	taxis(&j.ax[0], 0, 0, 1, 0, 1);
+	taxis(&j.ax[1], 1, 0, 0, 1, 1);
+	taxis(&j.ax[2], 0, 1, 0, 2, 1);
+	taxis(&j.ax[3], 1, 0, 0, 3, 1);
+	taxis(&j.ax[4], 0, 1, 0, 4, 1);
+	taxis(&j.ax[5], 0, 0, 1, 5, 1);
+	msk_model_add_joint(m, &j);
+	clear_joint(&j);
+	memset(&j, 0, sizeof j);
+	snprintf(j.name, sizeof j.name, "hip");
+	j.parent = pel; j.child = b1;
+	j.p_loc[1] = -0.08; j.p_loc[2] = 0.08;
+	taxis(&j.ax[0], 0, 0, 1, 6, 1);
+	taxis(&j.ax[1], 1, 0, 0, 7, 1);
+	taxis(&j.ax[2], 0, 1, 0, 8, 1);
+	taxis(&j.ax[3], 1, 0, 0, -1, 0);
+	taxis(&j.ax[4], 0, 1, 0, -1, 0);
+	taxis(&j.ax[5], 0, 0, 1, -1, 0);
+	msk_model_add_joint(m, &j);
+	clear_joint(&j);
+	memset(&j, 0, sizeof j);
+	snprintf(j.name, sizeof j.name, "knee");
+	j.parent = b1; j.child = b2;
+	j.p_loc[1] = -0.4;
+	taxis(&j.ax[0], 0, 0, 1, 9, 1);
+	taxis(&j.ax[1], 1, 0, 0, -1, 0);
+	taxis(&j.ax[2], 0, 1, 0, -1, 0);
+	taxis(&j.ax[3], 1, 0, 0, -1, 0);
+	taxis(&j.ax[4], 0, 1, 0, -1, 0);
+	taxis(&j.ax[5], 0, 0, 1, -1, 0);
+	msk_model_add_joint(m, &j);
+	clear_joint(&j);
+	for (k = 0; k < 6; k++) {
+		add_coord(m, rn[k], 0, -4 * PI, 4 * PI, 0);
+		if (k >= 3) m->coord[k].type = MSK_COORD_TRANS;
+	}
+	add_coord(m, "hip_flexion", 1, -PI, PI, 0);
+	add_coord(m, "hip_adduction", 1, -PI, PI, 0);
+	add_coord(m, "hip_rotation", 1, -PI, PI, 0);
+	add_coord(m, "knee", 2, -PI, PI, 0);
+	return m;
+}
+
+/* the system's centre of mass, linear momentum, angular momentum about
+ * the ground origin (ODE's half-step velocities), from the bodies */
+static void system_momenta(const msk_model *m, const msk_sim *s, double c[3], double p[3], double L[3])
+{
+	double M = 0;
+	int b, k;
+	for (k = 0; k < 3; k++) c[k] = p[k] = L[k] = 0;
+	for (b = 1; b < m->nbody; b++) {
+		msk_pose X;
+		double x[3], v[3], w[3], Iw[3], wb[3], r[3];
+		const double *I = m->body[b].inertia;
+		msk_sim_body_pose(s, b, &X);
+		msk_pose_apply(&X, m->body[b].com, x);
+		msk_sim_body_vel(s, b, x, v, w);
+		msk_m3_tvec(X.R, w, wb);
+		Iw[0] = I[0] * wb[0] + I[3] * wb[1] + I[4] * wb[2];
+		Iw[1] = I[3] * wb[0] + I[1] * wb[1] + I[5] * wb[2];
+		Iw[2] = I[4] * wb[0] + I[5] * wb[1] + I[2] * wb[2];
+		msk_m3_vec(X.R, Iw, w);
+		msk_v3_cross(x, v, r);
+		for (k = 0; k < 3; k++) {
+			c[k] += m->body[b].mass * x[k];
+			p[k] += m->body[b].mass * v[k];
+			L[k] += m->body[b].mass * r[k] + w[k];
+		}
+		M += m->body[b].mass;
+	}
+	for (k = 0; k < 3; k++) c[k] /= M;
+}
+
+/* An imported-style free root (six coordinates of its own, simulate -F):
+ *  - under gravity, no contact: the system's centre of mass falls at g
+ *    while the joints swing: from the state after the first step (c1, and
+ *    the momentum p1 of the half-step velocities), leapfrog's closed form
+ *    c(tau) = c1 + tau (p1/M + g h/2) + g tau^2/2, exact for a constant
+ *    force; the root's coordinates read back give its ODE pose;
+ *  - no gravity: linear and angular momentum and energy constant while
+ *    the hip and knee move (passive moments off, no damping).
+ * The reference is the state after the first step: the leapfrog start
+ * (lib/sim.c) averages the speeds in coordinates, which changes the
+ * momentum of a floating system once by O(h) (6.8e-4 relative here at
+ * 1 ms); from then on, measured: COM within 6.5e-7 m of the closed form,
+ * linear momentum within 1.0e-6, angular within 6.5e-5, energy within
+ * 4.8e-7 (relative; bounds 10x those, a lost root twist misses by m/s). */
+static void test_free_root_coords(void)
+{
+	int r;
+	for (r = 0; r < 2; r++) {
+		msk_model *m = floating_chain();
+		msk_sim_opts o;
+		msk_sim *s = NULL;
+		msk_err err;
+		double q0[10] = { 10 * DEG, -5 * DEG, 20 * DEG, 0.1, 0.95, -0.05, 40 * DEG, 15 * DEG, -10 * DEG, -30 * DEG };
+		double qd0[10] = { 0.5, -0.3, 0.2, 0.4, 1.0, -0.2, 2.0, -1.0, 1.5, -3.0 };
+		double c0[3], p0[3], L0[3], c[3], p[3], L[3], M = 0, E0 = 0, dc = 0, dp = 0, dL = 0, dE = 0, dq = 0, t, t1 = 0, h;
+		int i, k, b, rc = 0, n = 500;
+		for (b = 1; b < m->nbody; b++) M += m->body[b].mass;
+		if (r) m->gravity[0] = m->gravity[1] = m->gravity[2] = 0;
+		msk_sim_opts_default(&o);
+		o.q0 = q0; o.qd0 = qd0; o.free_pelvis = 1;
+		o.no_passive = 1; o.damping = 0;
+		h = o.step;
+		if ((rc = msk_sim_new(m, &o, &s, &err))) { ok(0, "free root with coordinates: %s", err.msg); msk_model_free(m); return; }
+		ok(msk_sim_body_free(s, 1) == 2 && msk_sim_coord_free(s, 0) && msk_sim_coord_free(s, 5), "ground_pelvis with six coordinates is the free root, its coordinates are the state");
+		for (i = 1; i <= n && !rc; i++) {
+			msk_pose X, Y;
+			double mx = 0;
+			if ((rc = msk_sim_step(s, &err))) break;
+			t = msk_sim_time(s);
+			system_momenta(m, s, c, p, L);
+			if (i == 1) {
+				memcpy(c0, c, sizeof c0); memcpy(p0, p, sizeof p0); memcpy(L0, L, sizeof L0);
+				E0 = msk_sim_energy(s, NULL, NULL);
+				t1 = t;
+			} else if (!r) {
+				double tau = t - t1;
+				for (k = 0; k < 3; k++) {
+					double ce = c0[k] + tau * (p0[k] / M + 0.5 * m->gravity[k] * h) + 0.5 * m->gravity[k] * tau * tau;
+					if (fabs(c[k] - ce) > dc) dc = fabs(c[k] - ce);
+				}
+			} else {
+				double E = msk_sim_energy(s, NULL, NULL);
+				for (k = 0; k < 3; k++) {
+					if (fabs(p[k] - p0[k]) > dp) dp = fabs(p[k] - p0[k]);
+					if (fabs(L[k] - L0[k]) > dL) dL = fabs(L[k] - L0[k]);
+				}
+				if (fabs(E - E0) > dE) dE = fabs(E - E0);
+			}
+			/* the chart: msk_kin_joint at the read-back coordinates = the ODE pose */
+			msk_kin_joint(m, 0, msk_sim_q(s), &X);
+			msk_sim_body_pose(s, 1, &Y);
+			for (k = 0; k < 9; k++) mx = fmax(mx, fabs(X.R[k] - Y.R[k]));
+			for (k = 0; k < 3; k++) mx = fmax(mx, fabs(X.p[k] - Y.p[k]));
+			if (mx > dq) dq = mx;
+		}
+		ok(rc == 0, "free root with coordinates, %s: 0.5 s (%s)", r ? "no gravity" : "gravity", rc ? err.msg : "ok");
+		ok(dq < 1e-10, "free root: the coordinates read back give the body's pose within %.3g", dq);
+		if (!r) {
+			/* with the root's initial speeds ignored the COM would rise by
+			 * 0 instead of v0y = 1.2 m/s: the check needs |v0y| > 0.1 */
+			ok(dc < 1e-5 && fabs(p0[1] / M) > 0.1, "free root under gravity: the system's COM follows c1 + (v1 + g h/2) tau + g tau^2/2 within %.3g m over 0.5 s (v1y %.3f m/s), the joints swinging", dc, p0[1] / M);
+		} else {
+			double nL = msk_v3_norm(L0), np = msk_v3_norm(p0);
+			ok(dp / np < 1e-5, "free root, no gravity: linear momentum constant within %.3g (relative)", dp / np);
+			ok(dL / nL < 1e-3, "free root, no gravity: angular momentum constant within %.3g (relative) while hip and knee move", dL / nL);
+			ok(dE / E0 < 1e-5, "free root, no gravity, passive off: energy constant within %.3g (relative, %.4g J)", dE / E0, E0);
+		}
+		msk_sim_free(s);
+		msk_model_free(m);
+	}
+}
+
 /* a joint stop holds: the pendulum released at 60 deg with stops at +-30 deg */
 static void test_stops(void)
 {
@@ -1173,6 +1344,7 @@ int main(void)
 	test_passive();
 	test_energy();
 	test_free_body();
+	test_free_root_coords();
 	test_divergence();
 	test_hostile();
 	if ((m = default_model())) {
