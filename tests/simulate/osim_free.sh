@@ -1,0 +1,44 @@
+# SPDX-License-Identifier: BSD-2-Clause
+# simulate -F on the imported OpenSim models (../shared/reference/opensim;
+# skipped without it): gait2392's and Rajagopal's ground_pelvis CustomJoint
+# (pelvis_tilt/list/rotation, pelvis_tx/ty/tz, identity functions) is the
+# free root, its coordinates read back from the body every step; Arnold's
+# file welds its pelvis, which -F frees as on the default model.  Trunk
+# locked (-K lumbar_*: no model has trunk muscles); no contact (none of the
+# three files has contact geometry).  For each model:
+#  - 1 s falling under gravity: the pelvis drops by g t^2/2 = 4.903 m
+#    within 2 % (the system's centre of mass falls exactly at g, test_sim;
+#    the pelvis origin differs by the body's swing about the COM: measured
+#    4.898..4.924 m);
+#  - 1 s of FES of iliacus_r and psoas_r (fesgen's train), free pelvis:
+#    the step converges, h = 1 ms vs 0.25 ms within 0.5 deg on every
+#    coordinate, and the right hip flexes relative to the pelvis by
+#    20..120 deg more than in the fall without FES.
+. "$TESTDIR/../lib.sh"
+ref=$SHARED/reference/opensim
+[ -d "$ref" ] || skip "no ../shared/reference/opensim"
+printf '# time[s]\n0\n1\n' > none.tsv
+trunk=lumbar_extension,lumbar_bending,lumbar_rotation
+C=time,pelvis,hip_flexion_r,hip_flexion_l,knee_angle_r,ankle_angle_r
+maxdiff() {  # two runs -> the largest coordinate difference (deg; m for the translations)
+	paste "$1" "$2" | awk -F'\t' '!/^#/ { n = NF / 2; for (i = 2; i <= n; i += 3) { d = $i - $(i + n); if (d < 0) d = -d; if (d > m) m = d } } END { print m + 0 }'
+}
+for f in Arnold2010_pelvisFixed gait2392_thelen2003muscle Rajagopal2016; do
+	mkmodel -i "$ref/$f.osim" -o m.msk 2> err.txt || die "$f: $(cat err.txt)"
+	simulate -z -F -K $trunk -m ./m.msk -d 0.01 -s $C none.tsv > p1.tsv 2> err.txt || die "$f free fall: $(tail -1 err.txt)"
+	! grep -qi nan p1.tsv || die "$f: NaN in the fall"
+	grep -q 'pelvis_ty\[m\]' p1.tsv || die "$f: no pelvis_ty column with -F"
+	y0=$(col p1.tsv pelvis_ty | head -1); y1=$(col p1.tsv pelvis_ty | tail -1)
+	drop=$(awk -v a="$y0" -v b="$y1" 'BEGIN { print a - b }')
+	near "$drop" 4.903325 0.098 "$f: pelvis drop over 1 s, m (g t^2/2)"
+	fesgen -m ./m.msk -g iliacus_r,psoas_r -t 1 -S > fes.tsv 2> err.txt || die "$f fesgen: $(cat err.txt)"
+	simulate -z -F -K $trunk -m ./m.msk -d 0.01 -s $C fes.tsv > f1.tsv 2> err.txt || die "$f FES: $(tail -1 err.txt)"
+	simulate -z -F -K $trunk -m ./m.msk -d 0.01 -k 0.00025 -s $C fes.tsv > f4.tsv 2> err.txt || die "$f FES h/4: $(tail -1 err.txt)"
+	! grep -qi nan f1.tsv || die "$f: NaN in the FES run"
+	d=$(maxdiff f1.tsv f4.tsv)
+	awk -v d="$d" 'BEGIN { exit !(d < 0.5) }' || die "$f: free pelvis FES, h vs h/4 differ by $d"
+	col p1.tsv hip_flexion_r > a.txt; col f1.tsv hip_flexion_r > b.txt
+	pk=$(paste a.txt b.txt | awk '{ d = $2 - $1; if (NR == 1 || d > m) m = d } END { print m + 0 }')
+	awk -v v="$pk" 'BEGIN { exit !(v > 20 && v < 120) }' || die "$f: free pelvis, FES flexed the right hip by $pk deg, want 20..120"
+	pass "$f: free pelvis: drop $drop m in 1 s, FES h vs h/4 $d deg, right hip +$pk deg"
+done
