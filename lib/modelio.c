@@ -70,6 +70,7 @@ static void wcurves(FILE *fp, const msk_muscle *u)
 	static const char *kind[] = { "fl", "fpe", "ft", "fv" };
 	const msk_curve *k[4] = { &u->cv.fl, &u->cv.fpe, &u->cv.ft, &u->cv.fv };
 	int i, j, n = msk_mtu_curves_npar(u->cv.family);
+	if (u->rigid_tendon) fprintf(fp, "tendon %s rigid\n", u->name);
 	if (u->cv.family <= 0) return;
 	fprintf(fp, "curves %s %s %d", u->name, msk_mtu_curves_name(u->cv.family), n);
 	for (i = 0; i < n; i++) wnum(fp, u->cv.par[i]);
@@ -668,6 +669,13 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			if ((rc = nums(&r, u->cv.par, n))) break;
 			if (grow_lines(&uline, &nul, mi)) { rc = MSK_ENOMEM; break; }
 			uline[mi] = r.line;
+		} else if (!strcmp(rec, "tendon")) {
+			char kn[16];
+			int mi;
+			if ((rc = ref(&r, m, 4, "tendon", &mi)) || (rc = name(&r, kn, sizeof kn))) break;
+			if (strcmp(kn, "rigid")) { rc = bad(&r, "tendon kind must be 'rigid'"); break; }
+			if (m->mus[mi].rigid_tendon) { rc = bad(&r, "duplicate 'tendon' record"); break; }
+			m->mus[mi].rigid_tendon = 1;
 		} else if (!strcmp(rec, "curve")) {
 			static const char *kind[] = { "fl", "fpe", "ft", "fv" };
 			char kn[16];

@@ -177,6 +177,9 @@ typedef struct msk_muscle {
 	int p0, np;             /* path points model->pt[p0 .. p0+np-1] */
 	int w0, nw;             /* wraps model->pw[w0 .. w0+nw-1] */
 	msk_mcurves cv;         /* its own force curves (family 0: the paper's) */
+	int rigid_tendon;       /* 1: rigid tendon, no fibre state (an imported
+	                         * Millard2012EquilibriumMuscle's ignore_tendon_compliance):
+	                         * msk_mtu_equilibrium and the simulation use msk_mtu_rigid */
 } msk_muscle;
 
 /* ---- ligaments (Blankevoort 1991, eq. 4-5) ---- */

@@ -107,7 +107,9 @@ double msk_mtu_lm_min(const msk_muscle *mu);
  * Newton).  A slack MTU gives ft = 0 (slack = 1); an MTU too short for the
  * fibre to balance the tendon keeps the fibre at msk_mtu_lm_min (clamped = 1,
  * ft from the tendon, fact = ft/cos(alpha) - fpas).
- * Returns 0, MSK_EINVAL (bad parameters or arguments) or MSK_ECONVERGE. */
+ * Returns 0, MSK_EINVAL (bad parameters or arguments) or MSK_ECONVERGE.
+ * A muscle with rigid_tendon set (msk_model.h) has no balance to solve: its
+ * state is msk_mtu_rigid's at vmt = 0. */
 int msk_mtu_equilibrium(const msk_muscle *mu, double lmt, double a, msk_mtu_out *out);
 
 /* Forward dynamics of an elastic-tendon MTU: at MTU length lmt (m), MTU

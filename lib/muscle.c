@@ -1008,6 +1008,7 @@ static double eq_resid(double lm, void *vc, double *d)
 
 int msk_mtu_equilibrium(const msk_muscle *mu, double lmt, double a, msk_mtu_out *out)
 {
+	if (mu && mu->rigid_tendon) return msk_mtu_rigid(mu, lmt, 0.0, a, out);   /* no tendon to balance */
 	if (!out || !mu_ok(mu, 1) || !isfinite(lmt) || isnan(a))
 		return MSK_EINVAL;
 	zero_out(out);

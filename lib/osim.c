@@ -1494,7 +1494,7 @@ static int read_curves(ctx *c, xmlNode *n, const char *who, msk_mcurves *cv, con
 	static const char *schutte[] = { "active_force_length_curve", "passive_force_length_curve",
 		"tendon_force_length_curve", "force_velocity_curve", NULL };
 	static const char *millard[] = { "ActiveForceLengthCurve", "ForceVelocityCurve",
-		"FiberForceLengthCurve", "TendonForceLengthCurve", NULL };
+		"FiberForceLengthCurve", "TendonForceLengthCurve", "ignore_tendon_compliance", NULL };
 	static const char *degroote[] = { "passive_fiber_strain_at_one_norm_force",
 		"tendon_strain_at_one_norm_force", "active_force_width_scale", NULL };
 	const char *t = tag(n);
@@ -1587,6 +1587,8 @@ static int read_muscle(ctx *c, xmlNode *n)
 		return fail(c, n, MSK_EPARSE, "muscle '%s': negative force or length", mu.name);
 	if (!strcmp(mu.base, "patlig") || mu.f0 <= 1) mu.placeholder = 1;
 	if ((rc = read_curves(c, n, mu.name, &mu.cv, &also))) return rc;
+	/* Millard2012EquilibriumMuscle: a rigid tendon when the file says so */
+	if (mu.cv.family == MSK_CURVES_MILLARD && (rc = kid_bool(c, n, "ignore_tendon_compliance", &mu.rigid_tendon)) < 0) return rc;
 	{
 		/* msk's values (attributes of msk's exporter) */
 		double v;

@@ -115,7 +115,7 @@ int sim_fibre_update(msk_sim *s, int i, int init, msk_err *err)
 	const msk_muscle *mu = &s->m->mus[i];
 	msk_mtu_out o;
 	int rc;
-	if (s->o.rigid_tendon) {
+	if (s->o.rigid_tendon || mu->rigid_tendon) {
 		rc = msk_mtu_rigid(mu, s->lmt[i], s->vmt[i], s->a[i], &o);
 		if (!rc) s->lm[i] = o.lm;
 	} else if (init && s->lm_start && isfinite(s->lm_start[i])) {

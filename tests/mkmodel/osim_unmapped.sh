@@ -51,7 +51,7 @@ want: $2"
 }
 S=Schutte1993Muscle T=Thelen2003Muscle M=Millard2012EquilibriumMuscle
 check Arnold2010_pelvisFixed.osim "6 $T/Vmax0"
-check Rajagopal2016.osim "80 $M/ignore_tendon_compliance, 17 CoordinateActuator"
+check Rajagopal2016.osim "17 CoordinateActuator"
 check gait2392_thelen2003muscle.osim ""
 # and each muscle carries its class's curves in the model written
 mkmodel -i "$ref/Arnold2010_pelvisFixed.osim" -o arnold.msk 2> err.txt || die "arnold: $(cat err.txt)"
@@ -59,3 +59,9 @@ n=$(grep -c '^curves [^ ]* schutte ' arnold.msk); [ "$n" = 90 ] || die "arnold: 
 n=$(grep -c '^curve [^ ]* f[lpt]e* ' arnold.msk); [ "$n" = 270 ] || die "arnold: $n Schutte splines, want 270 (fl, fpe, ft)"
 n=$(grep -c '^curves [^ ]* thelen ' arnold.msk); [ "$n" = 6 ] || die "arnold: $n Thelen sets, want 6"
 pass "Arnold: 90 Schutte muscles x 3 splines, 6 Thelen muscles in the .msk"
+# Rajagopal's ignore_tendon_compliance: a rigid tendon on exactly the muscles the file says true
+mkmodel -i "$ref/Rajagopal2016.osim" -o raj.msk 2> err.txt || die "rajagopal: $(cat err.txt)"
+want=$(grep -c '<ignore_tendon_compliance>true' "$ref/Rajagopal2016.osim")
+n=$(grep -c '^tendon [^ ]* rigid$' raj.msk); [ "$n" = "$want" ] && [ "$n" -gt 0 ] || die "rajagopal: $n rigid tendons, the file has $want"
+grep -q '^tendon addbrev_r rigid$' raj.msk && ! grep -q '^tendon soleus_r ' raj.msk || die "rajagopal: addbrev_r (true) rigid, soleus_r (false) elastic"
+pass "Rajagopal: $n rigid tendons (ignore_tendon_compliance true), the other muscles elastic"

@@ -14,6 +14,10 @@
 #    the step converges, h = 1 ms vs 0.25 ms within 0.5 deg on every
 #    coordinate, and the right hip flexes relative to the pelvis by
 #    20..120 deg more than in the fall without FES.
+# Rajagopal's muscles with ignore_tendon_compliance true have a rigid
+# tendon: the simulated fibre length of addbrev_r is the geometry's,
+# sqrt((lmt - lts)^2 + (lopt sin alpha0)^2) with the file's numbers, at
+# every row; soleus_r (false) keeps its elastic tendon (it differs).
 . "$TESTDIR/../lib.sh"
 ref=$SHARED/reference/opensim
 [ -d "$ref" ] || skip "no ../shared/reference/opensim"
@@ -41,4 +45,27 @@ for f in Arnold2010_pelvisFixed gait2392_thelen2003muscle Rajagopal2016; do
 	pk=$(paste a.txt b.txt | awk '{ d = $2 - $1; if (NR == 1 || d > m) m = d } END { print m + 0 }')
 	awk -v v="$pk" 'BEGIN { exit !(v > 20 && v < 120) }' || die "$f: free pelvis, FES flexed the right hip by $pk deg, want 20..120"
 	pass "$f: free pelvis: drop $drop m in 1 s, FES h vs h/4 $d deg, right hip +$pk deg"
+done
+
+# the rigid tendon, from the file's own numbers
+osim=$ref/Rajagopal2016.osim
+par() { awk -v m="$1" -v t="$2" 'index($0, "<Millard2012EquilibriumMuscle name=\"" m "\"") { on = 1 }
+	on && index($0, "<" t ">") { s = $0; sub(".*<" t ">[ ]*", "", s); sub("[ ]*</" t ">.*", "", s); print s; exit }
+	on && /<\/Millard2012EquilibriumMuscle>/ { exit }' "$osim"; }
+mkmodel -i "$osim" -o m.msk 2> err.txt || die "Rajagopal: $(cat err.txt)"
+fesgen -m ./m.msk -g iliacus_r,psoas_r,addbrev_r -t 1 -S > fes.tsv 2> err.txt || die "fesgen: $(cat err.txt)"
+simulate -z -F -K $trunk -m ./m.msk -d 0.01 -s time,addbrev_r.,soleus_r. fes.tsv > r.tsv 2> err.txt || die "Rajagopal FES: $(tail -1 err.txt)"
+for mu in addbrev_r soleus_r; do
+	[ "$(par $mu ignore_tendon_compliance)" = $([ $mu = addbrev_r ] && echo true || echo false) ] || die "$mu: unexpected ignore_tendon_compliance in the file"
+	lo=$(par $mu optimal_fiber_length); ts=$(par $mu tendon_slack_length); al=$(par $mu pennation_angle_at_optimal)
+	col r.tsv $mu.fibre_length > a.txt; col r.tsv $mu.mtu_length > b.txt
+	d=$(paste a.txt b.txt | awk -v lo="$lo" -v ts="$ts" -v al="$al" '{ p = $2 / 100 - ts; h = lo * sin(al); e = $1 / 100 - sqrt(p * p + h * h); if (e < 0) e = -e; if (e > m) m = e } END { print m + 0 }')
+	n=$(grep -vc '^#' r.tsv)
+	if [ $mu = addbrev_r ]; then
+		awk -v d="$d" 'BEGIN { exit !(d < 1e-9) }' || die "addbrev_r: fibre length off the rigid-tendon geometry by $d m"
+		pass "Rajagopal addbrev_r (rigid tendon): fibre length = sqrt((lmt - lts)^2 + h^2) within $d m over $n rows"
+	else
+		awk -v d="$d" 'BEGIN { exit !(d > 1e-4) }' || die "soleus_r: fibre length on the rigid geometry ($d m): its tendon is elastic"
+		pass "Rajagopal soleus_r (elastic tendon): fibre length differs from the rigid geometry by up to $d m"
+	fi
 done

@@ -295,6 +295,39 @@ static void equilibrium(void)
 	}
 }
 
+/* Millard2012EquilibriumMuscle with ignore_tendon_compliance (rigid_tendon):
+ * the fibre takes all of the MTU length beyond the slack tendon,
+ * lm = sqrt((lmt - lts)^2 + h^2), h = lopt sin(alpha0), and the force
+ * along the tendon is (a F^L F^V(v) + F^PE + d v) cos(alpha) with the
+ * fibre velocity v = vmt cos(alpha) / (vmax lopt): computed here from the
+ * geometry; msk_mtu_equilibrium (no tendon to balance) and msk_mtu_rigid
+ * at a lengthening speed must give it.  The same muscle elastic gives a
+ * different fibre length (the tendon stretches). */
+static void rigid_millard(void)
+{
+	msk_muscle mu = mk(MSK_CURVES_MILLARD), el;
+	double worst = 0, lmdiff = 1;
+	int bad = 0;
+	msk_mtu_curves_prepare(&mu.cv);
+	el = mu;
+	mu.rigid_tendon = 1;
+	for (int k = 0; k < 5; k++) {
+		double lmt = 0.28 + 0.01 * k, a = 0.2 * k, vmt = 0.05 * (k - 2);
+		double h = mu.lopt * sin(mu.alpha0), p = lmt - mu.lts, lm = sqrt(p * p + h * h), ca = p / lm;
+		double ln = lm / mu.lopt, vn = vmt * ca / (mu.vmax * mu.lopt);
+		double fm = a * msk_mtu_curve_fl(&mu, ln, NULL) * msk_mtu_curve_fv(&mu, vn, NULL) + msk_mtu_curve_fpe(&mu, ln, NULL) + mu.damping * vn;
+		msk_mtu_out o, r, e;
+		if (msk_mtu_equilibrium(&mu, lmt, a, &o) || msk_mtu_rigid(&mu, lmt, vmt, a, &r) || msk_mtu_equilibrium(&el, lmt, a, &e)) { bad++; continue; }
+		double fm0 = a * msk_mtu_curve_fl(&mu, ln, NULL) * msk_mtu_curve_fv(&mu, 0, NULL) + msk_mtu_curve_fpe(&mu, ln, NULL);
+		worst = fmax(worst, fabs(o.lm - lm) / mu.lopt);
+		worst = fmax(worst, fabs(o.ft / mu.f0 - fm0 * ca));
+		worst = fmax(worst, fabs(r.ft / mu.f0 - fmax(0, fm * ca)));
+		if (a > 0) lmdiff = fmin(lmdiff, fabs(e.lm - lm) / mu.lopt);   /* a = 0 here: slack, the same */
+	}
+	ok(!bad && worst < 1e-12, "millard, rigid tendon: fibre length sqrt((lmt - lts)^2 + h^2) and force (a F^L F^V + F^PE + d v) cos(alpha) at 5 states (worst %.2g)", worst);
+	ok(lmdiff > 1e-4, "millard, elastic tendon: fibre length differs from the rigid one when active (at least %.3g lopt)", lmdiff);
+}
+
 int main(void)
 {
 	thelen();
@@ -303,5 +336,6 @@ int main(void)
 	schutte();
 	rules();
 	equilibrium();
+	rigid_millard();
 	return tap_done();
 }
