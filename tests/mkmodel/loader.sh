@@ -83,3 +83,15 @@ rm -rf m; cp -R "$tab" m
 awk -F'\t' -v OFS='\t' '/^#/ { print; next } !done { $2 = "1.5"; done = 1 } { print }' "$tab/fibres.tsv" > m/fibres.tsv
 l=$(grep -n '	1.5	' m/fibres.tsv | head -1 | cut -d: -f1)
 expect_fail 1 "m/fibres.tsv:$l:2: muscle .*: slow_frac 1.5 must be in \[0, 1\]" mkmodel -c m
+# a muscle's 'tendon' record (rigid tendon: an imported Millard muscle's
+# ignore_tendon_compliance): only 'rigid', once, for a known muscle; a
+# rigid one reads back as written
+n=$(($(grep -n '^end' "$src" | tail -1 | cut -d: -f1) - 1))   # before the closing 'end'
+tendon() { head -n $n "$src" > x.msk; printf '%s\n' "$@" >> x.msk; tail -n +$((n + 1)) "$src" >> x.msk; }
+tendon "tendon addbrev_r soft";  expect_fail 1 "x.msk:$((n + 1)): .*tendon kind must be 'rigid'" mkmodel -c ./x.msk
+tendon "tendon nosuch_r rigid";  expect_fail 1 "x.msk:$((n + 1)): " mkmodel -c ./x.msk
+tendon "tendon addbrev_r rigid" "tendon addbrev_r rigid"
+expect_fail 1 "x.msk:$((n + 2)): .*duplicate 'tendon' record" mkmodel -c ./x.msk
+tendon "tendon addbrev_r rigid"; mkmodel -q -o y.msk ./x.msk 2> err.txt || die "rigid tendon record refused: $(cat err.txt)"
+grep -q '^tendon addbrev_r rigid$' y.msk || die "the rigid tendon is not written back"
+pass "tendon records: bad kind, unknown muscle, duplicate refused at file:line; a rigid one reads back"
