@@ -813,6 +813,50 @@ static double dg_fv_inv(double y, double *d)
 
 /* ---- the dispatch: the curve a muscle carries */
 
+/* Schutte 1993's force-velocity law, as OpenSim's Schutte1993Muscle_Deprecated
+ * computes it (calcFiberVelocity, Raasch and Schutte's inverse with damping
+ * d; the class's force_velocity_curve property is not used there): the
+ * fibre velocity v (lopt per time_scale, so vmax = 1 / time_scale) solves
+ *   shortening  d v^2 - v (F + kv (A + d)) + kv (F - A) = 0,  F <  A,
+ *   lengthening d v^2 - v (F - fmax A - d q) - q (F - A) = 0, F >= A,
+ * for the velocity-dependent force F = F^T / cos(alpha) - F^PE and A = a F^L,
+ * kv = 0.15, slope_k = 0.13, fmax = 1.4, q = slope_k kv / (1 + kv).  Solved
+ * for F, both are F = A F^V(v) + d v with
+ *   F^V(v) = (1 + v) / (1 - v / kv)        v <= 0  (Hill, Af = kv)
+ *   F^V(v) = (q + fmax v) / (q + v)        v >= 0
+ * which is msk's balance (msk_mtu_balance) with this F^V: increasing on the
+ * whole line (slopes 1 + 1/kv = 7.67 and (fmax - 1)/q = 23.6 at v = 0, a
+ * kink there, as in the original).  The inverse is closed form.  As in
+ * OpenSim, F is clamped at 0 (a slack tendon with a stretched fibre
+ * shortens as if F = 0): msk_mtu_deriv and msk_mtu_balance (at vn != 0;
+ * the statics are OpenSim's, unclamped). */
+#define SCH_KV 0.15
+#define SCH_SLOPE 0.13
+#define SCH_FMAX 1.4
+#define SCH_Q (SCH_SLOPE * SCH_KV / (1.0 + SCH_KV))
+static double sch_fv(double v, double *d)
+{
+	if (v <= 0.0) {
+		double den = 1.0 - v / SCH_KV;
+		if (d) *d = (1.0 + 1.0 / SCH_KV) / (den * den);
+		return (1.0 + v) / den;
+	}
+	if (d) *d = SCH_Q * (SCH_FMAX - 1.0) / ((SCH_Q + v) * (SCH_Q + v));
+	return (SCH_Q + SCH_FMAX * v) / (SCH_Q + v);
+}
+static double sch_fv_inv(double y, double *d)
+{
+	double v;
+	if (isnan(y) || y <= -SCH_KV || y >= SCH_FMAX) {   /* never reached: the asymptotes */
+		if (d) *d = NAN;
+		return NAN;
+	}
+	if (y <= 1.0) v = (y - 1.0) / (1.0 + y / SCH_KV);
+	else v = SCH_Q * (y - 1.0) / (SCH_FMAX - y);
+	if (d) { double s; sch_fv(v, &s); *d = 1.0 / s; }
+	return v;
+}
+
 static struct tpar thelen_of(const msk_muscle *mu)
 {
 	const double *p = mu->cv.par;
@@ -862,9 +906,7 @@ double msk_mtu_curve_fv(const msk_muscle *mu, double vm_n, double *d)
 {
 	switch (mu->cv.family) {
 	case MSK_CURVES_THELEN: { struct tpar P = thelen_of(mu); return th_fv(&P, vm_n, d); }
-	case MSK_CURVES_SCHUTTE:
-		if (mu->cv.fv.n) return spline_eval(&mu->cv.fv, vm_n, d);
-		break;
+	case MSK_CURVES_SCHUTTE: return sch_fv(vm_n, d);
 	case MSK_CURVES_MILLARD: return bez_eval(&mu->cv.fv, vm_n, d);
 	case MSK_CURVES_DEGROOTE: return dg_fv(vm_n, d);
 	}
@@ -877,9 +919,7 @@ static double curve_fv_min_slope(const msk_muscle *mu)
 	switch (mu->cv.family) {
 	case MSK_CURVES_PAPER: { struct tpar P = paper_par(); return fmin(fv_slope_short(&P), fv_slope_len(&P)); }
 	case MSK_CURVES_THELEN: { struct tpar P = thelen_of(mu); return fmin(fv_slope_short(&P), fv_slope_len(&P)); }
-	case MSK_CURVES_SCHUTTE:
-		if (!mu->cv.fv.n) { struct tpar P = paper_par(); return fmin(fv_slope_short(&P), fv_slope_len(&P)); }
-		break;
+	case MSK_CURVES_SCHUTTE: return 0.0;   /* flat towards both asymptotes */
 	}
 	return 0.0;
 }
@@ -893,9 +933,7 @@ double msk_mtu_curve_fv_inv(const msk_muscle *mu, double y, double *d)
 	case MSK_CURVES_PAPER: return msk_mtu_fv_inv(y, d);
 	case MSK_CURVES_THELEN: { struct tpar P = thelen_of(mu); return th_fv_inv(&P, y, d); }
 	case MSK_CURVES_DEGROOTE: return dg_fv_inv(y, d);
-	case MSK_CURVES_SCHUTTE:
-		if (!mu->cv.fv.n) return msk_mtu_fv_inv(y, d);
-		break;
+	case MSK_CURVES_SCHUTTE: return sch_fv_inv(y, d);
 	}
 	return fv_inv_numeric(mu, y, d);
 }
@@ -981,6 +1019,17 @@ double msk_mtu_balance(const msk_muscle *mu, double h2, double lmt, double a, do
 	double fv = msk_mtu_curve_fv(mu, vn, &dfv);
 	double dt = -dfte / (mu->lts * c);      /* dF^T/dlm: dp/dlm = 1/cos(alpha) */
 	double dca = h2 / (lm * lm * p);        /* d cos(alpha) / d lm */
+	if (mu->cv.family == MSK_CURVES_SCHUTTE && vn != 0.0 && t / c - fp < 0.0) {
+		/* Schutte's inverse takes max(0, F^T / cos(alpha) - F^PE) as the
+		 * velocity-dependent force (see sch_fv); the statics (vn = 0,
+		 * OpenSim's computeIsometricForce) do not clamp */
+		if (dr_dlm) *dr_dlm = -a * dfl * fv * il;
+		if (dr_dvn) *dr_dvn = -(a * fl * dfv + mu->damping);
+		if (ft) *ft = t;
+		if (dft) *dft = dt;
+		if (ca) *ca = c;
+		return -a * fl * fv - mu->damping * vn;
+	}
 	if (dr_dlm)
 		*dr_dlm = dt / c - t * dca / (c * c) - (dfp + a * dfl * fv) * il;
 	if (dr_dvn)
@@ -1152,7 +1201,9 @@ int msk_mtu_deriv(const msk_muscle *mu, double lmt, double vmt, double a,
 	double ft = msk_mtu_curve_ft(mu, o.tendon_strain, NULL);
 	double fl = msk_mtu_curve_fl(mu, o.lm_n, NULL), fpe = msk_mtu_curve_fpe(mu, lme / mu->lopt, NULL);
 	double v;
-	int rc = fv_solve(mu, a * fl, mu->damping, ft / ca - fpe, &v);
+	double r = ft / ca - fpe;
+	if (mu->cv.family == MSK_CURVES_SCHUTTE && r < 0.0) r = 0.0;  /* Schutte's clamp (sch_fv) */
+	int rc = fv_solve(mu, a * fl, mu->damping, r, &v);
 	if (rc)
 		return rc;
 	if (lm <= lmin && v < 0.0) {

@@ -1587,6 +1587,8 @@ static int read_muscle(ctx *c, xmlNode *n)
 		return fail(c, n, MSK_EPARSE, "muscle '%s': negative force or length", mu.name);
 	if (!strcmp(mu.base, "patlig") || mu.f0 <= 1) mu.placeholder = 1;
 	if ((rc = read_curves(c, n, mu.name, &mu.cv, &also))) return rc;
+	/* Schutte 1993: velocities in optimal fibre lengths per time_scale */
+	if (mu.cv.family == MSK_CURVES_SCHUTTE && ts > 0) mu.vmax = 1.0 / ts;
 	/* Millard2012EquilibriumMuscle: a rigid tendon when the file says so */
 	if (mu.cv.family == MSK_CURVES_MILLARD && (rc = kid_bool(c, n, "ignore_tendon_compliance", &mu.rigid_tendon)) < 0) return rc;
 	{

@@ -232,7 +232,47 @@ static void schutte(void)
 		if (msk_mtu_curve_ft(&mu, m, NULL) < 1) lo = m; else hi = m;
 	}
 	ok(lo > 0.030 && lo < 0.034, "Schutte tendon reaches F0 at %.4f strain (Zajac's 3.3 %% +- 10 %%)", lo);
-	near(msk_mtu_curve_fv(&mu, -0.5, NULL), msk_mtu_fv(-0.5, NULL), 0, "Schutte without a force-velocity curve: the paper's F^V");
+	/* Schutte's force-velocity law with damping: OpenSim's
+	 * Schutte1993Muscle_Deprecated::calcFiberVelocity gives the normalised
+	 * fibre velocity as a root of a quadratic in the velocity-dependent
+	 * force F = max(0, F^T / cos(alpha) - F^PE), A = a F^L (kv = 0.15,
+	 * slope_k = 0.13, fmax = 1.4), and the fibre speed is that times
+	 * lopt / time_scale (here vmax = 1 / time_scale = 10).  Re-derived here
+	 * at states around the equilibrium (shortening and lengthening) and
+	 * compared with msk_mtu_deriv's fibre speed. */
+	{
+		double d = mu.damping = 0.05, kv = 0.15, sk = 0.13, fmx = 1.4, worst = 0, vmin = 0, vmaxs = 0, rbal = 0;
+		int bad = 0;
+		for (int k = 0; k < 12; k++) {
+			double a = 0.1 + 0.08 * k, lmt = 0.29, lm = 0.085 + 0.003 * k, dlm, b, cc, v;
+			double h = mu.lopt * sin(mu.alpha0), ca = sqrt(lm * lm - h * h) / lm, lt = lmt - lm * ca;
+			double ft = msk_mtu_curve_ft(&mu, (lt - mu.lts) / mu.lts, NULL), fpe = msk_mtu_curve_fpe(&mu, lm / mu.lopt, NULL);
+			double A = a * msk_mtu_curve_fl(&mu, lm / mu.lopt, NULL), F = ft / ca - fpe;
+			if (F < 0) F = 0;
+			if (F < A) {
+				cc = kv * (F - A) / d;
+				b = -kv * (F / kv + A + d) / d;
+				v = (-b - sqrt(b * b - 4 * cc)) / 2.0;
+			} else {
+				cc = -(sk * kv / (d * (kv + 1))) * (F - A);
+				b = -(F / d - fmx * A / d - sk * kv / (kv + 1));
+				v = (-b + sqrt(b * b - 4 * cc)) / 2.0;
+			}
+			if (msk_mtu_deriv(&mu, lmt, 0, a, lm, &dlm, NULL)) { bad++; continue; }
+			worst = fmax(worst, fabs(dlm - v * mu.lopt / 0.1));
+			/* the simulation's implicit step solves msk_mtu_balance = 0 */
+			rbal = fmax(rbal, fabs(msk_mtu_balance(&mu, h * h, lmt, a, lm, v, NULL, NULL, NULL, NULL, NULL)));
+			vmin = fmin(vmin, v); vmaxs = fmax(vmaxs, v);
+		}
+		ok(!bad && worst < 1e-9 && vmin < -0.05 && vmaxs > 0.005,
+		   "Schutte force-velocity with damping: msk_mtu_deriv's fibre speed = OpenSim's quadratic-root inverse x lopt/time_scale at 12 states (v %.3f..%.3f, worst %.2g m/s)", vmin, vmaxs, worst);
+		ok(rbal < 1e-12, "Schutte: the force balance msk_mtu_balance is 0 at those velocities (%.2g F0; slack tendon, stretched fibre included)", rbal);
+		near(msk_mtu_curve_fv(&mu, 0, NULL), 1, 1e-15, "Schutte F^V(0) = 1");
+		ok(fabs(msk_mtu_curve_fv(&mu, 50, NULL) - 1.4) < 1e-3 && fabs(msk_mtu_curve_fv(&mu, -1, NULL)) < 1e-15, "Schutte F^V: 0 at v = -1, 1.4 lengthening fast");
+		double y = 0.7, vi = msk_mtu_curve_fv_inv(&mu, y, NULL), y2 = 1.3, vi2 = msk_mtu_curve_fv_inv(&mu, y2, NULL);
+		ok(fabs(msk_mtu_curve_fv(&mu, vi, NULL) - y) < 1e-14 && fabs(msk_mtu_curve_fv(&mu, vi2, NULL) - y2) < 1e-14, "Schutte F^V inverse (closed form) on both sides");
+		mu.damping = 0.1;
+	}
 	/* a non-monotonic knot is refused */
 	char msg[300];
 	mu.cv.fpe.x[5] = mu.cv.fpe.x[4];
