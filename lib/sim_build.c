@@ -143,6 +143,8 @@ static int classify(msk_sim *s, msk_err *err)
 		}
 		if (jt->parent == 0 && nr == 6)
 			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: 6 free coordinates from ground: supported as the free root only when each axis is an identity (or negated) function of its own coordinate, three rotations about independent axes, three translations along independent directions", jt->name);
+		if (jt->parent == 0 && nr > 1 && nr < 6)
+			return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: %d free coordinates from ground: not supported (a free root needs all six, or lock them all)", jt->name, nr);
 		return msk_err_set(err, MSK_EUNSUP, "", 0, 0, "joint %s: %d free coordinates: not supported", jt->name, nr);
 	}
 	return 0;

@@ -69,3 +69,12 @@ for mu in addbrev_r soleus_r; do
 		pass "Rajagopal soleus_r (elastic tendon): fibre length differs from the rigid geometry by up to $d m"
 	fi
 done
+# what the free root cannot take: some of its six coordinates locked, and a
+# pose at the chart's gimbal lock (pelvis_list 90 deg: tilt and rotation
+# turn about one axis) -- exit 1 with the joint named, no NaN row
+mkmodel -i "$ref/gait2392_thelen2003muscle.osim" -o g.msk 2> err.txt || die "gait2392: $(cat err.txt)"
+expect_fail 1 "joint ground_pelvis: 5 free coordinates from ground: not supported (a free root needs all six, or lock them all)" \
+	simulate -q -z -F -K pelvis_list -m ./g.msk -t 0.05 none.tsv
+expect_fail 1 "joint ground_pelvis: the free root's coordinates do not follow its pose (singular chart" \
+	simulate -q -z -F -K $trunk -p pelvis_list=90 -m ./g.msk -t 0.05 none.tsv
+! grep -qi nan out.txt || die "NaN row written at the gimbal lock"
