@@ -71,6 +71,7 @@ static void wcurves(FILE *fp, const msk_muscle *u)
 	const msk_curve *k[4] = { &u->cv.fl, &u->cv.fpe, &u->cv.ft, &u->cv.fv };
 	int i, j, n = msk_mtu_curves_npar(u->cv.family);
 	if (u->rigid_tendon) fprintf(fp, "tendon %s rigid\n", u->name);
+	if (u->vmax0 > 0) { fprintf(fp, "vmax0 %s", u->name); wnum(fp, u->vmax0); fputc('\n', fp); }
 	if (u->cv.family <= 0) return;
 	fprintf(fp, "curves %s %s %d", u->name, msk_mtu_curves_name(u->cv.family), n);
 	for (i = 0; i < n; i++) wnum(fp, u->cv.par[i]);
@@ -669,6 +670,13 @@ int msk_model_read(FILE *fp, const char *fname, msk_model **out, msk_err *err)
 			if ((rc = nums(&r, u->cv.par, n))) break;
 			if (grow_lines(&uline, &nul, mi)) { rc = MSK_ENOMEM; break; }
 			uline[mi] = r.line;
+		} else if (!strcmp(rec, "vmax0")) {
+			int mi;
+			double v;
+			if ((rc = ref(&r, m, 4, "vmax0", &mi)) || (rc = num(&r, &v))) break;
+			if (!(v > 0 && v <= m->mus[mi].vmax)) { rc = bad(&r, "vmax0 must be in (0, the muscle's vmax]"); break; }
+			if (m->mus[mi].vmax0 > 0) { rc = bad(&r, "duplicate 'vmax0' record"); break; }
+			m->mus[mi].vmax0 = v;
 		} else if (!strcmp(rec, "tendon")) {
 			char kn[16];
 			int mi;

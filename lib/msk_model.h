@@ -180,6 +180,10 @@ typedef struct msk_muscle {
 	int rigid_tendon;       /* 1: rigid tendon, no fibre state (an imported
 	                         * Millard2012EquilibriumMuscle's ignore_tendon_compliance):
 	                         * msk_mtu_equilibrium and the simulation use msk_mtu_rigid */
+	double vmax0;           /* Thelen curves: maximum shortening velocity at low
+	                         * activation, lopt/s (an OpenSim 2.x Thelen2003Muscle's
+	                         * Vmax0: that class's force-velocity law, lib/muscle.c);
+	                         * 0: none */
 } msk_muscle;
 
 /* ---- ligaments (Blankevoort 1991, eq. 4-5) ---- */

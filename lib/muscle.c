@@ -857,6 +857,80 @@ static double sch_fv_inv(double y, double *d)
 	return v;
 }
 
+/* The OpenSim 2.x Thelen2003Muscle (a file with Vmax0; mu->vmax0 > 0, family
+ * THELEN): its force-velocity law, computeActuation and calcFiberVelocity.
+ * The fibre speed is u Vmax(a) lopt with Vmax(a) = Vmax0 + a (Vmax - Vmax0)
+ * (a < 1), and u the inverse of Thelen 2003's hyperbola with the damping
+ * d (mu->damping) in its denominators, for the velocity-dependent force
+ * F = F^T / cos(alpha) - F^PE and A = max(a, 1e-6) F^L:
+ *   F < 0            linear: u = u0 + F / b (OpenSim's secant at F = 0, 1e-6)
+ *   0 <= F < A       u = (F - A) / (A + F / Af + d)
+ *   A <= F < .95 A Flen   u = (F - A) / (c (A Flen - F) + d),
+ *                    c = (2 + 2 / Af) / (Flen - 1) (twice the shortening slope)
+ *   beyond           linear (OpenSim's secant at .95 A Flen)
+ * th2_u is that inverse; th2_force its closed-form inverse F(u), the
+ * velocity-dependent force the balance (msk_mtu_balance) uses in place of
+ * a F^L F^V(vn) + d vn, with vn = u Vmax(a) / Vmax. */
+static int th2(const msk_muscle *mu) { return mu->cv.family == MSK_CURVES_THELEN && mu->vmax0 > 0.0; }
+static double th2_scale(const msk_muscle *mu, double a)
+{
+	return a < 1.0 ? (mu->vmax0 + a * (mu->vmax - mu->vmax0)) / mu->vmax : 1.0;
+}
+static double th2_u(const msk_muscle *mu, double A, double F)
+{
+	double af = mu->cv.par[4], fl = mu->cv.par[5], d = mu->damping, e = 1e-6;
+	if (F < A) {
+		if (F < 0) {
+			double u0 = -A / (A + d), u1 = (e - A) / (A + e / af + d);
+			return u0 + F / (e / (u1 - u0));
+		}
+		return (F - A) / (A + F / af + d);
+	}
+	double c = (2.0 + 2.0 / af) / (fl - 1.0);
+	if (F < 0.95 * A * fl) return (F - A) / (c * (A * fl - F) + d);
+	double F0 = 0.95 * A * fl, F1 = (0.95 + e) * A * fl;
+	double u0 = (F0 - A) / (c * (A * fl - F0) + d), u1 = (F1 - A) / (c * (A * fl - F1) + d);
+	return u0 + (u1 - u0) / (F1 - F0) * (F - F0);
+}
+static double th2_F(const msk_muscle *mu, double A, double u, double *dFdu)
+{
+	double af = mu->cv.par[4], fl = mu->cv.par[5], d = mu->damping, e = 1e-6;
+	double c = (2.0 + 2.0 / af) / (fl - 1.0);
+	double us0 = -A / (A + d), us1 = (e - A) / (A + e / af + d);
+	double F0 = 0.95 * A * fl, F1 = (0.95 + e) * A * fl;
+	double ul0 = (F0 - A) / (c * (A * fl - F0) + d), ul1 = (F1 - A) / (c * (A * fl - F1) + d);
+	double q;
+	if (u < us0) { if (dFdu) *dFdu = e / (us1 - us0); return (u - us0) * e / (us1 - us0); }
+	if (u <= 0.0) {
+		q = 1.0 - u / af;
+		if (dFdu) *dFdu = ((A + d) * q + (A * (1.0 + u) + d * u) / af) / (q * q);
+		return (A * (1.0 + u) + d * u) / q;
+	}
+	if (u <= ul0) {
+		q = 1.0 + c * u;
+		if (dFdu) *dFdu = ((c * A * fl + d) * q - c * (A + (c * A * fl + d) * u)) / (q * q);
+		return (A + (c * A * fl + d) * u) / q;
+	}
+	if (dFdu) *dFdu = (F1 - F0) / (ul1 - ul0);
+	return F0 + (u - ul0) * (F1 - F0) / (ul1 - ul0);
+}
+/* the velocity-dependent fibre force (normalised) at vn: a F^L F^V(vn) + d vn,
+ * or the 2.x Thelen law; derivatives in vn and in F^L (may be NULL) */
+static double vel_force(const msk_muscle *mu, double a, double fl, double vn, double *dvn, double *dfl)
+{
+	if (th2(mu)) {
+		double k = th2_scale(mu, a), ae = a < 1e-6 ? 1e-6 : a, du, h = 1e-7 * fmax(1.0, ae * fl);
+		double F = th2_F(mu, ae * fl, vn / k, &du);
+		if (dvn) *dvn = du / k;
+		if (dfl) *dfl = ae * (th2_F(mu, ae * fl + h, vn / k, NULL) - th2_F(mu, ae * fl - h, vn / k, NULL)) / (2 * h);
+		return F;
+	}
+	double dfv, fv = msk_mtu_curve_fv(mu, vn, &dfv);
+	if (dvn) *dvn = a * fl * dfv + mu->damping;
+	if (dfl) *dfl = a * fv;
+	return a * fl * fv + mu->damping * vn;
+}
+
 static struct tpar thelen_of(const msk_muscle *mu)
 {
 	const double *p = mu->cv.par;
@@ -1029,6 +1103,15 @@ double msk_mtu_balance(const msk_muscle *mu, double h2, double lmt, double a, do
 		if (dft) *dft = dt;
 		if (ca) *ca = c;
 		return -a * fl * fv - mu->damping * vn;
+	}
+	if (th2(mu)) {
+		double gv, gl, g = vel_force(mu, a, fl, vn, &gv, &gl);
+		if (dr_dlm) *dr_dlm = dt / c - t * dca / (c * c) - (dfp + gl * dfl) * il;
+		if (dr_dvn) *dr_dvn = -gv;
+		if (ft) *ft = t;
+		if (dft) *dft = dt;
+		if (ca) *ca = c;
+		return t / c - fp - g;
 	}
 	if (dr_dlm)
 		*dr_dlm = dt / c - t * dca / (c * c) - (dfp + a * dfl * fv) * il;
@@ -1203,7 +1286,9 @@ int msk_mtu_deriv(const msk_muscle *mu, double lmt, double vmt, double a,
 	double v;
 	double r = ft / ca - fpe;
 	if (mu->cv.family == MSK_CURVES_SCHUTTE && r < 0.0) r = 0.0;  /* Schutte's clamp (sch_fv) */
-	int rc = fv_solve(mu, a * fl, mu->damping, r, &v);
+	int rc = 0;
+	if (th2(mu)) v = th2_u(mu, (a < 1e-6 ? 1e-6 : a) * fl, r) * th2_scale(mu, a);   /* closed form */
+	else rc = fv_solve(mu, a * fl, mu->damping, r, &v);
 	if (rc)
 		return rc;
 	if (lm <= lmin && v < 0.0) {
@@ -1220,6 +1305,11 @@ int msk_mtu_deriv(const msk_muscle *mu, double lmt, double vmt, double a,
 	o.fact = a * fl * o.fv * mu->f0;
 	o.fpas = fpe * mu->f0;
 	o.fdamp = mu->damping * v * mu->f0;
+	if (th2(mu)) {   /* its damping is inside the law: fact is the whole velocity-dependent force */
+		o.fact = vel_force(mu, a, fl, v, NULL, NULL) * mu->f0;
+		o.fv = a * fl > 0.0 ? o.fact / (a * fl * mu->f0) : 1.0;
+		o.fdamp = 0.0;
+	}
 	o.fm = o.fact + o.fpas + o.fdamp;
 	o.resid = fabs(o.ft - o.fm * ca);
 	o.slack = ft == 0.0;
@@ -1255,6 +1345,10 @@ int msk_mtu_rigid(const msk_muscle *mu, double lmt, double vmt, double a, msk_mt
 	out->fact = a * out->fl * out->fv * mu->f0;
 	out->fpas = msk_mtu_curve_fpe(mu, out->lm_n, NULL) * mu->f0;
 	out->fdamp = mu->damping * out->vm_n * mu->f0;
+	if (th2(mu)) {   /* as msk_mtu_deriv */
+		out->fact = vel_force(mu, a, out->fl, out->vm_n, NULL, NULL) * mu->f0;
+		out->fdamp = 0.0;
+	}
 	out->fm = out->fact + out->fpas + out->fdamp;
 	out->ft = out->fm * ca > 0.0 ? out->fm * ca : 0.0;
 	out->slack = out->ft == 0.0;

@@ -1490,7 +1490,7 @@ static void muscle_unmapped(ctx *c, xmlNode *n, const char *const *also)
 static int read_curves(ctx *c, xmlNode *n, const char *who, msk_mcurves *cv, const char *const **used)
 {
 	static const char *thelen[] = { "KshapeActive", "KshapePassive", "FmaxMuscleStrain",
-		"FmaxTendonStrain", "Af", "Flen", NULL };
+		"FmaxTendonStrain", "Af", "Flen", "Vmax0", NULL };
 	static const char *schutte[] = { "active_force_length_curve", "passive_force_length_curve",
 		"tendon_force_length_curve", "force_velocity_curve", NULL };
 	static const char *millard[] = { "ActiveForceLengthCurve", "ForceVelocityCurve",
@@ -1589,6 +1589,10 @@ static int read_muscle(ctx *c, xmlNode *n)
 	if ((rc = read_curves(c, n, mu.name, &mu.cv, &also))) return rc;
 	/* Schutte 1993: velocities in optimal fibre lengths per time_scale */
 	if (mu.cv.family == MSK_CURVES_SCHUTTE && ts > 0) mu.vmax = 1.0 / ts;
+	/* OpenSim 2.x Thelen2003Muscle: its activation-scaled Vmax (lib/muscle.c, th2) */
+	if (mu.cv.family == MSK_CURVES_THELEN && (rc = kid_num(c, n, "Vmax0", &mu.vmax0)) < 0) return rc;
+	if (mu.cv.family == MSK_CURVES_THELEN && !(mu.vmax0 >= 0 && mu.vmax0 <= mu.vmax))
+		return fail(c, kid(n, "Vmax0"), MSK_EPARSE, "muscle '%s': Vmax0 %g must be in [0, Vmax = %g]", mu.name, mu.vmax0, mu.vmax);
 	/* Millard2012EquilibriumMuscle: a rigid tendon when the file says so */
 	if (mu.cv.family == MSK_CURVES_MILLARD && (rc = kid_bool(c, n, "ignore_tendon_compliance", &mu.rigid_tendon)) < 0) return rc;
 	{
@@ -1604,6 +1608,11 @@ static int read_muscle(ctx *c, xmlNode *n)
 		if (!rc) mu.recruit = v != 0 ? MSK_RECRUIT_FES : MSK_RECRUIT_NATURAL;
 		if ((rc = msk_attr(c, n, "placeholder", &v)) < 0) return rc;
 		if (!rc) mu.placeholder = v != 0;
+		if ((rc = msk_attr(c, n, "vmax0", &mu.vmax0)) < 0) return rc;
+		if ((rc = msk_attr(c, n, "rigid_tendon", &v)) < 0) return rc;
+		if (!rc) mu.rigid_tendon = v != 0;
+		if (!(mu.vmax0 >= 0 && mu.vmax0 <= mu.vmax))
+			return fail(c, n, MSK_EPARSE, "muscle '%s': msk:vmax0 %g must be in [0, Vmax = %g]", mu.name, mu.vmax0, mu.vmax);
 	}
 	if ((rc = read_path(c, n, mu.name, &mu.p0, &mu.np, &mu.w0, &mu.nw))) return rc;
 	if ((rc = msk_model_add_muscle(c->m, &mu)) < 0) return fail(c, n, rc, "out of memory");

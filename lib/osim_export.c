@@ -666,6 +666,8 @@ static void msk_attrs_muscle(wctx *c, const msk_muscle *u)
 	msk_attr(c, "mass", u->mass);
 	msk_attr(c, "pcsa", u->pcsa);
 	msk_attr(c, "placeholder", u->placeholder);
+	if (u->vmax0 > 0) msk_attr(c, "vmax0", u->vmax0);
+	if (u->rigid_tendon) msk_attr(c, "rigid_tendon", 1);
 }
 
 static void muscle(wctx *c, const msk_muscle *u)
@@ -773,6 +775,11 @@ static void forces(wctx *c)
 		for (k = 0; k < MSK_CURVES_N; k++)
 			if (fam[k] && nf[k])
 				report(c, "%d muscles' own %s (written as Thelen2003Muscle with the paper law's constants)", nf[k], fam[k]);
+		/* what OpenSim 4's Thelen2003Muscle has no property for */
+		for (k = 0, i = 0; i < m->nmus; i++) k += m->mus[i].vmax0 > 0;
+		if (k) report(c, "%d muscles' OpenSim 2.x Vmax0 (their force-velocity law; OpenSim 4's Thelen2003Muscle scales Vmax by 0.25 + 0.75 a; kept as msk:vmax0, which OpenSim ignores)", k);
+		for (k = 0, i = 0; i < m->nmus; i++) k += m->mus[i].rigid_tendon;
+		if (k) report(c, "%d muscles' rigid tendons (ignore_tendon_compliance; written elastic, kept as msk:rigid_tendon, which OpenSim ignores)", k);
 	}
 	for (i = 0; i < m->nlig; i++) ligament(c, &m->lig[i]);
 	contact_forces(c);

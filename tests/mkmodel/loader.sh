@@ -95,3 +95,8 @@ expect_fail 1 "x.msk:$((n + 2)): .*duplicate 'tendon' record" mkmodel -c ./x.msk
 tendon "tendon addbrev_r rigid"; mkmodel -q -o y.msk ./x.msk 2> err.txt || die "rigid tendon record refused: $(cat err.txt)"
 grep -q '^tendon addbrev_r rigid$' y.msk || die "the rigid tendon is not written back"
 pass "tendon records: bad kind, unknown muscle, duplicate refused at file:line; a rigid one reads back"
+tendon "vmax0 addbrev_r 50";  expect_fail 1 "x.msk:$((n + 1)): .*vmax0 must be in (0, the muscle's vmax\]" mkmodel -c ./x.msk
+tendon "vmax0 addbrev_r 5" "vmax0 addbrev_r 5"; expect_fail 1 "x.msk:$((n + 2)): .*duplicate 'vmax0' record" mkmodel -c ./x.msk
+tendon "vmax0 addbrev_r 5"; mkmodel -q -o y.msk ./x.msk 2> err.txt || die "vmax0 record refused: $(cat err.txt)"
+grep -q '^vmax0 addbrev_r 5$' y.msk || die "vmax0 not written back"
+pass "vmax0 records: out of range and duplicate refused at file:line; one reads back"

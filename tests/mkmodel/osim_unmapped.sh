@@ -50,7 +50,7 @@ want: $2"
 	pass "$1: $(echo "$2" | tr ',' '\n' | grep -c .) kinds listed"
 }
 S=Schutte1993Muscle T=Thelen2003Muscle M=Millard2012EquilibriumMuscle
-check Arnold2010_pelvisFixed.osim "6 $T/Vmax0"
+check Arnold2010_pelvisFixed.osim ""
 check Rajagopal2016.osim "17 CoordinateActuator"
 check gait2392_thelen2003muscle.osim ""
 # and each muscle carries its class's curves in the model written
@@ -59,6 +59,8 @@ n=$(grep -c '^curves [^ ]* schutte ' arnold.msk); [ "$n" = 90 ] || die "arnold: 
 n=$(grep -c '^curve [^ ]* f[lpt]e* ' arnold.msk); [ "$n" = 270 ] || die "arnold: $n Schutte splines, want 270 (fl, fpe, ft)"
 n=$(grep -c '^curves [^ ]* thelen ' arnold.msk); [ "$n" = 6 ] || die "arnold: $n Thelen sets, want 6"
 pass "Arnold: 90 Schutte muscles x 3 splines, 6 Thelen muscles in the .msk"
+n=$(grep -c '^vmax0 [^ ]* 5$' arnold.msk); [ "$n" = 6 ] || die "arnold: $n vmax0 records (the file's Vmax0 = 5 on its 6 Thelen2003Muscles), want 6"
+pass "Arnold: the 6 Thelen2003Muscles' Vmax0 = 5 lopt/s in the .msk"
 # Rajagopal's ignore_tendon_compliance: a rigid tendon on exactly the muscles the file says true
 mkmodel -i "$ref/Rajagopal2016.osim" -o raj.msk 2> err.txt || die "rajagopal: $(cat err.txt)"
 want=$(grep -c '<ignore_tendon_compliance>true' "$ref/Rajagopal2016.osim")

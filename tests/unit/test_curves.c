@@ -368,6 +368,74 @@ static void rigid_millard(void)
 	ok(lmdiff > 1e-4, "millard, elastic tendon: fibre length differs from the rigid one when active (at least %.3g lopt)", lmdiff);
 }
 
+/* OpenSim 2.x Thelen2003Muscle (Arnold's six trunk muscles: Vmax 10,
+ * Vmax0 5, damping 0.05): computeActuation's fibre speed is
+ * calcFiberVelocity(a, F^L, F) x Vmax(a) lopt, Vmax(a) = Vmax0 + a (Vmax -
+ * Vmax0), F = F^T / cos(alpha) - F^PE; calcFiberVelocity re-derived here
+ * from its four branches (linear below F = 0 and above 0.95 A Flen by its
+ * secants, the hyperbola with the damping in the denominators between) and
+ * compared with msk_mtu_deriv at states that reach all four; then the
+ * balance the simulation's implicit step solves is 0 there. */
+static double os2_thelen_u(double a, double fa_, double Fv, double af, double flen, double d)
+{
+	double eps = 1e-6, Fa, u;
+	if (a < eps) a = eps;
+	Fa = a * fa_;
+	if (Fv < Fa) {
+		if (Fv < 0) {
+			double F0 = 0, b = Fa + F0 / af, fv0 = (F0 - Fa) / (b + d), F1 = eps, fv1;
+			b = Fa + F1 / af; fv1 = (F1 - Fa) / (b + d);
+			b = (F1 - F0) / (fv1 - fv0);
+			u = fv0 + (Fv - F0) / b;
+		} else u = (Fv - Fa) / (Fa + Fv / af + d);
+	} else if (Fv < 0.95 * Fa * flen) {
+		u = (Fv - Fa) / ((2 + 2. / af) * (Fa * flen - Fv) / (flen - 1.) + d);
+	} else {
+		double F0 = .95 * Fa * flen, b = (2 + 2. / af) * (Fa * flen - F0) / (flen - 1.), fv0 = (F0 - Fa) / (b + d);
+		double F1 = (.95 + eps) * Fa * flen, fv1;
+		b = (2 + 2. / af) * (Fa * flen - F1) / (flen - 1.); fv1 = (F1 - Fa) / (b + d);
+		b = (fv1 - fv0) / (F1 - F0);
+		u = fv0 + b * (Fv - F0);
+	}
+	return u;
+}
+static void thelen_os2(void)
+{
+	msk_muscle mu = mk(MSK_CURVES_THELEN);
+	double worst = 0, rbal = 0, h = mu.lopt * sin(mu.alpha0);
+	int bad = 0, reg[4] = { 0, 0, 0, 0 };
+	mu.vmax0 = 5; mu.damping = 0.05;
+	msk_mtu_curves_prepare(&mu.cv);
+	for (int k = 0; k < 50; k++) {
+		double a = 0.05 + 0.09 * (k % 10), lmt = 0.29 + 0.004 * (k / 10), lm = 0.07 + 0.0012 * k, dlm;
+		if (k >= 40) {   /* just shorter than the static equilibrium: lengthening below 0.95 A Flen */
+			msk_mtu_out eq;
+			msk_mtu_equilibrium(&mu, lmt, a, &eq);
+			lm = eq.lm - 2e-5 * (k - 39);
+		}
+		double ca = sqrt(lm * lm - h * h) / lm, lt = lmt - lm * ca;
+		double F = msk_mtu_curve_ft(&mu, (lt - mu.lts) / mu.lts, NULL) / ca - msk_mtu_curve_fpe(&mu, lm / mu.lopt, NULL);
+		double fl = msk_mtu_curve_fl(&mu, lm / mu.lopt, NULL), A = (a < 1e-6 ? 1e-6 : a) * fl;
+		double vmx = (a < 1 ? mu.vmax0 + a * (mu.vmax - mu.vmax0) : mu.vmax) * mu.lopt;
+		double u = os2_thelen_u(a, fl, F, mu.cv.par[4], mu.cv.par[5], mu.damping);
+		reg[F < 0 ? 0 : F < A ? 1 : F < 0.95 * A * mu.cv.par[5] ? 2 : 3]++;
+		if (msk_mtu_deriv(&mu, lmt, 0, a, lm, &dlm, NULL)) { bad++; continue; }
+		worst = fmax(worst, fabs(dlm - u * vmx));
+		rbal = fmax(rbal, fabs(msk_mtu_balance(&mu, h * h, lmt, a, lm, dlm / (mu.vmax * mu.lopt), NULL, NULL, NULL, NULL, NULL)));
+	}
+	ok(!bad && worst < 1e-10 && reg[0] && reg[1] && reg[2] && reg[3],
+	   "Thelen 2.x (Vmax0): msk_mtu_deriv's fibre speed = calcFiberVelocity x (Vmax0 + a (Vmax - Vmax0)) lopt at 50 states, all four branches (%d %d %d %d; worst %.2g m/s)",
+	   reg[0], reg[1], reg[2], reg[3], worst);
+	ok(rbal < 1e-9, "Thelen 2.x: the force balance msk_mtu_balance is 0 at those speeds (%.2g F0)", rbal);
+	/* without Vmax0 the muscle keeps msk's C1 Thelen curve with a fixed vmax */
+	mu.vmax0 = 0;
+	double d1, d2;
+	msk_mtu_deriv(&mu, 0.29, 0, 0.3, 0.085, &d1, NULL);
+	mu.vmax0 = 5;
+	msk_mtu_deriv(&mu, 0.29, 0, 0.3, 0.085, &d2, NULL);
+	ok(fabs(d1 - d2) > 1e-3, "Thelen: Vmax0 changes the fibre speed (%.4f vs %.4f m/s)", d1, d2);
+}
+
 int main(void)
 {
 	thelen();
@@ -377,5 +445,6 @@ int main(void)
 	rules();
 	equilibrium();
 	rigid_millard();
+	thelen_os2();
 	return tap_done();
 }
