@@ -714,6 +714,8 @@ static void msk_attrs_muscle(wctx *c, const msk_muscle *u)
 	msk_attr(c, "tau_deact", u->tau_deact);
 	msk_attr(c, "amin", u->amin);
 	if (u->cv.family == MSK_CURVES_PAPER) msk_attr(c, "paper_law", 1);
+	if (u->vmax0 > 0) msk_attr(c, "vmax0", u->vmax0);
+	if (u->rigid_tendon) msk_attr(c, "rigid_tendon", 1);
 }
 
 /* a Schutte curve (knots x, y) as its SimmSpline */
@@ -779,6 +781,7 @@ static void muscle(wctx *c, const msk_muscle *u)
 		num_el(c, "activation_time_constant", u->tau_act);
 		num_el(c, "deactivation_time_constant", u->tau_deact);
 		num_el(c, "minimum_activation", u->amin);
+		if (u->rigid_tendon) bool_el(c, "ignore_tendon_compliance", 1);
 		for (i = 0; i < 4; i++) {
 			char nm[MSK_NAME + 32];
 			snprintf(nm, sizeof nm, "%s_%s", u->name, el[i]);
@@ -915,7 +918,7 @@ static void forces(wctx *c)
 	for (i = 0; i < m->nmus; i++) muscle(c, &m->mus[i]);
 	{
 		/* what each class does not carry as msk has it */
-		int npaper = 0, nschutte = 0, ndeg = 0;
+		int k, npaper = 0, nschutte = 0, ndeg = 0;
 		for (i = 0; i < m->nmus; i++) {
 			int f = m->mus[i].cv.family;
 			npaper += f == MSK_CURVES_PAPER;
@@ -938,6 +941,11 @@ static void forces(wctx *c)
 		if (ndeg)
 			report(c, "%d muscle%s: DeGrooteFregly2016Muscle has no minimum activation (kept as msk:amin)",
 			       ndeg, ndeg == 1 ? "" : "s");
+		/* what OpenSim 4's Thelen2003Muscle has no property for */
+		for (k = 0, i = 0; i < m->nmus; i++) k += m->mus[i].vmax0 > 0;
+		if (k) report(c, "%d muscles' OpenSim 2.x Vmax0 (their force-velocity law; OpenSim 4's Thelen2003Muscle scales Vmax by 0.25 + 0.75 a; kept as msk:vmax0, which OpenSim ignores)", k);
+		for (k = 0, i = 0; i < m->nmus; i++) k += m->mus[i].rigid_tendon;
+		if (k) report(c, "%d muscles' rigid tendons (ignore_tendon_compliance; written as ignore_tendon_compliance on Millard2012EquilibriumMuscle, elastic in the other classes; kept as msk:rigid_tendon)", k);
 	}
 	for (i = 0; i < m->nlig; i++) ligament(c, &m->lig[i]);
 	contact_forces(c);

@@ -232,7 +232,47 @@ static void schutte(void)
 		if (msk_mtu_curve_ft(&mu, m, NULL) < 1) lo = m; else hi = m;
 	}
 	ok(lo > 0.030 && lo < 0.034, "Schutte tendon reaches F0 at %.4f strain (Zajac's 3.3 %% +- 10 %%)", lo);
-	near(msk_mtu_curve_fv(&mu, -0.5, NULL), msk_mtu_fv(-0.5, NULL), 0, "Schutte without a force-velocity curve: the paper's F^V");
+	/* Schutte's force-velocity law with damping: OpenSim's
+	 * Schutte1993Muscle_Deprecated::calcFiberVelocity gives the normalised
+	 * fibre velocity as a root of a quadratic in the velocity-dependent
+	 * force F = max(0, F^T / cos(alpha) - F^PE), A = a F^L (kv = 0.15,
+	 * slope_k = 0.13, fmax = 1.4), and the fibre speed is that times
+	 * lopt / time_scale (here vmax = 1 / time_scale = 10).  Re-derived here
+	 * at states around the equilibrium (shortening and lengthening) and
+	 * compared with msk_mtu_deriv's fibre speed. */
+	{
+		double d = mu.damping = 0.05, kv = 0.15, sk = 0.13, fmx = 1.4, worst = 0, vmin = 0, vmaxs = 0, rbal = 0;
+		int bad = 0;
+		for (int k = 0; k < 12; k++) {
+			double a = 0.1 + 0.08 * k, lmt = 0.29, lm = 0.085 + 0.003 * k, dlm, b, cc, v;
+			double h = mu.lopt * sin(mu.alpha0), ca = sqrt(lm * lm - h * h) / lm, lt = lmt - lm * ca;
+			double ft = msk_mtu_curve_ft(&mu, (lt - mu.lts) / mu.lts, NULL), fpe = msk_mtu_curve_fpe(&mu, lm / mu.lopt, NULL);
+			double A = a * msk_mtu_curve_fl(&mu, lm / mu.lopt, NULL), F = ft / ca - fpe;
+			if (F < 0) F = 0;
+			if (F < A) {
+				cc = kv * (F - A) / d;
+				b = -kv * (F / kv + A + d) / d;
+				v = (-b - sqrt(b * b - 4 * cc)) / 2.0;
+			} else {
+				cc = -(sk * kv / (d * (kv + 1))) * (F - A);
+				b = -(F / d - fmx * A / d - sk * kv / (kv + 1));
+				v = (-b + sqrt(b * b - 4 * cc)) / 2.0;
+			}
+			if (msk_mtu_deriv(&mu, lmt, 0, a, lm, &dlm, NULL)) { bad++; continue; }
+			worst = fmax(worst, fabs(dlm - v * mu.lopt / 0.1));
+			/* the simulation's implicit step solves msk_mtu_balance = 0 */
+			rbal = fmax(rbal, fabs(msk_mtu_balance(&mu, h * h, lmt, a, lm, v, NULL, NULL, NULL, NULL, NULL)));
+			vmin = fmin(vmin, v); vmaxs = fmax(vmaxs, v);
+		}
+		ok(!bad && worst < 1e-9 && vmin < -0.05 && vmaxs > 0.005,
+		   "Schutte force-velocity with damping: msk_mtu_deriv's fibre speed = OpenSim's quadratic-root inverse x lopt/time_scale at 12 states (v %.3f..%.3f, worst %.2g m/s)", vmin, vmaxs, worst);
+		ok(rbal < 1e-12, "Schutte: the force balance msk_mtu_balance is 0 at those velocities (%.2g F0; slack tendon, stretched fibre included)", rbal);
+		near(msk_mtu_curve_fv(&mu, 0, NULL), 1, 1e-15, "Schutte F^V(0) = 1");
+		ok(fabs(msk_mtu_curve_fv(&mu, 50, NULL) - 1.4) < 1e-3 && fabs(msk_mtu_curve_fv(&mu, -1, NULL)) < 1e-15, "Schutte F^V: 0 at v = -1, 1.4 lengthening fast");
+		double y = 0.7, vi = msk_mtu_curve_fv_inv(&mu, y, NULL), y2 = 1.3, vi2 = msk_mtu_curve_fv_inv(&mu, y2, NULL);
+		ok(fabs(msk_mtu_curve_fv(&mu, vi, NULL) - y) < 1e-14 && fabs(msk_mtu_curve_fv(&mu, vi2, NULL) - y2) < 1e-14, "Schutte F^V inverse (closed form) on both sides");
+		mu.damping = 0.1;
+	}
 	/* a non-monotonic knot is refused */
 	char msg[300];
 	mu.cv.fpe.x[5] = mu.cv.fpe.x[4];
@@ -295,6 +335,107 @@ static void equilibrium(void)
 	}
 }
 
+/* Millard2012EquilibriumMuscle with ignore_tendon_compliance (rigid_tendon):
+ * the fibre takes all of the MTU length beyond the slack tendon,
+ * lm = sqrt((lmt - lts)^2 + h^2), h = lopt sin(alpha0), and the force
+ * along the tendon is (a F^L F^V(v) + F^PE + d v) cos(alpha) with the
+ * fibre velocity v = vmt cos(alpha) / (vmax lopt): computed here from the
+ * geometry; msk_mtu_equilibrium (no tendon to balance) and msk_mtu_rigid
+ * at a lengthening speed must give it.  The same muscle elastic gives a
+ * different fibre length (the tendon stretches). */
+static void rigid_millard(void)
+{
+	msk_muscle mu = mk(MSK_CURVES_MILLARD), el;
+	double worst = 0, lmdiff = 1;
+	int bad = 0;
+	msk_mtu_curves_prepare(&mu.cv);
+	el = mu;
+	mu.rigid_tendon = 1;
+	for (int k = 0; k < 5; k++) {
+		double lmt = 0.28 + 0.01 * k, a = 0.2 * k, vmt = 0.05 * (k - 2);
+		double h = mu.lopt * sin(mu.alpha0), p = lmt - mu.lts, lm = sqrt(p * p + h * h), ca = p / lm;
+		double ln = lm / mu.lopt, vn = vmt * ca / (mu.vmax * mu.lopt);
+		double fm = a * msk_mtu_curve_fl(&mu, ln, NULL) * msk_mtu_curve_fv(&mu, vn, NULL) + msk_mtu_curve_fpe(&mu, ln, NULL) + mu.damping * vn;
+		msk_mtu_out o, r, e;
+		if (msk_mtu_equilibrium(&mu, lmt, a, &o) || msk_mtu_rigid(&mu, lmt, vmt, a, &r) || msk_mtu_equilibrium(&el, lmt, a, &e)) { bad++; continue; }
+		double fm0 = a * msk_mtu_curve_fl(&mu, ln, NULL) * msk_mtu_curve_fv(&mu, 0, NULL) + msk_mtu_curve_fpe(&mu, ln, NULL);
+		worst = fmax(worst, fabs(o.lm - lm) / mu.lopt);
+		worst = fmax(worst, fabs(o.ft / mu.f0 - fm0 * ca));
+		worst = fmax(worst, fabs(r.ft / mu.f0 - fmax(0, fm * ca)));
+		if (a > 0) lmdiff = fmin(lmdiff, fabs(e.lm - lm) / mu.lopt);   /* a = 0 here: slack, the same */
+	}
+	ok(!bad && worst < 1e-12, "millard, rigid tendon: fibre length sqrt((lmt - lts)^2 + h^2) and force (a F^L F^V + F^PE + d v) cos(alpha) at 5 states (worst %.2g)", worst);
+	ok(lmdiff > 1e-4, "millard, elastic tendon: fibre length differs from the rigid one when active (at least %.3g lopt)", lmdiff);
+}
+
+/* OpenSim 2.x Thelen2003Muscle (Arnold's six trunk muscles: Vmax 10,
+ * Vmax0 5, damping 0.05): computeActuation's fibre speed is
+ * calcFiberVelocity(a, F^L, F) x Vmax(a) lopt, Vmax(a) = Vmax0 + a (Vmax -
+ * Vmax0), F = F^T / cos(alpha) - F^PE; calcFiberVelocity re-derived here
+ * from its four branches (linear below F = 0 and above 0.95 A Flen by its
+ * secants, the hyperbola with the damping in the denominators between) and
+ * compared with msk_mtu_deriv at states that reach all four; then the
+ * balance the simulation's implicit step solves is 0 there. */
+static double os2_thelen_u(double a, double fa_, double Fv, double af, double flen, double d)
+{
+	double eps = 1e-6, Fa, u;
+	if (a < eps) a = eps;
+	Fa = a * fa_;
+	if (Fv < Fa) {
+		if (Fv < 0) {
+			double F0 = 0, b = Fa + F0 / af, fv0 = (F0 - Fa) / (b + d), F1 = eps, fv1;
+			b = Fa + F1 / af; fv1 = (F1 - Fa) / (b + d);
+			b = (F1 - F0) / (fv1 - fv0);
+			u = fv0 + (Fv - F0) / b;
+		} else u = (Fv - Fa) / (Fa + Fv / af + d);
+	} else if (Fv < 0.95 * Fa * flen) {
+		u = (Fv - Fa) / ((2 + 2. / af) * (Fa * flen - Fv) / (flen - 1.) + d);
+	} else {
+		double F0 = .95 * Fa * flen, b = (2 + 2. / af) * (Fa * flen - F0) / (flen - 1.), fv0 = (F0 - Fa) / (b + d);
+		double F1 = (.95 + eps) * Fa * flen, fv1;
+		b = (2 + 2. / af) * (Fa * flen - F1) / (flen - 1.); fv1 = (F1 - Fa) / (b + d);
+		b = (fv1 - fv0) / (F1 - F0);
+		u = fv0 + b * (Fv - F0);
+	}
+	return u;
+}
+static void thelen_os2(void)
+{
+	msk_muscle mu = mk(MSK_CURVES_THELEN);
+	double worst = 0, rbal = 0, h = mu.lopt * sin(mu.alpha0);
+	int bad = 0, reg[4] = { 0, 0, 0, 0 };
+	mu.vmax0 = 5; mu.damping = 0.05;
+	msk_mtu_curves_prepare(&mu.cv);
+	for (int k = 0; k < 50; k++) {
+		double a = 0.05 + 0.09 * (k % 10), lmt = 0.29 + 0.004 * (k / 10), lm = 0.07 + 0.0012 * k, dlm;
+		if (k >= 40) {   /* just shorter than the static equilibrium: lengthening below 0.95 A Flen */
+			msk_mtu_out eq;
+			msk_mtu_equilibrium(&mu, lmt, a, &eq);
+			lm = eq.lm - 2e-5 * (k - 39);
+		}
+		double ca = sqrt(lm * lm - h * h) / lm, lt = lmt - lm * ca;
+		double F = msk_mtu_curve_ft(&mu, (lt - mu.lts) / mu.lts, NULL) / ca - msk_mtu_curve_fpe(&mu, lm / mu.lopt, NULL);
+		double fl = msk_mtu_curve_fl(&mu, lm / mu.lopt, NULL), A = (a < 1e-6 ? 1e-6 : a) * fl;
+		double vmx = (a < 1 ? mu.vmax0 + a * (mu.vmax - mu.vmax0) : mu.vmax) * mu.lopt;
+		double u = os2_thelen_u(a, fl, F, mu.cv.par[4], mu.cv.par[5], mu.damping);
+		reg[F < 0 ? 0 : F < A ? 1 : F < 0.95 * A * mu.cv.par[5] ? 2 : 3]++;
+		if (msk_mtu_deriv(&mu, lmt, 0, a, lm, &dlm, NULL)) { bad++; continue; }
+		worst = fmax(worst, fabs(dlm - u * vmx));
+		rbal = fmax(rbal, fabs(msk_mtu_balance(&mu, h * h, lmt, a, lm, dlm / (mu.vmax * mu.lopt), NULL, NULL, NULL, NULL, NULL)));
+	}
+	ok(!bad && worst < 1e-10 && reg[0] && reg[1] && reg[2] && reg[3],
+	   "Thelen 2.x (Vmax0): msk_mtu_deriv's fibre speed = calcFiberVelocity x (Vmax0 + a (Vmax - Vmax0)) lopt at 50 states, all four branches (%d %d %d %d; worst %.2g m/s)",
+	   reg[0], reg[1], reg[2], reg[3], worst);
+	ok(rbal < 1e-9, "Thelen 2.x: the force balance msk_mtu_balance is 0 at those speeds (%.2g F0)", rbal);
+	/* without Vmax0 the muscle keeps msk's C1 Thelen curve with a fixed vmax */
+	mu.vmax0 = 0;
+	double d1, d2;
+	msk_mtu_deriv(&mu, 0.29, 0, 0.3, 0.085, &d1, NULL);
+	mu.vmax0 = 5;
+	msk_mtu_deriv(&mu, 0.29, 0, 0.3, 0.085, &d2, NULL);
+	ok(fabs(d1 - d2) > 1e-3, "Thelen: Vmax0 changes the fibre speed (%.4f vs %.4f m/s)", d1, d2);
+}
+
 int main(void)
 {
 	thelen();
@@ -303,5 +444,7 @@ int main(void)
 	schutte();
 	rules();
 	equilibrium();
+	rigid_millard();
+	thelen_os2();
 	return tap_done();
 }
