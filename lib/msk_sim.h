@@ -227,6 +227,31 @@ void msk_sim_body_vel(const msk_sim *s, int b, const double x[3], double v[3], d
  * root. */
 int msk_sim_add_root_wrench(msk_sim *s, const double f[3], const double x[3], const double t[3], msk_err *err);
 
+/* ---- the free root's start (lib/sim_root.c) ----
+ * The six coordinates of OpenSim's free pelvis joint, as the free-root
+ * skeleton names them (msk_invdyn_free_root: <root>_tilt, _list, _rotation,
+ * z-x-y body-fixed angles in rad; _tx, _ty, _tz, the root body's origin in
+ * ground, m), follow m's coordinates in qs[ncoord + 6] and their rates in
+ * qds.  msk_sim_root_place sets m's welded root joint (the weld
+ * msk_sim_opts.free_pelvis frees) to that pose (child frame at the body's
+ * origin) and, when v0 is not NULL, gives the twist msk_sim_opts.root_v0
+ * that goes with qds: the root body's angular velocity and the velocity of
+ * the centre of mass of the bodies it carries rigidly (every joint between
+ * locked), ground axes.  skel: the free-root skeleton of m with its root at
+ * the ground frame (gaitfit's), or NULL: built here.  0, MSK_EINVAL (no
+ * welded root), MSK_ERANGE (a value not finite) or MSK_ENOMEM.
+ * msk_sim_root_pose gives the six coordinates of m's root weld as it is
+ * (0, or MSK_EINVAL without a welded root). */
+int msk_sim_root_place(msk_model *m, const msk_model *skel, const double *qs, const double *qds, double v0[6], msk_err *err);
+int msk_sim_root_pose(const msk_model *m, double q6[6]);
+/* The residual actuators of the free root as a wrench in ground axes:
+ * generalised forces r6 of its six coordinates (tilt, list, rotation in
+ * N m; tx, ty, tz in N) at the angles ang[3] (z-x-y, rad) -> the force f
+ * (N) at the root body's origin and the torque t (N m) that do that work
+ * (t = E^-T r, E the angular velocity per unit angle rate), for
+ * msk_sim_add_root_wrench. */
+void msk_sim_root_wrench(const double ang[3], const double r6[6], double f[3], double t[3]);
+
 /* ---- ground contact and external joint torques (lib/sim_contact.c) ----
  * Contact: every contact sphere of the model (msk_model.sphere) against
  * opts.scene, OpenSim's smooth Hunt-Crossley force with smooth Coulomb and

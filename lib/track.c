@@ -161,21 +161,6 @@ static double act_invert(const msk_muscle *mu, double a0, double am, double h, i
 	return 0.5 * (lo + hi);
 }
 
-/* is body b carried rigidly by the root body (joints with no free coordinate)? */
-static int on_root(const msk_model *m, int b, int root)
-{
-	while (b > 0 && b != root) {
-		const msk_joint *jt = &m->joint[m->body[b].joint];
-		int k;
-		for (k = 0; k < 6; k++) {
-			int c = jt->ax[k].coord;
-			if (c >= 0 && !m->coord[c].locked && !(m->coord[c].indep >= 0 && m->coord[m->coord[c].indep].locked)) return 0;
-		}
-		b = jt->parent;
-	}
-	return b == root;
-}
-
 static int grow(msk_track *T)
 {
 	msk_track_res *r = &T->r;
@@ -429,32 +414,15 @@ int msk_track_new(const msk_model *m, const msk_motion *mo, const msk_invdyn_loa
 	/* the simulated model: root weld at the initial pelvis pose */
 	if ((rc = msk_model_copy(T->mc, &T->mt, err))) goto fail;
 	{
-		double q[64], qd[64], qdd[64], R[9], Rz[9], Rx[9], Ry[9], T1[9], a[3];
-		double z[3] = { 0, 0, 1 }, x[3] = { 1, 0, 0 }, yv[3] = { 0, 1, 0 };
-		msk_joint *jt = &T->mt->joint[T->mt->body[T->pb].joint];
+		double q[64], qd[64], qdd[64];
 		msk_pose P[64];
-		double w[192], vc[192], M = 0, v[3] = { 0, 0, 0 };
 		msk_sim_opts so;
 		int cst;
 		ref_vec(T, T->t0, q, qd, qdd);
-		msk_rot_axis(z, q[T->ncm], Rz);
-		msk_rot_axis(x, q[T->ncm + 1], Rx);
-		msk_rot_axis(yv, q[T->ncm + 2], Ry);
-		msk_m3_mul(Rz, Rx, T1);
-		msk_m3_mul(T1, Ry, R);
-		msk_sim_angles_xyz(R, a);
-		for (k = 0; k < 3; k++) { jt->p_ori[k] = a[k]; jt->p_loc[k] = q[T->ncm + 3 + k]; }
-		memset(jt->c_loc, 0, sizeof jt->c_loc);
-		memset(jt->c_ori, 0, sizeof jt->c_ori);
-		/* the root's twist: angular velocity and composite COM velocity */
+		/* the root weld at the initial pelvis pose, the root's twist (msk_sim_root_place) */
 		if (T->ms->nbody > 64) { rc = msk_err_set(err, MSK_EUNSUP, m->source, 0, 0, "more than 63 bodies"); goto fail; }
-		if ((rc = msk_invdyn_kin(T->ms, q, qd, qdd, P, w, NULL, vc, NULL))) goto fail;
-		for (b = 1; b < T->ms->nbody; b++)
-			if (on_root(T->ms, b, T->pb)) {
-				for (k = 0; k < 3; k++) v[k] += T->ms->body[b].mass * vc[3 * b + k];
-				M += T->ms->body[b].mass;
-			}
-		for (k = 0; k < 3; k++) { T->r.root_v0[k] = w[3 * T->pb + k]; T->r.root_v0[3 + k] = v[k] / M; }
+		if ((rc = msk_sim_root_place(T->mt, T->ms, q, qd, T->r.root_v0, err))) goto fail;
+		msk_kin_poses(T->ms, q, P);
 		memcpy(T->r.q0, q, sizeof(double) * (size_t)T->nc);
 		memcpy(T->r.qd0, qd, sizeof(double) * (size_t)T->nc);
 		/* COM height for the residual-moment bound */
@@ -592,13 +560,10 @@ static int control(msk_track *T, so_ws *W, const double *q, const double *qd, co
 /* pelvis residuals (generalised, tilt list rot tx ty tz) as a wrench at the pelvis origin */
 static int apply_residual(msk_track *T, const double *q, const double r6[6], msk_err *err)
 {
-	double E[3][3], Ei[3][3], t[3] = { 0, 0, 0 }, f[3], x[3];
+	double t[3], f[3], x[3];
 	msk_pose P;
-	int k, i;
-	zxy_rate(q + T->ncm, E);
-	inv_cols(E, Ei);
-	for (k = 0; k < 3; k++) for (i = 0; i < 3; i++) t[i] += r6[k] * Ei[k][i];
-	for (k = 0; k < 3; k++) f[k] = r6[3 + k];
+	int k;
+	msk_sim_root_wrench(q + T->ncm, r6, f, t);
 	msk_sim_body_pose(T->sim, T->pb, &P);
 	for (k = 0; k < 3; k++) x[k] = P.p[k];
 	return msk_sim_add_root_wrench(T->sim, f, x, t, err);
