@@ -148,6 +148,7 @@ void msk_cli_state_free(msk_cli_state *st)
 {
 	if (!st) return;
 	free(st->pose); free(st->speeds); free(st->lock);
+	free(st->model); free(st->scene);
 	memset(st, 0, sizeof *st);
 }
 
@@ -162,8 +163,15 @@ int msk_cli_state_read(const char *file, const char *const *c, int n, msk_cli_st
 		if (!(dup = strdup(c[i] + L))) { msk_cli_state_free(st); return MSK_ENOMEM; }
 		for (t = strtok_r(dup, " \t", &save); t; t = strtok_r(NULL, " \t", &save)) {
 			char **dst = NULL, sep = ',';
-			if (strlen(t) != 2 || t[0] != '-' || !strchr("kdpwK", t[1]) || !(v = strtok_r(NULL, " \t", &save))) {
-				msk_err_set(err, MSK_EPARSE, file, 0, 0, "'## %s' line: expected -k STEP, -d DT, -p C=V,.., -w C=V,.. or -K C,.., found '%s'",
+			/* flags without a value: -F free pelvis, -f fast mode, -r rigid tendons */
+			if (strlen(t) == 2 && t[0] == '-' && strchr("Ffr", t[1])) {
+				if (t[1] == 'F') st->free_pelvis = 1;
+				else if (t[1] == 'f') st->fast = 1;
+				else st->rigid = 1;
+				continue;
+			}
+			if (strlen(t) != 2 || t[0] != '-' || !strchr("kdpwKmG", t[1]) || !(v = strtok_r(NULL, " \t", &save))) {
+				msk_err_set(err, MSK_EPARSE, file, 0, 0, "'## %s' line: expected -k STEP, -d DT, -p C=V,.., -w C=V,.., -K C,.., -m MODEL, -G SCENE, -F, -f or -r, found '%s'",
 				            MSK_CLI_STATE, t);
 				free(dup); msk_cli_state_free(st);
 				return MSK_EPARSE;
@@ -184,6 +192,12 @@ int msk_cli_state_read(const char *file, const char *const *c, int n, msk_cli_st
 			}
 			case 'p': dst = &st->pose; break;
 			case 'w': dst = &st->speeds; break;
+			case 'm': case 'G':
+				/* one value: a later line replaces it */
+				dst = t[1] == 'm' ? &st->model : &st->scene;
+				free(*dst);
+				if (!(*dst = strdup(v))) { free(dup); msk_cli_state_free(st); return MSK_ENOMEM; }
+				continue;
 			default: dst = &st->lock; break;
 			}
 			if (!(*dst = join(*dst, v, sep))) { free(dup); msk_cli_state_free(st); return MSK_ENOMEM; }

@@ -435,7 +435,9 @@ int msk_cli_stdout_status(void);
 /* The state a table's simulation starts from, carried in the table itself
  * ("## msk-state: OPTIONS" comment lines, msk-tables(5)): the options of
  * simulate(1) that set it: -k STEP, -d DT (output interval), -p C=V,...,
- * -w C=V,... and -K C,...
+ * -w C=V,... and -K C,..., and for gaitfit -W's walking the model (-m),
+ * the ground scene (-G) and the flags -F (free pelvis), -f (fast mode), -r
+ * (rigid tendons).
  * gaitfit -F writes it so that simulate reproduces the fit.  The strings
  * are the caller's (msk_cli_state_free); of several lines, later ones
  * replace -k and -d, -p/-w values add up, -K lists join. */
@@ -443,6 +445,9 @@ int msk_cli_stdout_status(void);
 typedef struct msk_cli_state {
 	double step, dt;        /* 0: not given */
 	char *pose, *speeds, *lock;     /* NULL: not given */
+	char *model, *scene;    /* -m MODEL (a path: relative to the table's
+	                         * folder), -G SCENE; NULL: not given */
+	int free_pelvis, fast, rigid;   /* -F, -f, -r: 1 when given */
 } msk_cli_state;
 /* Read every msk-state line of the comments c[n] (other lines are ignored)
  * into st (msk_cli_state_free after use).  0, or MSK_EPARSE naming the

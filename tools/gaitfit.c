@@ -60,6 +60,7 @@ struct opts {
 	/* walking mode (-W) */
 	int walk;
 	const char *grf, *prefix, *model_out;
+	char model_def[1100];   /* -W without -M: the model beside -o */
 	double wstep, ulo, uhi;
 };
 
@@ -173,6 +174,13 @@ static int walk_check(struct opts *o, int nfit)
 	if (nfit && !strchr("cStA", nfit)) { fprintf(stderr, PROG ": -%c does not apply to -W\n", nfit); usage(stderr); return 2; }
 	if (o->hs_sim || o->band || o->hs_col || o->table10 || o->init || o->groups) { fprintf(stderr, PROG ": -e, -b, -H, -T, -i and -g do not apply to -W\n"); usage(stderr); return 2; }
 	o->wstep = o->fo.step == 0.002 ? 0 : o->fo.step;   /* -S given: the walking step [0.0005] */
+	if (!o->model_out) {
+		/* the fit's model beside the table (the table's msk-state line names it) */
+		const char *sl = strrchr(o->out, '/'), *dot = strrchr(o->out, '.');
+		size_t n = dot && (!sl || dot > sl + 1) ? (size_t)(dot - o->out) : strlen(o->out);
+		snprintf(o->model_def, sizeof o->model_def, "%.*s.msk", (int)n, o->out);
+		o->model_out = o->model_def;
+	}
 	outs[0] = o->out; outs[1] = o->curves_out; outs[2] = o->model_out; outs[3] = o->prefix;
 	for (a = 0; a < 4; a++)
 		for (b = a + 1; b < 4; b++)
@@ -1168,36 +1176,46 @@ static double walk_cell(const msk_track_res *r, int f, int k, const void *ctx)
 
 /* the excitation table simulate re-runs: the initial activations at t0, then
  * each control interval's excitation at its first and last step midpoints
- * (simulate holds the input at the step midpoint, linear between rows) */
+ * (simulate holds the input at the step midpoint, linear between rows); the
+ * joint reserves as <coord>.torque[N*m] and the pelvis residuals as the
+ * wrench the fit applied (msk_sim_root_wrench at the interval's start:
+ * force at the pelvis origin and moment, ground axes), held the same way */
 static int walk_excitation(const char *path, const msk_track_res *r, double step, int sub, const char *state, msk_afile *af, int *opened)
 {
+	static const char *const wn[6] = { "force_x[N]", "force_y[N]", "force_z[N]", "moment_x[N*m]", "moment_y[N*m]", "moment_z[N*m]" };
 	const msk_model *m = r->sim;
+	const char *root = r->skel->body[r->skel->joint[r->skel->coord[r->nc - 6].joint].child].name;
 	msk_err e;
 	msk_wr *w;
-	int nm = r->nm, i, f, k, nu, rc = 1;
-	char (*nm_)[MSK_NAME + 16] = malloc(sizeof *nm_ * (size_t)nm);
-	int *idx = malloc(sizeof(int) * (size_t)(nm + 1));
-	const char **lab = malloc(sizeof(char *) * (size_t)(nm + 1));
-	double *row = malloc(sizeof(double) * (size_t)(nm + 1));
+	int nm = r->nm, nc = r->nc, ncm = r->nc - 6, i, f, k, nu, nt, rc = 1;
+	char (*nm_)[MSK_NAME + 24] = malloc(sizeof *nm_ * (size_t)(nm + nc + 6));
+	int *idx = malloc(sizeof(int) * (size_t)(nm + nc + 7));
+	const char **lab = malloc(sizeof(char *) * (size_t)(nm + nc + 7));
+	double *row = malloc(sizeof(double) * (size_t)(nm + nc + 7));
 	memset(&e, 0, sizeof e);
 	if (!nm_ || !lab || !row || !idx) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	lab[0] = "time[s]";
 	for (i = 0, k = 0; i < nm; i++) if (!m->mus[i].placeholder) { snprintf(nm_[k], sizeof nm_[k], "%s.excitation", m->mus[i].name); lab[k + 1] = nm_[k]; idx[k++] = i; }
 	nu = k;
+	for (i = 0; i < ncm; i++) if (r->free[i]) { snprintf(nm_[k], sizeof nm_[k], "%s.torque[N*m]", r->skel->coord[i].name); lab[k + 1] = nm_[k]; idx[k++] = i; }
+	nt = k - nu;
+	for (i = 0; i < 6; i++) { snprintf(nm_[k], sizeof nm_[k], "%s.%s", root, wn[i]); lab[k + 1] = nm_[k]; idx[k++] = i; }
 	if (msk_afile_open(af, path, &e)) { err_out(&e); goto out; }
 	*opened = 1;
-	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), nu + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	msk_wr_comment(w, "gaitfit -W: fitted excitations of the whole cycle (computed muscle control, lib/track.c); "
-	               "re-run: simulate -m MODEL -F -r -f -G FLOOR this.tsv (MODEL: the model gaitfit -M wrote, FLOOR: a level floor at y = 0)");
+	if (!(w = msk_wr_new(af->fp, msk_table_format_for_name(path), k + 1, lab, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
+	msk_wr_comment(w, "gaitfit -W: fitted excitations of the whole cycle (computed muscle control, lib/track.c), the joint reserves "
+	               "(<coord>.torque) and the pelvis residuals as a wrench at the pelvis origin, ground axes; re-run: simulate this.tsv "
+	               "(the msk-state line names the fit's model, the floor, -F -f -r and the initial state, pelvis included)");
 	if (state) msk_wr_comment(w, state);
-	row[0] = r->t[0];
-	for (k = 0; k < nu; k++) row[k + 1] = idx[k] < 512 ? r->u0[idx[k]] : 0;
-	if (msk_wr_row(w, row)) goto werr;
-	for (f = 0; f + 1 < r->nfr; f++) {
-		int pass;
-		for (pass = 0; pass < 2; pass++) {
-			row[0] = r->t[f] + (pass ? sub - 0.5 : 0.5) * step;
-			for (k = 0; k < nu; k++) row[k + 1] = r->u[(size_t)f * nm + idx[k]];
+	for (f = -1; f + 1 < r->nfr; f++) {
+		int pass, g = f < 0 ? 0 : f;
+		double wr[6];
+		msk_sim_root_wrench(r->q + (size_t)g * nc + ncm, r->res + 6 * g, wr, wr + 3);
+		for (pass = f < 0; pass < 2; pass++) {
+			row[0] = f < 0 ? r->t[0] : r->t[f] + (pass ? sub - 0.5 : 0.5) * step;
+			for (k = 0; k < nu; k++) row[k + 1] = f < 0 ? (idx[k] < 512 ? r->u0[idx[k]] : 0) : r->u[(size_t)f * nm + idx[k]];
+			for (k = nu; k < nu + nt; k++) row[k + 1] = r->rsv[(size_t)g * nc + idx[k]];
+			for (k = 0; k < 6; k++) row[nu + nt + k + 1] = wr[k];
 			if (msk_wr_row(w, row)) goto werr;
 		}
 	}
@@ -1246,22 +1264,38 @@ static void walk_report(const msk_track_res *r, const struct opts *o)
 	(void)o;
 }
 
-/* "msk-state:" for simulate: step and the joints' initial coordinates and speeds */
-static char *walk_state(const msk_track_res *r, double step)
+/* the model file as the excitation table names it: relative to the
+ * table's folder when both are in one, else absolute */
+static void walk_model_ref(const char *out, const char *model, char *buf, size_t n)
 {
-	const msk_model *m = r->sim;
+	const char *so = strrchr(out, '/'), *sm = strrchr(model, '/');
+	size_t lo = so ? (size_t)(so - out) : 0, lm = sm ? (size_t)(sm - model) : 0;
+	char cwd[900];
+	if (model[0] == '/') snprintf(buf, n, "%s", model);
+	else if (lo == lm && !strncmp(out, model, lo)) snprintf(buf, n, "./%s", sm ? sm + 1 : model);
+	else if (getcwd(cwd, sizeof cwd)) snprintf(buf, n, "%s/%s", cwd, model);
+	else snprintf(buf, n, "%s", model);
+}
+
+/* "msk-state:" for simulate: step, model, floor, the flags of the fit's
+ * simulation, and the initial coordinates and speeds of the joints and the
+ * pelvis (its six as the free-root skeleton names them) */
+static char *walk_state(const msk_track_res *r, double step, const char *model)
+{
+	const msk_model *m = r->sim, *sk = r->skel;
 	size_t cap = 4096, len;
 	char *s = malloc(cap);
-	int pass, c, first;
+	int pass, c, first, ncm = r->nc - 6;
 	if (!s) return NULL;
-	len = (size_t)snprintf(s, cap, MSK_CLI_STATE " -k %.17g -d %.17g", step, step);
+	len = (size_t)snprintf(s, cap, MSK_CLI_STATE " -k %.17g -d %.17g -F -f -r -G floor -m %s", step, step, model);
 	for (pass = 0; pass < 2; pass++) {
 		first = 1;
-		for (c = 0; c < m->ncoord && c < 64; c++) {
-			double u = m->coord[c].type == MSK_COORD_ROT ? MSK_DEG_PER_RAD : 1;
-			if (m->coord[c].indep >= 0 || m->coord[c].locked) continue;
-			if (len + 128 > cap) { char *p = realloc(s, cap *= 2); if (!p) { free(s); return NULL; } s = p; }
-			len += (size_t)snprintf(s + len, cap - len, "%s%s=%.17g", first ? (pass ? " -w " : " -p ") : ",", m->coord[c].name,
+		for (c = 0; c < r->nc && c < 64; c++) {
+			const msk_coord *cd = c < ncm ? &m->coord[c] : &sk->coord[c];
+			double u = cd->type == MSK_COORD_ROT ? MSK_DEG_PER_RAD : 1;
+			if (cd->indep >= 0 || cd->locked) continue;
+			if (len + 128 + strlen(cd->name) > cap) { char *p = realloc(s, cap *= 2); if (!p) { free(s); return NULL; } s = p; }
+			len += (size_t)snprintf(s + len, cap - len, "%s%s=%.17g", first ? (pass ? " -w " : " -p ") : ",", cd->name,
 			                        (pass ? r->qd0[c] : r->q0[c]) * u);
 			first = 0;
 		}
@@ -1278,7 +1312,7 @@ static int walk_main(struct opts *o, const double *hs, int nhs)
 	msk_track_opts to;
 	msk_err e;
 	msk_msgs warn;
-	char path[1100], *state = NULL;
+	char path[1100], *state = NULL, mref[2048];
 	int rc, ret = 1, i, k, c, nout = 0, opened[8] = { 0 };
 	msk_afile af[8];
 	const msk_track_res *r;
@@ -1325,7 +1359,8 @@ static int walk_main(struct opts *o, const double *hs, int nhs)
 	if (rc && rc != MSK_ECONVERGE) { err_out(&e); goto out; }
 	if (rc) err_out(&e);
 	/* outputs: all written before any is committed */
-	state = walk_state(r, to.step);
+	walk_model_ref(o->out, o->model_out, mref, sizeof mref);
+	state = walk_state(r, to.step, mref);
 	if (!state) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
 	if (walk_excitation(o->out, r, to.step, to.sub, state, &af[nout], &opened[nout])) goto out;
 	nout++;

@@ -36,7 +36,7 @@ struct opts {
 	const char *init;       /* -I FILE: initial state from a states table */
 	const char *model, *pose, *speeds, *lock, *sel, *out, *in, *lcm_in, *lcm_out, *chan_in, *chan_out;
 	double tend, step, dt, damp;
-	int free_pelvis, zero, rigid, realtime, flush, verbose, quiet, no_passive, exact, fast, step_set, dt_set;
+	int free_pelvis, zero, rigid, realtime, flush, verbose, quiet, no_passive, exact, fast, step_set, dt_set, model_set;
 	const char *scene, *lcm_tau, *act;      /* -G, -E, -U */
 	double act_t, act_w, act_p;
 };
@@ -83,8 +83,11 @@ static void help(void)
 	      "  -I FILE    initial state from the first row of FILE: coordinates, speeds,\n"
 	      "             activations, fibre lengths (msk or OpenSim 3/4 columns, e.g. a\n"
 	      "             Moco states file); -p and -w still win [defaults, equilibrium]\n"
-	      "             (the input's '## msk-state:' lines give -k, -d, -p, -w, -K defaults;\n"
-	      "             gaitfit -F writes them; options given here win)\n"
+	      "             (the input's '## msk-state:' lines give -k, -d, -p, -w, -K, and -m,\n"
+	      "             -G, -F, -f, -r defaults; gaitfit -F and -W write them; options given\n"
+	      "             here win)\n"
+	      "             with -F, -p, -w and -I also take the pelvis's six coordinates\n"
+	      "             (pelvis_tilt, _list, _rotation deg, _tx, _ty, _tz m: OpenSim's free joint)\n"
 	      "  -s LIST    output only the columns whose names start with one of the\n"
 	      "             comma-separated prefixes (time always) [all]\n"
 	      "  -R         pace the run to the wall clock (real time)\n"
@@ -93,10 +96,13 @@ static void help(void)
 	      "  -L URL     also publish each output row on LCM (msk_state_t)\n"
 	      "  -C CHAN    LCM output channel [MSK_STATE]\n"
 	      "  -G SCENE   ground contact: the model's contact spheres against the floor\n"
-	      "             and boxes of the table SCENE (kind x y z sx sy sz rz rx); per-foot\n"
+	      "             and boxes of the table SCENE (kind x y z sx sy sz rz rx; a name\n"
+	      "             without '/' or '.': share/data/scene_NAME.tsv, e.g. floor); per-foot\n"
 	      "             ground reactions in OpenSim's external-load columns [no contact]\n"
 	      "  -U T[:W[:P]] actuator bounds of the external joint torques: N m, deg/s, W\n"
-	      "             [none]; torques come from <coord>.torque[N*m] input columns\n"
+	      "             [none]; torques come from <coord>.torque[N*m] input columns; with -F\n"
+	      "             <pelvis>.force_x[N] .. .moment_z[N*m] columns: a wrench on the pelvis\n"
+	      "             (force at its origin, ground axes: gaitfit -W's residuals)\n"
 	      "  -E URL     also read joint torques from LCM (msk_torque_t, channel MSK_TORQUE)\n"
 	      "  -o FILE    write to FILE atomically; .sto/.mot: OpenSim storage (inDegrees=yes) [stdout]\n"
 	      "  -u         flush every row;  -v  details on stderr (speed, the path cache)\n"
@@ -147,7 +153,7 @@ static int parse(int argc, char **argv, struct opts *o)
 	o->chan_out = "MSK_STATE";
 	while ((ch = getopt(argc, argv, "m:t:k:d:j:p:w:K:I:s:l:c:L:C:o:G:U:E:FzrRPxfuvqhV")) != -1) {
 		switch (ch) {
-		case 'm': o->model = optarg; break;
+		case 'm': o->model = optarg; o->model_set = 1; break;
 		case 't': if (num_arg(optarg, &o->tend) || o->tend < 0) { fprintf(stderr, PROG ": -t: bad time '%s'\n", optarg); return 2; } break;
 		case 'k': if (num_arg(optarg, &o->step) || !(o->step > 0) || o->step > 0.1) { fprintf(stderr, PROG ": -k: step must be in (0, 0.1] s, found '%s'\n", optarg); return 2; } o->step_set = 1; break;
 		case 'd': if (num_arg(optarg, &o->dt) || !(o->dt > 0)) { fprintf(stderr, PROG ": -d: bad interval '%s'\n", optarg); return 2; } o->dt_set = 1; break;
@@ -425,6 +431,8 @@ typedef struct input {
 	double tt, *ltau;
 	char tmsg[640];
 	double tfirst;          /* time of the first row */
+	int nin;                /* inputs: nmus excitations, ncoord torques, 6 root wrench (force, moment) */
+	int wsel;               /* a root wrench column was given */
 	double step;            /* integration step: input times more than MSK_SIM_MAX_STEPS steps after the first are refused */
 } input;
 
@@ -463,22 +471,23 @@ static int next_row(input *in, const msk_model *m, msk_err *err)
 	rc = msk_rd_next(in->rd, in->row, err);
 	if (rc <= 0) { if (rc == 0) in->eof = 1; return rc; }
 	in->u0 = in->u1; in->u1 = sw;
-	memcpy(in->u1, in->u0, sizeof(double) * (size_t)(m->nmus + m->ncoord));
+	memcpy(in->u1, in->u0, sizeof(double) * (size_t)in->nin);
 	in->t0 = in->t1;
 	if ((rc = check_row(in, m, in->u1, &t, err))) return rc;
 	if (in->have1 && !(t > in->t1))
 		return msk_err_set(err, MSK_EPARSE, in->name, msk_rd_line(in->rd), in->tcol + 1,
 		                   "column 'time': time %g does not increase (previous row %g)", t, in->t1);
 	in->t1 = t;
-	if (!in->have1) { in->tfirst = in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)(m->nmus + m->ncoord)); }
+	if (!in->have1) { in->tfirst = in->t0 = t; memcpy(in->u0, in->u1, sizeof(double) * (size_t)in->nin); }
 	in->have1 = 1;
 	return 1;
 }
 
-/* The table's header and its msk-state lines (into st), then the columns. */
-static int open_table(input *in, FILE *fp, const msk_model *m, const struct opts *o, msk_cli_state *st, msk_err *err)
+/* The table's header and its msk-state lines (into st), before the model is
+ * opened (the lines may name it). */
+static int open_header(input *in, FILE *fp, msk_cli_state *st, msk_err *err)
 {
-	int c, i, *seen, rc, zero = o->zero;
+	int rc;
 	if ((rc = msk_rd_open(fp, in->name, &in->rd, err))) return rc;
 	{
 		int k, nc = msk_rd_ncomment(in->rd);
@@ -489,6 +498,25 @@ static int open_table(input *in, FILE *fp, const msk_model *m, const struct opts
 		free(cv);
 		if (rc) return rc;
 	}
+	return 0;
+}
+
+/* the child body of m's welded root joint (the body -F frees), or -1 */
+static int root_body(const msk_model *m)
+{
+	int j, k, b = -1;
+	for (j = 0; j < m->njoint; j++) {
+		int has = 0;
+		for (k = 0; k < 6; k++) has |= m->joint[j].ax[k].coord >= 0;
+		if (m->joint[j].parent == 0 && !has) b = m->joint[j].child;
+	}
+	return b;
+}
+
+/* The columns of the table opened by open_header. */
+static int open_table(input *in, const msk_model *m, const struct opts *o, msk_err *err)
+{
+	int c, i, *seen, zero = o->zero, rb = root_body(m);
 	if (!(seen = calloc((size_t)m->nmus + 1, sizeof(int)))) return MSK_ENOMEM;
 	in->ncol = msk_rd_ncol(in->rd);
 	in->map = malloc(sizeof(int) * (size_t)(in->ncol + 1));
@@ -516,9 +544,23 @@ static int open_table(input *in, FILE *fp, const msk_model *m, const struct opts
 			in->map[c] = m->nmus + ci;
 			continue;
 		}
+		if (dot && rb >= 0 && (size_t)(dot - nm) == strlen(m->body[rb].name) && !strncmp(nm, m->body[rb].name, (size_t)(dot - nm))) {
+			/* <root>.force_x[N] ... <root>.moment_z[N*m]: a wrench on the free root */
+			static const char *const wn[6] = { ".force_x", ".force_y", ".force_z", ".moment_x", ".moment_y", ".moment_z" };
+			const char *un = msk_rd_unit(in->rd, c);
+			int k;
+			for (k = 0; k < 6 && strcmp(dot, wn[k]); k++) ;
+			if (k == 6) { free(seen); return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': not '%s.force_x' .. '%s.moment_z'", nm, m->body[rb].name, m->body[rb].name); }
+			if (un && *un && strcmp(un, k < 3 ? "N" : "N*m")) { free(seen); return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': unit '%s' (want %s)", nm, un, k < 3 ? "N" : "N*m"); }
+			if (!o->free_pelvis) { free(seen); return msk_err_set(err, MSK_EINVAL, in->name, 0, c + 1, "column '%s': a wrench on the pelvis needs a free pelvis (-F)", nm); }
+			for (i = 0; i < c; i++) if (in->map[i] == m->nmus + m->ncoord + k) { free(seen); return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s' appears twice", nm); }
+			in->map[c] = m->nmus + m->ncoord + k;
+			in->wsel = 1;
+			continue;
+		}
 		if (!dot || strcmp(dot, ".excitation")) {
 			free(seen);
-			return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': not '<muscle>.excitation' or '<coord>.torque'", nm);
+			return msk_err_set(err, MSK_EPARSE, in->name, 0, c + 1, "column '%s': not '<muscle>.excitation', '<coord>.torque' or '<pelvis>.force_x' .. '.moment_z'", nm);
 		}
 		snprintf(base, sizeof base, "%.*s", (int)(dot - nm), nm);
 		mi = msk_model_muscle(m, base);
@@ -666,7 +708,12 @@ int main(int argc, char **argv)
 	double *q0 = NULL, *qd0 = NULL, *u = NULL, *row = NULL, t0 = 0, start;
 	long n = 0, nstep = -1, per = 1;
 	lcm_t *lout = NULL;
-	char buf[1400], prov[2048];
+	char buf[1400], prov[2048], mpath[1100], spath[1100];
+	msk_model *sk = NULL;
+	const msk_model *pm;
+	double root_q6[6] = { 0 }, root_v0[6] = { 0 };
+	const double *so_root = NULL;
+	int rootb = -1;
 	const char **labels = NULL;
 	msk_scene *scene = NULL;
 	double *tau = NULL;
@@ -681,19 +728,58 @@ int main(int argc, char **argv)
 	tool_signals();
 	memset(&err, 0, sizeof err);
 	if ((rc = parse(argc, argv, &o))) return rc;
+	if (!o.lcm_in) {
+		/* the table's header first: its msk-state lines set defaults, the model among them */
+		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
+		if (o.in && strcmp(o.in, "-")) {
+			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
+		}
+		if ((rc = open_header(&in, fin ? fin : stdin, &st, &err))) { tool_err(&err); goto out; }
+		if (st.model && !o.model_set) {
+			/* a path relative to the table's folder */
+			tool_relpath(fin ? o.in : NULL, st.model, mpath, sizeof mpath);
+			if (!strchr(st.model, '/')) snprintf(mpath, sizeof mpath, "%s", st.model);
+			o.model = mpath;
+		}
+		if (st.scene && !o.scene) {
+			/* a path relative to the table's folder, or a shipped scene's name */
+			if (strchr(st.scene, '/')) tool_relpath(fin ? o.in : NULL, st.scene, spath, sizeof spath);
+			else snprintf(spath, sizeof spath, "%s", st.scene);
+			o.scene = spath;
+		}
+		if (st.free_pelvis) o.free_pelvis = 1;
+		if (st.rigid) o.rigid = 1;
+		if (st.fast && !o.fast && !o.exact) {
+			o.fast = 1;
+			if (!o.step_set && !(st.step > 0)) { o.step = MSK_SIM_FAST_STEP; if (check_dt(&o)) { ret = 2; goto out; } }
+		}
+		if ((st.step > 0 && !o.step_set) || (st.dt > 0 && !o.dt_set)) {
+			if (st.step > 0 && !o.step_set) o.step = st.step;
+			if (st.dt > 0 && !o.dt_set) { o.dt = st.dt; o.dt_set = 1; }
+			if (check_dt(&o)) { fprintf(stderr, PROG ": %s: (-k, -d of its msk-state line)\n", in.name); ret = 1; goto out; }
+		}
+	}
+	if (o.scene && !strchr(o.scene, '/') && !strchr(o.scene, '.')) {
+		/* a shipped scene by name: share/data/scene_NAME.tsv */
+		char nm[256];
+		snprintf(nm, sizeof nm, "%s", o.scene);
+		snprintf(spath, sizeof spath, "%s/data/scene_%s.tsv", msk_sharedir(), nm);
+		o.scene = spath;
+	}
 	if ((rc = msk_model_open(o.model, &m, &err))) {
 		msk_err_format(&err, buf, sizeof buf);
 		fprintf(stderr, PROG ": %s\n", buf);
-		return 1;
+		goto out;
 	}
 	in.m = m;
 	in.step = o.step;
-	q0 = malloc(sizeof(double) * (size_t)m->ncoord);
-	qd0 = calloc((size_t)m->ncoord + 1, sizeof(double));
+	in.nin = m->nmus + m->ncoord + 6;
+	q0 = calloc((size_t)m->ncoord + 7, sizeof(double));
+	qd0 = calloc((size_t)m->ncoord + 7, sizeof(double));
 	klock = calloc((size_t)m->ncoord + 1, 1);
-	u = calloc((size_t)(m->nmus + m->ncoord) + 1, sizeof(double));
-	in.u0 = calloc((size_t)(m->nmus + m->ncoord) + 1, sizeof(double));
-	in.u1 = calloc((size_t)(m->nmus + m->ncoord) + 1, sizeof(double));
+	u = calloc((size_t)in.nin + 1, sizeof(double));
+	in.u0 = calloc((size_t)in.nin + 1, sizeof(double));
+	in.u1 = calloc((size_t)in.nin + 1, sizeof(double));
 	in.lu = calloc((size_t)m->nmus + 1, sizeof(double));
 	in.tsel = calloc((size_t)m->ncoord + 1, 1);
 	in.ltau = calloc((size_t)m->ncoord + 1, sizeof(double));
@@ -704,38 +790,40 @@ int main(int argc, char **argv)
 	}
 	if (o.scene && !m->nsphere) { fprintf(stderr, PROG ": -G: model %s has no contact spheres (contact.tsv)\n", m->name); goto out; }
 	msk_model_default_q(m, q0);
-	if (!o.lcm_in) {
-		/* the table's header first: its msk-state lines set defaults */
-		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
-		if (o.in && strcmp(o.in, "-")) {
-			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
-		}
-		if ((rc = open_table(&in, fin ? fin : stdin, m, &o, &st, &err))) {
-			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-		}
-		if ((st.step > 0 && !o.step_set) || (st.dt > 0 && !o.dt_set)) {
-			if (st.step > 0 && !o.step_set) o.step = st.step;
-			if (st.dt > 0 && !o.dt_set) { o.dt = st.dt; o.dt_set = 1; }
-			if (check_dt(&o)) { fprintf(stderr, PROG ": %s: (-k, -d of its msk-state line)\n", in.name); ret = 1; goto out; }
-		}
+	if (o.free_pelvis && root_body(m) >= 0) {
+		/* -p, -w, -I name the pelvis's six coordinates too: the free-root skeleton's names */
+		if ((rc = msk_invdyn_free_root(m, &sk, &err))) { tool_err(&err); goto out; }
+		msk_sim_root_pose(m, q0 + m->ncoord);
+		memcpy(root_q6, q0 + m->ncoord, sizeof root_q6);
 	}
-	if (st.pose && (rc = tool_pose(m, st.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = 1; goto out; }
+	pm = sk ? sk : m;
+	if (!o.lcm_in && (rc = open_table(&in, m, &o, &err))) {
+		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+	}
+	if (st.pose && (rc = tool_pose(pm, st.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = 1; goto out; }
 	if (o.init) {
 		/* -I: the first row of a states table (msk_motion.h: plain or OpenSim 4 columns) */
 		msk_msgs w = { 0 };
 		if (!(a0 = malloc(sizeof(double) * ((size_t)m->nmus + 1))) || !(lm0 = malloc(sizeof(double) * ((size_t)m->nmus + 1)))) goto out;
 		for (i = 0; i < m->nmus; i++) a0[i] = lm0[i] = NAN;
-		rc = msk_motion_read(o.init, m, 0, &imo, &w, &err);
+		rc = msk_motion_read(o.init, pm, 0, &imo, &w, &err);
 		tool_warnings(&w);
 		if (rc) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": -I %s\n", buf); goto out; }
-		msk_motion_state(imo, m, 0, q0, NULL, a0, lm0);
+		msk_motion_state(imo, pm, 0, q0, NULL, a0, lm0);
 	}
-	if (o.pose && (rc = tool_pose(m, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
+	if (o.pose && (rc = tool_pose(pm, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
 	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
-	if (st.speeds && (rc = tool_pose(m, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
-	if (imo) msk_motion_state(imo, m, 0, NULL, qd0, NULL, NULL);
-	if (o.speeds && (rc = tool_pose(m, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
+	if (st.speeds && (rc = tool_pose(pm, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
+	if (imo) msk_motion_state(imo, pm, 0, NULL, qd0, NULL, NULL);
+	if (o.speeds && (rc = tool_pose(pm, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
+	if (sk) {
+		/* the pelvis placed and moving as given (the model's weld as it is otherwise) */
+		int k, moved = 0;
+		for (k = 0; k < 6; k++) moved |= q0[m->ncoord + k] != root_q6[k] || qd0[m->ncoord + k] != 0;
+		if (moved && (rc = msk_sim_root_place(m, NULL, q0, qd0, root_v0, &err))) { tool_err(&err); goto out; }
+		if (moved) so_root = root_v0;
+	}
 
 	/* input */
 	if (o.lcm_in) {
@@ -765,6 +853,7 @@ int main(int argc, char **argv)
 	if (o.exact) so.path_tol = 0;
 	so.fast = o.fast;
 	so.scene = scene;
+	so.root_v0 = so_root;
 	so.act_torque = o.act_t; so.act_speed = o.act_w; so.act_power = o.act_p;
 	if (o.fast) {
 		/* the fitted paths: built once per model, then from the cache */
@@ -796,6 +885,8 @@ int main(int argc, char **argv)
 				goto out;
 			}
 	}
+	for (i = 1; i < m->nbody; i++) if (msk_sim_body_free(s, i)) rootb = i;
+	if (in.wsel && rootb < 0) { fprintf(stderr, PROG ": %s: the pelvis wrench columns need a free pelvis (-F)\n", in.name); goto out; }
 	if (make_cols(m, s, o.sel, klock, &cols, &ncols) || ext_cols(m, s, o.sel, in.tsel, &cols, &ncols)) goto out;
 	if (!(labels = malloc(sizeof(char *) * (size_t)ncols)) || !(row = malloc(sizeof(double) * (size_t)ncols))) goto out;
 	for (i = 0; i < ncols; i++) labels[i] = cols[i].label;
@@ -868,7 +959,7 @@ int main(int argc, char **argv)
 				}
 				break;
 			}
-			msk_sim_input_at(tm, in.t0, in.u0, in.t1 - in.t0, in.u1, m->nmus + m->ncoord, NULL, u);
+			msk_sim_input_at(tm, in.t0, in.u0, in.t1 - in.t0, in.u1, in.nin, NULL, u);
 		}
 		if (in.tlcm) {
 			/* -E: the command for the step's start (t - h) */
@@ -885,6 +976,15 @@ int main(int argc, char **argv)
 		for (i = 0; i < m->ncoord; i++) tau[i] = (in.tsel[i] ? u[m->nmus + i] : 0) + (in.tlcm ? in.ltau[i] : 0);
 		if ((rc = msk_sim_set_torque(s, tau, &err))) {
 			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - o.step, buf); goto out;
+		}
+		if (in.wsel) {
+			/* the pelvis wrench: the force at the pelvis's origin, ground axes */
+			msk_pose X;
+			const double *w6 = u + m->nmus + m->ncoord;
+			msk_sim_body_pose(s, rootb, &X);
+			if ((rc = msk_sim_add_root_wrench(s, w6, X.p, w6 + 3, &err))) {
+				msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - o.step, buf); goto out;
+			}
 		}
 		msk_sim_set_excitation(s, u);
 		if ((rc = msk_sim_step(s, &err))) {
@@ -936,6 +1036,7 @@ out:
 	msk_scene_free(scene);
 	msk_surr_free(surr);
 	msk_model_free(m);
+	msk_model_free(sk);
 	msk_cli_state_free(&st);
 	return ret;
 }
