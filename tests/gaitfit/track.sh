@@ -28,8 +28,16 @@ nf=$(grep -vc '^#' st.tsv)
 [ "$nf" -eq 81 ] || die "states: $nf frames, want 81"; pass "states: 81 frames"
 [ "$(grep -vc '^#' exc.tsv)" -eq 161 ] || die "excitation rows"; pass "excitation table: 161 rows (start + 2 per interval)"
 [ "$(grep '^# ' exc.tsv | tr '\t' '\n' | grep -c '\.excitation$')" -eq 88 ] || die "88 excitation columns"; pass "88 muscle columns"
-awk -F'\t' '!/^#/ { for (i = 2; i <= NF; i++) if ($i < 0 || $i > 1) bad = 1 } END { exit bad }' exc.tsv || die "excitations in [0, 1]"
+awk -F'\t' '/^# / { for (i = 2; i <= NF; i++) if ($i ~ /\.excitation$/) e[i] = 1; next } !/^#/ { for (i in e) if ($i < 0 || $i > 1) bad = 1 } END { exit bad }' exc.tsv || die "excitations in [0, 1]"
 pass "excitations in [0, 1]"
+# the re-run: simulate on the table alone gives the fit's states (walk.sh checks every coordinate)
+simulate -q exc.tsv > re.tsv || die "simulate exc.tsv"
+for j in pelvis_ty knee_angle_r hip_flexion_l; do
+	d=$(awk -F'\t' -v j="$j" 'FNR == 1 { f++ } /^##/ { next } /^#/ { for (i = 1; i <= NF; i++) { h = $i; sub(/^# /, "", h); sub(/\[.*$/, "", h); if (h == j) c[f] = i }; next }
+		f == 1 { v[sprintf("%.6f", $1)] = $c[1]; next } { k = sprintf("%.6f", $1); if (k in v) { x = v[k] - $c[2]; x = x < 0 ? -x : x; if (x > m) m = x; n++ } } END { printf "%.3g %d", m, n }' st.tsv re.tsv)
+	awk -v d="$d" 'BEGIN { split(d, a, " "); exit !(a[1] <= 1e-4 && a[2] == 81) }' || die "re-run $j off the fit: $d"
+	pass "re-run: $j within 1e-4 of the fit (max $d frames)"
+done
 grep -q '^## msk-state: -k 0.0005' exc.tsv || die "msk-state line"; pass "msk-state line with the step"
 for f in w.ref.tsv w.muscles.tsv w.grf.tsv w.residuals.tsv fit.msk; do [ -s "$f" ] || die "$f missing"; done; pass "-O tables and -M model written"
 # the reference column of the states file starts at the reference: pelvis_tx within 1 mm at t0
