@@ -704,7 +704,7 @@ int main(int argc, char **argv)
 	int ncols = 0, rc, ret = 1, opened = 0, i, fmt = MSK_FMT_TSV;
 	char *klock = NULL;
 	double *a0 = NULL, *lm0 = NULL;
-	msk_motion *imo = NULL;
+	msk_motion *imo = NULL, *imo2 = NULL;
 	double *q0 = NULL, *qd0 = NULL, *u = NULL, *row = NULL, t0 = 0, start;
 	long n = 0, nstep = -1, per = 1;
 	lcm_t *lout = NULL;
@@ -806,16 +806,28 @@ int main(int argc, char **argv)
 		msk_msgs w = { 0 };
 		if (!(a0 = malloc(sizeof(double) * ((size_t)m->nmus + 1))) || !(lm0 = malloc(sizeof(double) * ((size_t)m->nmus + 1)))) goto out;
 		for (i = 0; i < m->nmus; i++) a0[i] = lm0[i] = NAN;
-		rc = msk_motion_read(o.init, pm, 0, &imo, &w, &err);
+		rc = msk_motion_read(o.init, m, 0, &imo, &w, &err);
+		if (!rc && sk) {
+			/* the pelvis's columns through the free-root skeleton (the
+			 * muscles' through the model): the model's "not used" list
+			 * is shown when more than those are left */
+			msk_msgs w2 = { 0 };
+			int c, np = 0;
+			rc = msk_motion_read(o.init, sk, 0, &imo2, &w2, &err);
+			msk_msgs_clear(&w2);
+			for (c = m->ncoord; !rc && c < sk->ncoord; c++) np += (imo2->col && imo2->col[c] >= 0) + (imo2->scol && imo2->scol[c] >= 0);
+			if (!rc && imo->nunmapped <= np) msk_msgs_clear(&w);
+		}
 		tool_warnings(&w);
 		if (rc) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": -I %s\n", buf); goto out; }
-		msk_motion_state(imo, pm, 0, q0, NULL, a0, lm0);
+		msk_motion_state(imo, m, 0, q0, NULL, a0, lm0);
+		if (imo2) msk_motion_state(imo2, sk, 0, q0, NULL, NULL, NULL);
 	}
 	if (o.pose && (rc = tool_pose(pm, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
 	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
 	if (st.speeds && (rc = tool_pose(pm, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
-	if (imo) msk_motion_state(imo, pm, 0, NULL, qd0, NULL, NULL);
+	if (imo) msk_motion_state(imo2 ? imo2 : imo, imo2 ? sk : m, 0, NULL, qd0, NULL, NULL);
 	if (o.speeds && (rc = tool_pose(pm, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
 	if (sk) {
 		/* the pelvis placed and moving as given (the model's weld as it is otherwise) */
@@ -1030,7 +1042,7 @@ out:
 	free(in.tsel); free(in.ltau); free(tau);
 	msk_rd_free(in.rd);
 	free(in.map); free(in.row); free(in.u0); free(in.u1); free(in.lu);
-	free(a0); free(lm0); msk_motion_free(imo);
+	free(a0); free(lm0); msk_motion_free(imo); msk_motion_free(imo2);
 	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
 	msk_sim_free(s);
 	msk_scene_free(scene);

@@ -83,6 +83,11 @@ simulate -q nowrench.tsv > re2.tsv || die "re-run without the wrench"
 cmpt st.tsv re2.tsv '^pelvis_ty$' > off.txt
 awk '$1 == "pelvis_ty" { exit !($2 > 1e-4) }' off.txt || die "without the residual wrench the re-run should leave the fit ($(cat off.txt | tr '\n' ' '))"
 pass "without the residual wrench the re-run leaves the fit (pelvis_ty $(awk '$1 == "pelvis_ty" { print $2 }' off.txt) m)"
+# -I with -F: the pelvis's value from a states table (the fit's first frame, 1 cm higher)
+awk -F'\t' -v OFS='\t' '/^##/ { print; next } /^#/ { for (i = 1; i <= NF; i++) if ($i == "pelvis_ty[m]") c = i; print; next } !d { $c += 0.01; d = 1 } { print }' st.tsv > st_up.tsv
+ty0=$(col st.tsv pelvis_ty | head -1)
+simulate -q -t 0.0205 -I st_up.tsv fit.tsv > up.tsv || die "simulate -I st_up.tsv fit.tsv"
+near "$(col up.tsv pelvis_ty | head -1)" "$(awk -v a="$ty0" 'BEGIN { print a + 0.01 }')" 1e-9 "-I: the free pelvis starts at the states table's pelvis_ty"
 # bad input: a wrench without a free pelvis, a wrench column of a body that is not the pelvis
 printf '# time[s]\tpelvis.force_x[N]\n0\t1\n0.01\t1\n' > w.tsv
 expect_fail 1 "w.tsv: column 'pelvis.force_x': a wrench on the pelvis needs a free pelvis (-F)" simulate -z w.tsv
