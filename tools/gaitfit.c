@@ -176,8 +176,8 @@ static int walk_check(struct opts *o, int nfit)
 	o->wstep = o->fo.step == 0.002 ? 0 : o->fo.step;   /* -S given: the walking step [0.0005] */
 	if (!o->model_out) {
 		/* the fit's model beside the table (the table's msk-state line names it) */
-		const char *sl = strrchr(o->out, '/'), *dot = strrchr(o->out, '.');
-		size_t n = dot && (!sl || dot > sl + 1) ? (size_t)(dot - o->out) : strlen(o->out);
+		const char *sl = strrchr(o->out, '/'), *base = sl ? sl + 1 : o->out, *dot = strrchr(base, '.');
+		size_t n = dot && dot > base ? (size_t)(dot - o->out) : strlen(o->out);
 		snprintf(o->model_def, sizeof o->model_def, "%.*s.msk", (int)n, o->out);
 		o->model_out = o->model_def;
 	}

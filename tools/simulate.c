@@ -823,12 +823,12 @@ int main(int argc, char **argv)
 		msk_motion_state(imo, m, 0, q0, NULL, a0, lm0);
 		if (imo2) msk_motion_state(imo2, sk, 0, q0, NULL, NULL, NULL);
 	}
-	if (o.pose && (rc = tool_pose(pm, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; goto out; }
+	if (o.pose && (rc = tool_pose(pm, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; if (!sk && strstr(o.pose, "pelvis_")) fprintf(stderr, PROG ": (the pelvis's six coordinates need a free pelvis: -F)\n"); goto out; }
 	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
 	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
 	if (st.speeds && (rc = tool_pose(pm, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
 	if (imo) msk_motion_state(imo2 ? imo2 : imo, imo2 ? sk : m, 0, NULL, qd0, NULL, NULL);
-	if (o.speeds && (rc = tool_pose(pm, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; goto out; }
+	if (o.speeds && (rc = tool_pose(pm, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; if (!sk && strstr(o.speeds, "pelvis_")) fprintf(stderr, PROG ": (the pelvis's six coordinates need a free pelvis: -F)\n"); goto out; }
 	if (sk) {
 		/* the pelvis placed and moving as given (the model's weld as it is otherwise) */
 		int k, moved = 0;

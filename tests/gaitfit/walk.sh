@@ -88,8 +88,11 @@ awk -F'\t' -v OFS='\t' '/^##/ { print; next } /^#/ { for (i = 1; i <= NF; i++) i
 ty0=$(col st.tsv pelvis_ty | head -1)
 simulate -q -t 0.0205 -I st_up.tsv fit.tsv > up.tsv || die "simulate -I st_up.tsv fit.tsv"
 near "$(col up.tsv pelvis_ty | head -1)" "$(awk -v a="$ty0" 'BEGIN { print a + 0.01 }')" 1e-9 "-I: the free pelvis starts at the states table's pelvis_ty"
-# bad input: a wrench without a free pelvis, a wrench column of a body that is not the pelvis
+# bad input: the pelvis's coordinates without -F; a wrench without a free pelvis, a wrench column of a body that is not the pelvis
 printf '# time[s]\tpelvis.force_x[N]\n0\t1\n0.01\t1\n' > w.tsv
+printf '# time[s]\tbflh_r.excitation\n0\t0\n0.01\t0\n' > z.tsv
+expect_fail 1 "the pelvis's six coordinates need a free pelvis: -F" simulate -z -p pelvis_ty=1 z.tsv
+expect_fail 1 "the pelvis's six coordinates need a free pelvis: -F" simulate -z -w pelvis_tx=1 z.tsv
 expect_fail 1 "w.tsv: column 'pelvis.force_x': a wrench on the pelvis needs a free pelvis (-F)" simulate -z w.tsv
 printf '# time[s]\tpelvis.force_q[N]\n0\t1\n0.01\t1\n' > w.tsv
 expect_fail 1 "column 'pelvis.force_q': not 'pelvis.force_x' .. 'pelvis.moment_z'" simulate -z -F w.tsv
