@@ -16,7 +16,7 @@ set grid
 set xrange [0:100]
 set style fill transparent solid 0.25 noborder
 set multiplot layout 2,4 title ttl noenhanced
-set xlabel "gait cycle [%] (right heel strike to right heel strike)"
+set xlabel "right gait cycle [%]"
 set ylabel "deg"
 set title "hip flexion r"
 plot br using 1:($2-$3):($2+$3) with filledcurves lc rgb "#888888" notitle, a using 1:2 w l lw 2 lc rgb "black" notitle, a using 8:9 w l dt 2 lw 2 lc rgb "red" notitle

@@ -142,7 +142,7 @@ if [ -s "$O/ms_states.tsv" ]; then
 	band "$S/data/gait_ms.tsv" r 0 > "$O/ms_band_r.tsv"; band "$S/data/gait_ms.tsv" l "$off" > "$O/ms_band_l.tsv"
 	grfp "$O/ms.grf.tsv" > "$O/.g"; awk -F'\t' -v OFS='\t' 'FNR == NR { p[FNR] = $3; q[FNR] = $5; next } { $3 = p[FNR]; $5 = q[FNR]; print }' "$O/grf_plot.tsv" "$O/.g" > "$O/ms_grf_plot.tsv"
 	for fmt in png svg; do
-		gnuplot -e "a='$O/ms_angles_plot.tsv'; g='$O/ms_grf_plot.tsv'; br='$O/ms_band_r.tsv'; bl='$O/ms_band_l.tsv'; out='$O/walk_ms.$fmt'; fmt='$fmt'; ttl='gaitfit -W, pathological gait (share/data/gait_ms.tsv on subject01): black simulated, red dashed tracked reference, grey gait_ms mean +- 1 SD; ground reactions: red dashed = the normal walk plates'" mk/plots/walk.gp
+		gnuplot -e "a='$O/ms_angles_plot.tsv'; g='$O/ms_grf_plot.tsv'; br='$O/ms_band_r.tsv'; bl='$O/ms_band_l.tsv'; out='$O/walk_ms.$fmt'; fmt='$fmt'; ttl='gaitfit -W, pathological gait (gait_ms.tsv on subject01): black simulated, red dashed reference, grey gait_ms mean +- 1 SD; GRF red dashed: the normal walk plates'" mk/plots/walk.gp
 	done
 	echo "  plots: $O/walk_ms.png|svg (the pathological fit: angles against its reference and the gait_ms band, ground reactions)"
 fi
