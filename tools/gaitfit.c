@@ -1278,7 +1278,7 @@ static void walk_model_ref(const char *out, const char *model, char *buf, size_t
 }
 
 /* "msk-state:" for simulate: step, model, floor, the flags of the fit's
- * simulation, and the initial coordinates and speeds of the joints and the
+ * simulation, the locked coordinates, and the initial coordinates and speeds of the joints and the
  * pelvis (its six as the free-root skeleton names them) */
 static char *walk_state(const msk_track_res *r, double step, const char *model)
 {
@@ -1288,6 +1288,14 @@ static char *walk_state(const msk_track_res *r, double step, const char *model)
 	int pass, c, first, ncm = r->nc - 6;
 	if (!s) return NULL;
 	len = (size_t)snprintf(s, cap, MSK_CLI_STATE " -k %.17g -d %.17g -F -f -r -G floor -m %s", step, step, model);
+	/* the locks (in the model already, at the fit's values: listed so that
+	 * the line says which coordinates the fit held) */
+	for (c = 0, first = 1; c < ncm; c++) {
+		if (m->coord[c].indep >= 0 || !m->coord[c].locked) continue;
+		if (len + 16 + strlen(m->coord[c].name) > cap) { char *p = realloc(s, cap *= 2); if (!p) { free(s); return NULL; } s = p; }
+		len += (size_t)snprintf(s + len, cap - len, "%s%s", first ? " -K " : ",", m->coord[c].name);
+		first = 0;
+	}
 	for (pass = 0; pass < 2; pass++) {
 		first = 1;
 		for (c = 0; c < r->nc && c < 64; c++) {
