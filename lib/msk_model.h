@@ -436,7 +436,7 @@ int msk_cli_stdout_status(void);
  * ("## msk-state: OPTIONS" comment lines, msk-tables(5)): the options of
  * simulate(1) that set it: -k STEP, -d DT (output interval), -p C=V,...,
  * -w C=V,... and -K C,..., and for gaitfit -W's walking the model (-m),
- * the ground scene (-G) and the flags -F (free pelvis), -f (fast mode), -r
+ * the ground scene (-G) and the flags -F (free pelvis), -f (fast mode), -T
  * (rigid tendons).
  * gaitfit -F writes it so that simulate reproduces the fit.  The strings
  * are the caller's (msk_cli_state_free); of several lines, later ones
@@ -447,7 +447,7 @@ typedef struct msk_cli_state {
 	char *pose, *speeds, *lock;     /* NULL: not given */
 	char *model, *scene;    /* -m MODEL (a path: relative to the table's
 	                         * folder), -G SCENE; NULL: not given */
-	int free_pelvis, fast, rigid;   /* -F, -f, -r: 1 when given */
+	int free_pelvis, fast, rigid;   /* -F, -f, -T: 1 when given */
 } msk_cli_state;
 /* Read every msk-state line of the comments c[n] (other lines are ignored)
  * into st (msk_cli_state_free after use).  0, or MSK_EPARSE naming the

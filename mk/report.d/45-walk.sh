@@ -31,8 +31,8 @@ if [ ! -f "$ref/subject01_walk1_ik.mot" ] || [ ! -f "$ref/gait2392_pipeline/subj
 fi
 IK=$ref/subject01_walk1_ik.mot
 rc=0
-"$B/gaitfit" -W -q -r "$IK" -X knee_angle_r,knee_angle_l -y "$ref/gait2392_pipeline/subject01_walk1_grf.xml" \
-	-o "$O/excitation.tsv" -c "$O/states.tsv" -O "$O/walk" -M "$O/model.msk" > "$O/report.tsv" 2> "$O/err.txt" || rc=$?
+"$B/gaitfit" -W -q -f "$IK" -X knee_angle_r,knee_angle_l -y "$ref/gait2392_pipeline/subject01_walk1_grf.xml" \
+	-o "$O/excitation.tsv" -Q "$O/states.tsv" -O "$O/walk" -J "$O/model.msk" > "$O/report.tsv" 2> "$O/err.txt" || rc=$?
 sed 's/^/  /' "$O/report.tsv"
 [ "$rc" -eq 0 ] || echo "  (gaitfit exit $rc: $(tail -1 "$O/err.txt"))"
 [ -s "$O/states.tsv" ] || exit 0
@@ -81,8 +81,8 @@ t0=$(awk -F'\t' '!/^#/ { print $1; exit }' "$O/states.tsv"); t1=$(awk -F'\t' '!/
 echo
 echo "  the pathological gait (share/data/gait_ms.tsv on subject01's walk, no plates), the same cycle $t0..$t1 s:"
 rc=0
-"$B/gaitfit" -W -q -r "$O/ms_ik.mot" -X knee_angle_r,knee_angle_l -E "$t0,$t1" \
-	-o "$O/ms_excitation.tsv" -c "$O/ms_states.tsv" -O "$O/ms" -M "$O/ms_model.msk" > "$O/ms_report.tsv" 2> "$O/ms_err.txt" || rc=$?
+"$B/gaitfit" -W -q -f "$O/ms_ik.mot" -X knee_angle_r,knee_angle_l -E "$t0,$t1" \
+	-o "$O/ms_excitation.tsv" -Q "$O/ms_states.tsv" -O "$O/ms" -J "$O/ms_model.msk" > "$O/ms_report.tsv" 2> "$O/ms_err.txt" || rc=$?
 sed 's/^/  /' "$O/ms_report.tsv"
 [ "$rc" -eq 0 ] || echo "  (gaitfit exit $rc: $(tail -1 "$O/ms_err.txt"))"
 

@@ -12,7 +12,7 @@
 #     that the stance foot indents 6 mm), and 2 deg and 1 cm against the
 #     known motion itself (the filter's loss is in that error);
 #  2. the re-run: `simulate fit.tsv` alone (the table's msk-state line: the
-#     fit's model, the floor, -F -f -r, every coordinate's value and speed,
+#     fit's model, the floor, -F -f -T, every coordinate's value and speed,
 #     the pelvis's included; the reserves and the pelvis residuals as input
 #     columns) gives the fit's states on every coordinate within 1e-4 deg
 #     (1e-6 m) and its ground reactions within 1e-3 N at every frame (the
@@ -20,12 +20,12 @@
 . "$TESTDIR/../lib.sh"
 pose=knee_angle_r=22,knee_angle_l=22,ankle_angle_r=22,ankle_angle_l=22,pelvis_ty=0.969
 fesgen -G normal -t 0.2 > fes.tsv || die "fesgen"
-simulate -q -F -f -r -G floor -k 0.0005 -d 0.001 -t 0.15 -p "$pose" fes.tsv > ref.tsv || die "the reference run"
-pass "reference: simulate -F -f -r -G floor, 0.15 s"
-gaitfit -W -q -A 10 -E 0.02,0.1 -r ref.tsv -o fit.tsv -c st.tsv -O w > rep.tsv 2> err.txt || die "fit: $(cat err.txt)"
+simulate -q -F -f -T -G floor -k 0.0005 -d 0.001 -t 0.15 -p "$pose" fes.tsv > ref.tsv || die "the reference run"
+pass "reference: simulate -F -f -T -G floor, 0.15 s"
+gaitfit -W -q -A 10 -E 0.02,0.1 -f ref.tsv -o fit.tsv -Q st.tsv -O w > rep.tsv 2> err.txt || die "fit: $(cat err.txt)"
 pass "gaitfit -W on the simulated reference (exit 0)"
 [ -s fit.msk ] || die "the model beside -o (fit.msk)"; pass "the fit's model written beside the table"
-grep -q '^## msk-state: .* -F -f -r -G floor -m \./fit\.msk ' fit.tsv || die "msk-state line: $(grep msk-state fit.tsv | cut -c1-200)"
+grep -q '^## msk-state: .* -F -f -T -G floor -m \./fit\.msk ' fit.tsv || die "msk-state line: $(grep msk-state fit.tsv | cut -c1-200)"
 grep '^## msk-state:' fit.tsv | grep -q 'pelvis_tx=.*-w .*pelvis_tx=' || die "pelvis value and speed in the msk-state line"
 pass "msk-state line: model, floor, flags, pelvis value and speed"
 # max |a - b| per coordinate (A's columns found in B by name) at the common times; RMS too

@@ -167,10 +167,10 @@ int main(void)
 
 	/* the msk-state line's walking options */
 	{
-		const char *lines[2] = { "msk-state: -k 0.0005 -d 0.0005 -F -f -r -G floor -m ./fit.msk -p pelvis_ty=0.97", "msk-state: -m ./other.msk" };
+		const char *lines[2] = { "msk-state: -k 0.0005 -d 0.0005 -F -f -T -G floor -m ./fit.msk -p pelvis_ty=0.97", "msk-state: -m ./other.msk" };
 		msk_cli_state st;
 		rc = msk_cli_state_read("t.tsv", lines, 2, &st, &err);
-		ok(rc == 0 && st.free_pelvis && st.fast && st.rigid, "msk-state: -F -f -r read");
+		ok(rc == 0 && st.free_pelvis && st.fast && st.rigid, "msk-state: -F -f -T read");
 		ok(st.scene && !strcmp(st.scene, "floor"), "msk-state: -G floor");
 		ok(st.model && !strcmp(st.model, "./other.msk"), "msk-state: a later -m replaces the earlier");
 		ok(st.pose && !strcmp(st.pose, "pelvis_ty=0.97") && st.step == 0.0005, "msk-state: -p and -k as before");
@@ -178,7 +178,7 @@ int main(void)
 		lines[0] = "msk-state: -m";
 		ok(msk_cli_state_read("t.tsv", lines, 1, &st, &err) == MSK_EPARSE, "msk-state: -m without a value is an error (%s)", err.msg);
 		lines[0] = "msk-state: -Q 1";
-		ok(msk_cli_state_read("t.tsv", lines, 1, &st, &err) == MSK_EPARSE && strstr(err.msg, "-F, -f or -r"), "msk-state: an unknown option names the ones it takes");
+		ok(msk_cli_state_read("t.tsv", lines, 1, &st, &err) == MSK_EPARSE && strstr(err.msg, "-F, -f or -T"), "msk-state: an unknown option names the ones it takes");
 	}
 	free(qs); free(qds); free(P); free(Pw);
 	msk_model_free(sk);
