@@ -686,367 +686,476 @@ out:
 	return rc;
 }
 
-int main(int argc, char **argv)
-{
+/* ---- the run: everything main's steps share ---- */
+struct run {
 	struct opts o;
-	msk_model *m = NULL;
-	msk_sim *s = NULL;
-	msk_surr *surr = NULL;
+	msk_model *m, *sk;
+	const msk_model *pm;    /* the names -p, -w, -I use: the free-root skeleton or the model */
+	msk_sim *s;
+	msk_surr *surr;
 	msk_sim_opts so;
 	msk_err err;
 	msk_afile af;
-	msk_wr *wr = NULL;
-	FILE *out = stdout, *fin = NULL;
+	msk_wr *wr;
+	FILE *out, *fin;
 	input in;
-	ocol *cols = NULL;
-	int ncols = 0, rc, ret = 1, opened = 0, i, fmt = MSK_FMT_TSV;
-	char *klock = NULL;
-	double *a0 = NULL, *lm0 = NULL;
-	msk_motion *imo = NULL, *imo2 = NULL;
-	double *q0 = NULL, *qd0 = NULL, *u = NULL, *row = NULL, t0 = 0, start;
-	long n = 0, nstep = -1, per = 1;
-	lcm_t *lout = NULL;
+	ocol *cols;
+	int ncols, opened, fmt, rootb, shown;
+	char *klock;
+	double *a0, *lm0;
+	msk_motion *imo, *imo2;
+	double *q0, *qd0, *u, *row, *tau, t0;
+	long nstep, per;
+	lcm_t *lout;
 	char buf[1400], prov[2048], mpath[1100], spath[1100];
-	msk_model *sk = NULL;
-	const msk_model *pm;
-	double root_q6[6] = { 0 }, root_v0[6] = { 0 };
-	const double *so_root = NULL;
-	int rootb = -1;
-	const char **labels = NULL;
-	msk_scene *scene = NULL;
-	double *tau = NULL;
+	double root_q6[6], root_v0[6];
+	const double *so_root;
+	const char **labels;
+	msk_scene *scene;
 	msk_cli_state st;
-	msk_progress prog;
-	const char *pl;
-	int show = 0, shown = 0;
+};
 
-	memset(&in, 0, sizeof in);
-	memset(&st, 0, sizeof st);
-	msk_prov_set(argc, argv);
-	tool_signals();
-	memset(&err, 0, sizeof err);
-	if ((rc = parse(argc, argv, &o))) return rc;
-	if (!o.lcm_in) {
-		/* the table's header first: its msk-state lines set defaults, the model among them */
-		in.name = o.in && strcmp(o.in, "-") ? o.in : "<stdin>";
-		if (o.in && strcmp(o.in, "-")) {
-			if (!(fin = fopen(o.in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o.in, strerror(errno)); goto out; }
-		}
-		if ((rc = open_header(&in, fin ? fin : stdin, &st, &err))) { tool_err(&err); goto out; }
-		if (st.model && !o.model_set) {
-			/* a path relative to the table's folder */
-			tool_relpath(fin ? o.in : NULL, st.model, mpath, sizeof mpath);
-			if (!strchr(st.model, '/')) snprintf(mpath, sizeof mpath, "%s", st.model);
-			o.model = mpath;
-		}
-		if (st.scene && !o.scene) {
-			/* a path relative to the table's folder, or a shipped scene's name */
-			if (strchr(st.scene, '/')) tool_relpath(fin ? o.in : NULL, st.scene, spath, sizeof spath);
-			else snprintf(spath, sizeof spath, "%s", st.scene);
-			o.scene = spath;
-		}
-		if (st.free_pelvis) o.free_pelvis = 1;
-		if (st.rigid) o.rigid = 1;
-		if (st.fast && !o.fast && !o.exact) {
-			o.fast = 1;
-			if (!o.step_set && !(st.step > 0)) { o.step = MSK_SIM_FAST_STEP; if (check_dt(&o)) { ret = 2; goto out; } }
-		}
-		if ((st.step > 0 && !o.step_set) || (st.dt > 0 && !o.dt_set)) {
-			if (st.step > 0 && !o.step_set) o.step = st.step;
-			if (st.dt > 0 && !o.dt_set) { o.dt = st.dt; o.dt_set = 1; }
-			if (check_dt(&o)) { fprintf(stderr, PROG ": %s: (-k, -d of its msk-state line)\n", in.name); ret = 1; goto out; }
-		}
+/* err's message on stderr */
+static void run_err(struct run *r)
+{
+	msk_err_format(&r->err, r->buf, sizeof r->buf);
+	fprintf(stderr, PROG ": %s\n", r->buf);
+}
+
+/* The table's header first: its msk-state lines set defaults, the model
+ * among them.  0, or main's exit status. */
+static int table_header(struct run *r)
+{
+	struct opts *o = &r->o;
+	msk_cli_state *st = &r->st;
+	r->in.name = o->in && strcmp(o->in, "-") ? o->in : "<stdin>";
+	if (o->in && strcmp(o->in, "-")) {
+		if (!(r->fin = fopen(o->in, "r"))) { fprintf(stderr, PROG ": %s: %s\n", o->in, strerror(errno)); return 1; }
 	}
-	if (o.scene && !strchr(o.scene, '/') && !strchr(o.scene, '.')) {
+	if (open_header(&r->in, r->fin ? r->fin : stdin, st, &r->err)) { tool_err(&r->err); return 1; }
+	if (st->model && !o->model_set) {
+		/* a path relative to the table's folder */
+		tool_relpath(r->fin ? o->in : NULL, st->model, r->mpath, sizeof r->mpath);
+		if (!strchr(st->model, '/')) snprintf(r->mpath, sizeof r->mpath, "%s", st->model);
+		o->model = r->mpath;
+	}
+	if (st->scene && !o->scene) {
+		/* a path relative to the table's folder, or a shipped scene's name */
+		if (strchr(st->scene, '/')) tool_relpath(r->fin ? o->in : NULL, st->scene, r->spath, sizeof r->spath);
+		else snprintf(r->spath, sizeof r->spath, "%s", st->scene);
+		o->scene = r->spath;
+	}
+	if (st->free_pelvis) o->free_pelvis = 1;
+	if (st->rigid) o->rigid = 1;
+	if (st->fast && !o->fast && !o->exact) {
+		o->fast = 1;
+		if (!o->step_set && !(st->step > 0)) { o->step = MSK_SIM_FAST_STEP; if (check_dt(o)) return 2; }
+	}
+	if ((st->step > 0 && !o->step_set) || (st->dt > 0 && !o->dt_set)) {
+		if (st->step > 0 && !o->step_set) o->step = st->step;
+		if (st->dt > 0 && !o->dt_set) { o->dt = st->dt; o->dt_set = 1; }
+		if (check_dt(o)) { fprintf(stderr, PROG ": %s: (-k, -d of its msk-state line)\n", r->in.name); return 1; }
+	}
+	return 0;
+}
+
+/* The model, the scene, the buffers, the free root's skeleton and the
+ * table's columns.  0, or main's exit status. */
+static int load_model(struct run *r)
+{
+	struct opts *o = &r->o;
+	msk_model *m;
+	if (o->scene && !strchr(o->scene, '/') && !strchr(o->scene, '.')) {
 		/* a shipped scene by name: share/data/scene_NAME.tsv */
 		char nm[256];
-		snprintf(nm, sizeof nm, "%s", o.scene);
-		snprintf(spath, sizeof spath, "%s/data/scene_%s.tsv", msk_sharedir(), nm);
-		o.scene = spath;
+		snprintf(nm, sizeof nm, "%s", o->scene);
+		snprintf(r->spath, sizeof r->spath, "%s/data/scene_%s.tsv", msk_sharedir(), nm);
+		o->scene = r->spath;
 	}
-	if ((rc = msk_model_open(o.model, &m, &err))) {
-		msk_err_format(&err, buf, sizeof buf);
-		fprintf(stderr, PROG ": %s\n", buf);
-		goto out;
-	}
-	in.m = m;
-	in.step = o.step;
-	in.nin = m->nmus + m->ncoord + 6;
-	q0 = calloc((size_t)m->ncoord + 7, sizeof(double));
-	qd0 = calloc((size_t)m->ncoord + 7, sizeof(double));
-	klock = calloc((size_t)m->ncoord + 1, 1);
-	u = calloc((size_t)in.nin + 1, sizeof(double));
-	in.u0 = calloc((size_t)in.nin + 1, sizeof(double));
-	in.u1 = calloc((size_t)in.nin + 1, sizeof(double));
-	in.lu = calloc((size_t)m->nmus + 1, sizeof(double));
-	in.tsel = calloc((size_t)m->ncoord + 1, 1);
-	in.ltau = calloc((size_t)m->ncoord + 1, sizeof(double));
-	tau = calloc((size_t)m->ncoord + 1, sizeof(double));
-	if (!q0 || !qd0 || !klock || !u || !in.u0 || !in.u1 || !in.lu || !in.tsel || !in.ltau || !tau) goto out;
-	if (o.scene && (rc = msk_scene_read(o.scene, &scene, &err))) {
-		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-	}
-	if (o.scene && !m->nsphere) { fprintf(stderr, PROG ": -G: model %s has no contact spheres (contact.tsv)\n", m->name); goto out; }
-	msk_model_default_q(m, q0);
-	if (o.free_pelvis && root_body(m) >= 0) {
+	if (msk_model_open(o->model, &r->m, &r->err)) { run_err(r); return 1; }
+	m = r->m;
+	r->in.m = m;
+	r->in.step = o->step;
+	r->in.nin = m->nmus + m->ncoord + 6;
+	r->q0 = calloc((size_t)m->ncoord + 7, sizeof(double));
+	r->qd0 = calloc((size_t)m->ncoord + 7, sizeof(double));
+	r->klock = calloc((size_t)m->ncoord + 1, 1);
+	r->u = calloc((size_t)r->in.nin + 1, sizeof(double));
+	r->in.u0 = calloc((size_t)r->in.nin + 1, sizeof(double));
+	r->in.u1 = calloc((size_t)r->in.nin + 1, sizeof(double));
+	r->in.lu = calloc((size_t)m->nmus + 1, sizeof(double));
+	r->in.tsel = calloc((size_t)m->ncoord + 1, 1);
+	r->in.ltau = calloc((size_t)m->ncoord + 1, sizeof(double));
+	r->tau = calloc((size_t)m->ncoord + 1, sizeof(double));
+	if (!r->q0 || !r->qd0 || !r->klock || !r->u || !r->in.u0 || !r->in.u1 || !r->in.lu || !r->in.tsel || !r->in.ltau || !r->tau) return 1;
+	if (o->scene && msk_scene_read(o->scene, &r->scene, &r->err)) { run_err(r); return 1; }
+	if (o->scene && !m->nsphere) { fprintf(stderr, PROG ": -G: model %s has no contact spheres (contact.tsv)\n", m->name); return 1; }
+	msk_model_default_q(m, r->q0);
+	if (o->free_pelvis && root_body(m) >= 0) {
 		/* -p, -w, -I name the pelvis's six coordinates too: the free-root skeleton's names */
-		if ((rc = msk_invdyn_free_root(m, &sk, &err))) { tool_err(&err); goto out; }
-		msk_sim_root_pose(m, q0 + m->ncoord);
-		memcpy(root_q6, q0 + m->ncoord, sizeof root_q6);
+		if (msk_invdyn_free_root(m, &r->sk, &r->err)) { tool_err(&r->err); return 1; }
+		msk_sim_root_pose(m, r->q0 + m->ncoord);
+		memcpy(r->root_q6, r->q0 + m->ncoord, sizeof r->root_q6);
 	}
-	pm = sk ? sk : m;
-	if (!o.lcm_in && (rc = open_table(&in, m, &o, &err))) {
-		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
+	r->pm = r->sk ? r->sk : m;
+	if (!o->lcm_in && open_table(&r->in, m, o, &r->err)) { run_err(r); return 1; }
+	return 0;
+}
+
+/* -I: the first row of a states table (msk_motion.h: plain or OpenSim 4
+ * columns).  0, or main's exit status. */
+static int read_init(struct run *r)
+{
+	const msk_model *m = r->m;
+	msk_msgs w = { 0 };
+	int i, rc;
+	if (!(r->a0 = malloc(sizeof(double) * ((size_t)m->nmus + 1))) || !(r->lm0 = malloc(sizeof(double) * ((size_t)m->nmus + 1)))) return 1;
+	for (i = 0; i < m->nmus; i++) r->a0[i] = r->lm0[i] = NAN;
+	rc = msk_motion_read(r->o.init, m, 0, &r->imo, &w, &r->err);
+	if (!rc && r->sk) {
+		/* the pelvis's columns through the free-root skeleton (the
+		 * muscles' through the model): the model's "not used" list
+		 * is shown when more than those are left */
+		msk_msgs w2 = { 0 };
+		int c, np = 0;
+		rc = msk_motion_read(r->o.init, r->sk, 0, &r->imo2, &w2, &r->err);
+		msk_msgs_clear(&w2);
+		for (c = m->ncoord; !rc && c < r->sk->ncoord; c++) np += (r->imo2->col && r->imo2->col[c] >= 0) + (r->imo2->scol && r->imo2->scol[c] >= 0);
+		if (!rc && r->imo->nunmapped <= np) msk_msgs_clear(&w);
 	}
-	if (st.pose && (rc = tool_pose(pm, st.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = 1; goto out; }
-	if (o.init) {
-		/* -I: the first row of a states table (msk_motion.h: plain or OpenSim 4 columns) */
-		msk_msgs w = { 0 };
-		if (!(a0 = malloc(sizeof(double) * ((size_t)m->nmus + 1))) || !(lm0 = malloc(sizeof(double) * ((size_t)m->nmus + 1)))) goto out;
-		for (i = 0; i < m->nmus; i++) a0[i] = lm0[i] = NAN;
-		rc = msk_motion_read(o.init, m, 0, &imo, &w, &err);
-		if (!rc && sk) {
-			/* the pelvis's columns through the free-root skeleton (the
-			 * muscles' through the model): the model's "not used" list
-			 * is shown when more than those are left */
-			msk_msgs w2 = { 0 };
-			int c, np = 0;
-			rc = msk_motion_read(o.init, sk, 0, &imo2, &w2, &err);
-			msk_msgs_clear(&w2);
-			for (c = m->ncoord; !rc && c < sk->ncoord; c++) np += (imo2->col && imo2->col[c] >= 0) + (imo2->scol && imo2->scol[c] >= 0);
-			if (!rc && imo->nunmapped <= np) msk_msgs_clear(&w);
-		}
-		tool_warnings(&w);
-		if (rc) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": -I %s\n", buf); goto out; }
-		msk_motion_state(imo, m, 0, q0, NULL, a0, lm0);
-		if (imo2) msk_motion_state(imo2, sk, 0, q0, NULL, NULL, NULL);
-	}
-	if (o.pose && (rc = tool_pose(pm, o.pose, q0, MSK_CLI_STRICT, 'p'))) { ret = rc; if (!sk && strstr(o.pose, "pelvis_")) fprintf(stderr, PROG ": (the pelvis's six coordinates need a free pelvis: -F)\n"); goto out; }
-	if (st.lock && (rc = parse_lock(m, st.lock, q0, klock))) { ret = 1; goto out; }
-	if (o.lock && (rc = parse_lock(m, o.lock, q0, klock))) { ret = rc; goto out; }
-	if (st.speeds && (rc = tool_pose(pm, st.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = 1; goto out; }
-	if (imo) msk_motion_state(imo2 ? imo2 : imo, imo2 ? sk : m, 0, NULL, qd0, NULL, NULL);
-	if (o.speeds && (rc = tool_pose(pm, o.speeds, qd0, MSK_CLI_SPEED, 'w'))) { ret = rc; if (!sk && strstr(o.speeds, "pelvis_")) fprintf(stderr, PROG ": (the pelvis's six coordinates need a free pelvis: -F)\n"); goto out; }
-	if (sk) {
+	tool_warnings(&w);
+	if (rc) { msk_err_format(&r->err, r->buf, sizeof r->buf); fprintf(stderr, PROG ": -I %s\n", r->buf); return 1; }
+	msk_motion_state(r->imo, m, 0, r->q0, NULL, r->a0, r->lm0);
+	if (r->imo2) msk_motion_state(r->imo2, r->sk, 0, r->q0, NULL, NULL, NULL);
+	return 0;
+}
+
+/* The initial state: the header's and the options' pose, locks and speeds,
+ * -I, the free pelvis placed.  0, or main's exit status. */
+static int initial_state(struct run *r)
+{
+	const struct opts *o = &r->o;
+	msk_model *m = r->m;
+	const msk_model *pm = r->pm;
+	int rc;
+	if (r->st.pose && tool_pose(pm, r->st.pose, r->q0, MSK_CLI_STRICT, 'p')) return 1;
+	if (o->init && (rc = read_init(r))) return rc;
+	if (o->pose && (rc = tool_pose(pm, o->pose, r->q0, MSK_CLI_STRICT, 'p'))) { if (!r->sk && strstr(o->pose, "pelvis_")) fprintf(stderr, PROG ": (the pelvis's six coordinates need a free pelvis: -F)\n"); return rc; }
+	if (r->st.lock && parse_lock(r->m, r->st.lock, r->q0, r->klock)) return 1;
+	if (o->lock && (rc = parse_lock(r->m, o->lock, r->q0, r->klock))) return rc;
+	if (r->st.speeds && tool_pose(pm, r->st.speeds, r->qd0, MSK_CLI_SPEED, 'w')) return 1;
+	if (r->imo) msk_motion_state(r->imo2 ? r->imo2 : r->imo, r->imo2 ? r->sk : m, 0, NULL, r->qd0, NULL, NULL);
+	if (o->speeds && (rc = tool_pose(pm, o->speeds, r->qd0, MSK_CLI_SPEED, 'w'))) { if (!r->sk && strstr(o->speeds, "pelvis_")) fprintf(stderr, PROG ": (the pelvis's six coordinates need a free pelvis: -F)\n"); return rc; }
+	if (r->sk) {
 		/* the pelvis placed and moving as given (the model's weld as it is otherwise) */
 		int k, moved = 0;
-		for (k = 0; k < 6; k++) moved |= q0[m->ncoord + k] != root_q6[k] || qd0[m->ncoord + k] != 0;
-		if (moved && (rc = msk_sim_root_place(m, NULL, q0, qd0, root_v0, &err))) { tool_err(&err); goto out; }
-		if (moved) so_root = root_v0;
+		for (k = 0; k < 6; k++) moved |= r->q0[m->ncoord + k] != r->root_q6[k] || r->qd0[m->ncoord + k] != 0;
+		if (moved && msk_sim_root_place(m, NULL, r->q0, r->qd0, r->root_v0, &r->err)) { tool_err(&r->err); return 1; }
+		if (moved) r->so_root = r->root_v0;
 	}
+	return 0;
+}
 
-	/* input */
-	if (o.lcm_in) {
-		/* the first message starts the run */
-		if ((rc = msk_lcmio_rx_open(o.lcm_in, o.chan_in, &in.rx, &err)) || (rc = lcm_take(&in, 2, &err)) < 0) {
-			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-		}
-		if (rc == 0) { fprintf(stderr, PROG ": no message on LCM channel %s within 2 s\n", o.chan_in); goto out; }
-		t0 = in.lt;
-		memcpy(u, in.lu, sizeof(double) * (size_t)m->nmus);
-	} else {
-		rc = next_row(&in, m, &err);
-		if (rc < 0) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
-		if (rc == 0) { fprintf(stderr, PROG ": %s: no data rows\n", in.name); goto out; }
-		t0 = in.t1;
-		memcpy(u, in.u1, sizeof(double) * (size_t)m->nmus);
-	}
+/* LCM input: the first message starts the run.  0 or 1. */
+static int first_message(struct run *r)
+{
+	int rc;
+	if (msk_lcmio_rx_open(r->o.lcm_in, r->o.chan_in, &r->in.rx, &r->err) || (rc = lcm_take(&r->in, 2, &r->err)) < 0) { run_err(r); return 1; }
+	if (rc == 0) { fprintf(stderr, PROG ": no message on LCM channel %s within 2 s\n", r->o.chan_in); return 1; }
+	r->t0 = r->in.lt;
+	memcpy(r->u, r->in.lu, sizeof(double) * (size_t)r->m->nmus);
+	return 0;
+}
 
-	msk_sim_opts_default(&so);
-	so.step = o.step;
-	so.free_pelvis = o.free_pelvis;
-	so.rigid_tendon = o.rigid;
-	so.q0 = q0;
-	so.qd0 = qd0;
-	so.no_passive = o.no_passive;
-	so.damping = o.damp;
-	if (o.exact) so.path_tol = 0;
-	so.fast = o.fast;
-	so.scene = scene;
-	so.root_v0 = so_root;
-	so.act_torque = o.act_t; so.act_speed = o.act_w; so.act_power = o.act_p;
-	if (o.fast) {
+/* Table input: the first row starts the run.  0 or 1. */
+static int first_row(struct run *r)
+{
+	int rc = next_row(&r->in, r->m, &r->err);
+	if (rc < 0) { run_err(r); return 1; }
+	if (rc == 0) { fprintf(stderr, PROG ": %s: no data rows\n", r->in.name); return 1; }
+	r->t0 = r->in.t1;
+	memcpy(r->u, r->in.u1, sizeof(double) * (size_t)r->m->nmus);
+	return 0;
+}
+
+/* The simulation (with -f's fitted paths), -E's subscription, the checks of
+ * the torque and wrench inputs and the output columns.  0 or 1. */
+static int start_sim(struct run *r)
+{
+	const struct opts *o = &r->o;
+	const msk_model *m = r->m;
+	msk_sim_opts *so = &r->so;
+	int c, i;
+	msk_sim_opts_default(so);
+	so->step = o->step;
+	so->free_pelvis = o->free_pelvis;
+	so->rigid_tendon = o->rigid;
+	so->q0 = r->q0;
+	so->qd0 = r->qd0;
+	so->no_passive = o->no_passive;
+	so->damping = o->damp;
+	if (o->exact) so->path_tol = 0;
+	so->fast = o->fast;
+	so->scene = r->scene;
+	so->root_v0 = r->so_root;
+	so->act_torque = o->act_t; so->act_speed = o->act_w; so->act_power = o->act_p;
+	if (o->fast) {
 		/* the fitted paths: built once per model, then from the cache */
 		static const char *const what[] = { "loaded from the cache", "built and cached", "built (the cached one was damaged or stale) and cached", "built (no cache folder)" };
 		int cst;
 		double t1 = wall();
-		if ((rc = msk_surr_cached(m, NULL, NULL, &surr, &cst, &err))) {
-			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-		}
-		so.surr = surr;
-		if (o.verbose) fprintf(stderr, PROG ": fitted paths %s in %.3f s\n", what[cst], wall() - t1);
+		if (msk_surr_cached(m, NULL, NULL, &r->surr, &cst, &r->err)) { run_err(r); return 1; }
+		so->surr = r->surr;
+		if (o->verbose) fprintf(stderr, PROG ": fitted paths %s in %.3f s\n", what[cst], wall() - t1);
 	}
-	if ((rc = msk_sim_new(m, &so, &s, &err)) || (rc = msk_sim_start_state(s, u, a0, lm0, &err))) {
-		msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out;
-	}
-	if (o.lcm_tau) {
+	if (msk_sim_new(m, so, &r->s, &r->err) || msk_sim_start_state(r->s, r->u, r->a0, r->lm0, &r->err)) { run_err(r); return 1; }
+	if (o->lcm_tau) {
 		/* -E: torques on every coordinate that can take one; the first
 		 * command is needed before the first step */
-		int c;
-		for (c = 0; c < m->ncoord; c++) if (msk_sim_torque_ok(s, c)) in.tsel[c] = 1;
-		if (!(in.tlcm = lcm_create(o.lcm_tau))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_tau); goto out; }
-		in.tsub = lcm_subscribe(in.tlcm, "MSK_TORQUE", on_tau, &in);
+		for (c = 0; c < m->ncoord; c++) if (msk_sim_torque_ok(r->s, c)) r->in.tsel[c] = 1;
+		if (!(r->in.tlcm = lcm_create(o->lcm_tau))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o->lcm_tau); return 1; }
+		r->in.tsub = lcm_subscribe(r->in.tlcm, "MSK_TORQUE", on_tau, &r->in);
 	}
-	{
-		int c;
-		for (c = 0; c < m->ncoord; c++)
-			if (in.tsel[c] && !msk_sim_torque_ok(s, c) && !o.lcm_tau) {
-				fprintf(stderr, PROG ": %s: column '%s.torque': coordinate %s cannot take a joint torque (locked, coupled, a translation or the free root)\n", in.name, m->coord[c].name, m->coord[c].name);
-				goto out;
-			}
-	}
-	for (i = 1; i < m->nbody; i++) if (msk_sim_body_free(s, i)) rootb = i;
-	if (in.wsel && rootb < 0) { fprintf(stderr, PROG ": %s: the pelvis wrench columns need a free pelvis (-F)\n", in.name); goto out; }
-	if (make_cols(m, s, o.sel, klock, &cols, &ncols) || ext_cols(m, s, o.sel, in.tsel, &cols, &ncols)) goto out;
-	if (!(labels = malloc(sizeof(char *) * (size_t)ncols)) || !(row = malloc(sizeof(double) * (size_t)ncols))) goto out;
-	for (i = 0; i < ncols; i++) labels[i] = cols[i].label;
-	if (o.out) {
-		fmt = msk_table_format_for_name(o.out);
-		if (msk_afile_open(&af, o.out, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
-		out = af.fp;
-		opened = 1;
-	}
-	if (!(wr = msk_wr_new(out, fmt, ncols, labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-	if (o.flush) msk_wr_flush_each(wr, 1);
-	{
-		char *c = prov;
-		char dj[1100] = "";
-		size_t L = 0;
-		if (o.damp >= 0) L += (size_t)snprintf(dj + L, sizeof dj - L, " -j %g", o.damp);
-		if (o.pose && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -p %s", o.pose);
-		if (o.speeds && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -w %s", o.speeds);
-		if (o.lock && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -K %s", o.lock);
-		if (o.init && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -I %s", o.init);
-		if (o.scene && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -G %s", o.scene);
-		if (o.act && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -U %s", o.act);
-		if (o.lcm_tau && L < sizeof dj) snprintf(dj + L, sizeof dj - L, " -E %s", o.lcm_tau);
-		snprintf(c, sizeof prov, "simulate -m %s -k %g -d %g%s%s%s%s%s%s%s: ODE forward dynamics, %s tendons, pelvis %s, passive joint moments %s, muscle paths %s",
-		         o.model, o.step, o.dt, o.free_pelvis ? " -F" : "", o.rigid ? " -T" : "", o.zero ? " -z" : "",
-		         o.no_passive ? " -P" : "", o.exact ? " -x" : "", o.fast ? " -f" : "", dj,
-		         o.rigid ? "rigid" : "elastic", o.free_pelvis ? "free" : "fixed", o.no_passive ? "off" : "on",
-		         o.exact ? "exact every step" : o.fast ? "fitted (lengths and moment arms), forces as joint torques" : "held within 0.5 deg");
-		msk_wr_comment(wr, c);
-	}
-	if (o.lcm_out && !(lout = lcm_create(o.lcm_out))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o.lcm_out); goto out; }
+	for (c = 0; c < m->ncoord; c++)
+		if (r->in.tsel[c] && !msk_sim_torque_ok(r->s, c) && !o->lcm_tau) {
+			fprintf(stderr, PROG ": %s: column '%s.torque': coordinate %s cannot take a joint torque (locked, coupled, a translation or the free root)\n", r->in.name, m->coord[c].name, m->coord[c].name);
+			return 1;
+		}
+	for (i = 1; i < m->nbody; i++) if (msk_sim_body_free(r->s, i)) r->rootb = i;
+	if (r->in.wsel && r->rootb < 0) { fprintf(stderr, PROG ": %s: the pelvis wrench columns need a free pelvis (-F)\n", r->in.name); return 1; }
+	if (make_cols(m, r->s, o->sel, r->klock, &r->cols, &r->ncols) || ext_cols(m, r->s, o->sel, r->in.tsel, &r->cols, &r->ncols)) return 1;
+	if (!(r->labels = malloc(sizeof(char *) * (size_t)r->ncols)) || !(r->row = malloc(sizeof(double) * (size_t)r->ncols))) return 1;
+	for (i = 0; i < r->ncols; i++) r->labels[i] = r->cols[i].label;
+	return 0;
+}
 
-	msk_step_count(o.dt, o.step, 0.5, MSK_SIM_MAX_STEPS, &per);   /* bounded in parse() */
-	if (o.tend >= 0 && msk_step_count(o.tend - t0, o.step, 1e-9, MSK_SIM_MAX_STEPS, &nstep)) {
-		if (o.tend < t0) fprintf(stderr, PROG ": -t %g is before the input's first time %.10g s\n", o.tend, t0);
-		else fprintf(stderr, PROG ": -t %g: more than %ld steps of %g s after the input's first time %.10g s\n", o.tend, MSK_SIM_MAX_STEPS, o.step, t0);
-		goto out;
+/* The provenance line: the command that reproduces the run */
+static void provenance(struct run *r)
+{
+	const struct opts *o = &r->o;
+	char *c = r->prov;
+	char dj[1100] = "";
+	size_t L = 0;
+	if (o->damp >= 0) L += (size_t)snprintf(dj + L, sizeof dj - L, " -j %g", o->damp);
+	if (o->pose && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -p %s", o->pose);
+	if (o->speeds && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -w %s", o->speeds);
+	if (o->lock && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -K %s", o->lock);
+	if (o->init && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -I %s", o->init);
+	if (o->scene && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -G %s", o->scene);
+	if (o->act && L < sizeof dj) L += (size_t)snprintf(dj + L, sizeof dj - L, " -U %s", o->act);
+	if (o->lcm_tau && L < sizeof dj) snprintf(dj + L, sizeof dj - L, " -E %s", o->lcm_tau);
+	snprintf(c, sizeof r->prov, "simulate -m %s -k %g -d %g%s%s%s%s%s%s%s: ODE forward dynamics, %s tendons, pelvis %s, passive joint moments %s, muscle paths %s",
+	         o->model, o->step, o->dt, o->free_pelvis ? " -F" : "", o->rigid ? " -T" : "", o->zero ? " -z" : "",
+	         o->no_passive ? " -P" : "", o->exact ? " -x" : "", o->fast ? " -f" : "", dj,
+	         o->rigid ? "rigid" : "elastic", o->free_pelvis ? "free" : "fixed", o->no_passive ? "off" : "on",
+	         o->exact ? "exact every step" : o->fast ? "fitted (lengths and moment arms), forces as joint torques" : "held within 0.5 deg");
+	msk_wr_comment(r->wr, c);
+}
+
+/* The output table (-o or stdout), its provenance line and -L.  0 or 1. */
+static int open_output(struct run *r)
+{
+	const struct opts *o = &r->o;
+	if (o->out) {
+		r->fmt = msk_table_format_for_name(o->out);
+		if (msk_afile_open(&r->af, o->out, &r->err)) { run_err(r); return 1; }
+		r->out = r->af.fp;
+		r->opened = 1;
 	}
-	fill_row(m, s, t0, cols, ncols, row);
-	if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto out; }
-	if (lout && publish(lout, o.chan_out, m, s, t0)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
+	if (!(r->wr = msk_wr_new(r->out, r->fmt, r->ncols, r->labels, 1))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	if (o->flush) msk_wr_flush_each(r->wr, 1);
+	provenance(r);
+	if (o->lcm_out && !(r->lout = lcm_create(o->lcm_out))) { fprintf(stderr, PROG ": cannot open LCM '%s'\n", o->lcm_out); return 1; }
+	return 0;
+}
+
+/* The excitations of the step ending at t from LCM: the newest up to t.
+ * 0 go on, 1 the input has ended (a normal end), -1 an error. */
+static int step_lcm(struct run *r, double t)
+{
+	input *in = &r->in;
+	int rc;
+	while (in->lt < t - 1e-12) {
+		rc = lcm_take(in, r->o.realtime ? 1 : 0.2, &r->err);
+		if (rc < 0) { run_err(r); return -1; }
+		if (rc == 0) break;
+	}
+	if (in->lt < t - 1e-12) {
+		if (r->nstep >= 0) fprintf(stderr, PROG ": LCM input stopped at t = %g s before -t %g\n", in->lt, r->o.tend);
+		return 1;
+	}
+	memcpy(r->u, in->lu, sizeof(double) * (size_t)r->m->nmus);
+	return 0;
+}
+
+/* The inputs of the step from the table: at the input time tm.  0 go on,
+ * 1 the table has ended (a normal end), -1 an error. */
+static int step_table(struct run *r, double tm)
+{
+	input *in = &r->in;
+	while (!in->eof && in->t1 < tm - 1e-9) {
+		if (next_row(in, r->m, &r->err) < 0) { run_err(r); return -1; }
+	}
+	if (in->t1 < tm - 1e-9) {
+		if (r->nstep >= 0) {
+			fprintf(stderr, PROG ": %s: input ends at t = %g s, before -t %g\n", in->name, in->t1, r->o.tend);
+			return -1;
+		}
+		return 1;
+	}
+	msk_sim_input_at(tm, in->t0, in->u0, in->t1 - in->t0, in->u1, in->nin, NULL, r->u);
+	return 0;
+}
+
+/* -E: the command for the step's start (t - h).  0 go on, 1 a normal end,
+ * -1 an error. */
+static int step_torque_lcm(struct run *r, double t)
+{
+	input *in = &r->in;
+	const double h = r->o.step;
+	while (!in->terr && (!in->tgot || in->tt < t - h - 1e-12)) {
+		int k = lcm_handle_timeout(in->tlcm, r->o.realtime ? 1000 : 200);
+		if (k <= 0) break;
+	}
+	if (in->terr) { fprintf(stderr, PROG ": %s\n", in->tmsg); return -1; }
+	if (!in->tgot || in->tt < t - h - 1e-12) {
+		if (r->nstep >= 0 || !in->tgot) { fprintf(stderr, PROG ": LCM torque input (-E) stopped at t = %g s\n", in->tgot ? in->tt : r->t0); return -1; }
+		return 1;
+	}
+	return 0;
+}
+
+/* The step ending at t: joint torques, the pelvis wrench, excitations, the
+ * step.  0 or -1. */
+static int step_sim(struct run *r, double t)
+{
+	const msk_model *m = r->m;
+	input *in = &r->in;
+	int i;
+	for (i = 0; i < m->ncoord; i++) r->tau[i] = (in->tsel[i] ? r->u[m->nmus + i] : 0) + (in->tlcm ? in->ltau[i] : 0);
+	if (msk_sim_set_torque(r->s, r->tau, &r->err)) {
+		msk_err_format(&r->err, r->buf, sizeof r->buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - r->o.step, r->buf); return -1;
+	}
+	if (in->wsel) {
+		/* the pelvis wrench: the force at the pelvis's origin, ground axes */
+		msk_pose X;
+		const double *w6 = r->u + m->nmus + m->ncoord;
+		msk_sim_body_pose(r->s, r->rootb, &X);
+		if (msk_sim_add_root_wrench(r->s, w6, X.p, w6 + 3, &r->err)) {
+			msk_err_format(&r->err, r->buf, sizeof r->buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - r->o.step, r->buf); return -1;
+		}
+	}
+	msk_sim_set_excitation(r->s, r->u);
+	if (msk_sim_step(r->s, &r->err)) { run_err(r); return -1; }
+	return 0;
+}
+
+/* The state at t: a row of the table and an LCM message.  0 or -1. */
+static int emit(struct run *r, double t, int check)
+{
+	int i;
+	fill_row(r->m, r->s, t, r->cols, r->ncols, r->row);
+	for (i = 0; check && i < r->ncols; i++)
+		if (!isfinite(r->row[i])) { fprintf(stderr, PROG ": diverged at t = %g s: column %s is not finite\n", t, r->cols[i].label); return -1; }
+	if (msk_wr_row(r->wr, r->row)) { fprintf(stderr, PROG ": write error\n"); return -1; }
+	if (r->lout && publish(r->lout, r->o.chan_out, r->m, r->s, t)) { fprintf(stderr, PROG ": LCM publish failed\n"); return -1; }
+	return 0;
+}
+
+/* The run from t0: to -t, or to the input's end.  0 or 1. */
+static int run_loop(struct run *r)
+{
+	const struct opts *o = &r->o;
+	msk_progress prog;
+	const char *pl;
+	double start;
+	long n;
+	int rc, show;
+	msk_step_count(o->dt, o->step, 0.5, MSK_SIM_MAX_STEPS, &r->per);   /* bounded in parse() */
+	if (o->tend >= 0 && msk_step_count(o->tend - r->t0, o->step, 1e-9, MSK_SIM_MAX_STEPS, &r->nstep)) {
+		if (o->tend < r->t0) fprintf(stderr, PROG ": -t %g is before the input's first time %.10g s\n", o->tend, r->t0);
+		else fprintf(stderr, PROG ": -t %g: more than %ld steps of %g s after the input's first time %.10g s\n", o->tend, MSK_SIM_MAX_STEPS, o->step, r->t0);
+		return 1;
+	}
+	if (emit(r, r->t0, 0)) return 1;
 	start = wall();
-	show = !o.quiet && isatty(2);
-	msk_progress_start(&prog, PROG, "s", nstep >= 0 ? nstep * o.step : 0, 0.5);
-	for (n = 1; nstep < 0 || n <= nstep; n++) {
-		double t = t0 + n * o.step, tm = t0 + msk_sim_input_time(s);
+	show = !o->quiet && isatty(2);
+	msk_progress_start(&prog, PROG, "s", r->nstep >= 0 ? r->nstep * o->step : 0, 0.5);
+	for (n = 1; r->nstep < 0 || n <= r->nstep; n++) {
+		double t = r->t0 + n * o->step, tm = r->t0 + msk_sim_input_time(r->s);
 		/* excitations over the step [t - h, t]: the input at its midpoint
 		 * (the step holds it; the midpoint keeps the step second order in
 		 * the input, msk_sim_set_excitation); LCM: the newest up to t */
-		if (in.rx) {
-			while (in.lt < t - 1e-12) {
-				rc = lcm_take(&in, o.realtime ? 1 : 0.2, &err);
-				if (rc < 0) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
-				if (rc == 0) break;
-			}
-			if (in.lt < t - 1e-12) {
-				if (nstep >= 0) fprintf(stderr, PROG ": LCM input stopped at t = %g s before -t %g\n", in.lt, o.tend);
-				break;
-			}
-			memcpy(u, in.lu, sizeof(double) * (size_t)m->nmus);
-		} else {
-			while (!in.eof && in.t1 < tm - 1e-9) {
-				rc = next_row(&in, m, &err);
-				if (rc < 0) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); goto out; }
-			}
-			if (in.t1 < tm - 1e-9) {
-				if (nstep >= 0) {
-					fprintf(stderr, PROG ": %s: input ends at t = %g s, before -t %g\n", in.name, in.t1, o.tend);
-					goto out;
-				}
-				break;
-			}
-			msk_sim_input_at(tm, in.t0, in.u0, in.t1 - in.t0, in.u1, in.nin, NULL, u);
+		rc = r->in.rx ? step_lcm(r, t) : step_table(r, tm);
+		if (!rc && r->in.tlcm) rc = step_torque_lcm(r, t);
+		if (rc < 0) return 1;
+		if (rc > 0) break;
+		if (step_sim(r, t)) return 1;
+		if (n % r->per == 0) {
+			if (emit(r, t, 1)) return 1;
+			if (o->realtime) pace(start, t - r->t0);
 		}
-		if (in.tlcm) {
-			/* -E: the command for the step's start (t - h) */
-			while (!in.terr && (!in.tgot || in.tt < t - o.step - 1e-12)) {
-				int r = lcm_handle_timeout(in.tlcm, o.realtime ? 1000 : 200);
-				if (r <= 0) break;
-			}
-			if (in.terr) { fprintf(stderr, PROG ": %s\n", in.tmsg); goto out; }
-			if (!in.tgot || in.tt < t - o.step - 1e-12) {
-				if (nstep >= 0 || !in.tgot) { fprintf(stderr, PROG ": LCM torque input (-E) stopped at t = %g s\n", in.tgot ? in.tt : t0); goto out; }
-				break;
-			}
-		}
-		for (i = 0; i < m->ncoord; i++) tau[i] = (in.tsel[i] ? u[m->nmus + i] : 0) + (in.tlcm ? in.ltau[i] : 0);
-		if ((rc = msk_sim_set_torque(s, tau, &err))) {
-			msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - o.step, buf); goto out;
-		}
-		if (in.wsel) {
-			/* the pelvis wrench: the force at the pelvis's origin, ground axes */
-			msk_pose X;
-			const double *w6 = u + m->nmus + m->ncoord;
-			msk_sim_body_pose(s, rootb, &X);
-			if ((rc = msk_sim_add_root_wrench(s, w6, X.p, w6 + 3, &err))) {
-				msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": t = %g s: %s\n", t - o.step, buf); goto out;
-			}
-		}
-		msk_sim_set_excitation(s, u);
-		if ((rc = msk_sim_step(s, &err))) {
-			msk_err_format(&err, buf, sizeof buf);
-			fprintf(stderr, PROG ": %s\n", buf);
-			goto out;
-		}
-		if (n % per == 0) {
-			fill_row(m, s, t, cols, ncols, row);
-			for (i = 0; i < ncols; i++)
-				if (!isfinite(row[i])) { fprintf(stderr, PROG ": diverged at t = %g s: column %s is not finite\n", t, cols[i].label); goto out; }
-			if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto out; }
-			if (lout && publish(lout, o.chan_out, m, s, t)) { fprintf(stderr, PROG ": LCM publish failed\n"); goto out; }
-			if (o.realtime) pace(start, t - t0);
-		}
-		if (show && (pl = msk_progress_line(&prog, n * o.step))) { fprintf(stderr, "\r%s  ", pl); shown = 1; }
-		if (o.verbose && n % (long)floor(1.0 / o.step + 0.5) == 0)
-			fprintf(stderr, PROG ": t = %g s, %.1fx real time\n", t, (t - t0) / (wall() - start + 1e-12));
+		if (show && (pl = msk_progress_line(&prog, n * o->step))) { fprintf(stderr, "\r%s  ", pl); r->shown = 1; }
+		if (o->verbose && n % (long)floor(1.0 / o->step + 0.5) == 0)
+			fprintf(stderr, PROG ": t = %g s, %.1fx real time\n", t, (t - r->t0) / (wall() - start + 1e-12));
 	}
-	ret = 0;
-out:
-	if (shown) fputc('\n', stderr);
-	if (wr) {
-		if (msk_wr_close(wr) && ret == 0) { fprintf(stderr, PROG ": write error\n"); ret = 1; }
-		wr = NULL;
+	return 0;
+}
+
+/* The end: the output committed (ret 0) or removed, everything freed.
+ * main's exit status. */
+static int finish(struct run *r, int ret)
+{
+	input *in = &r->in;
+	if (r->shown) fputc('\n', stderr);
+	if (r->wr) {
+		if (msk_wr_close(r->wr) && ret == 0) { fprintf(stderr, PROG ": write error\n"); ret = 1; }
+		r->wr = NULL;
 	}
-	if (opened) {
+	if (r->opened) {
 		if (ret == 0) {
-			if (msk_afile_commit(&af, &err)) { msk_err_format(&err, buf, sizeof buf); fprintf(stderr, PROG ": %s\n", buf); ret = 1; }
-		} else msk_afile_abort(&af);
+			if (msk_afile_commit(&r->af, &r->err)) { run_err(r); ret = 1; }
+		} else msk_afile_abort(&r->af);
 	}
-	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
-		if (ret == 0) fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
-		ret = 1;
+	ret = tool_stdout_close(ret);
+	if (r->fin) fclose(r->fin);
+	msk_lcmio_rx_free(in->rx);
+	if (r->lout) lcm_destroy(r->lout);
+	if (in->tlcm) {
+		if (in->tsub) lcm_unsubscribe(in->tlcm, in->tsub);
+		lcm_destroy(in->tlcm);
 	}
-	if (fin) fclose(fin);
-	msk_lcmio_rx_free(in.rx);
-	if (lout) lcm_destroy(lout);
-	if (in.tlcm) {
-		if (in.tsub) lcm_unsubscribe(in.tlcm, in.tsub);
-		lcm_destroy(in.tlcm);
-	}
-	free(in.tsel); free(in.ltau); free(tau);
-	msk_rd_free(in.rd);
-	free(in.map); free(in.row); free(in.u0); free(in.u1); free(in.lu);
-	free(a0); free(lm0); msk_motion_free(imo); msk_motion_free(imo2);
-	free(q0); free(qd0); free(klock); free(u); free(row); free(cols); free(labels);
-	msk_sim_free(s);
-	msk_scene_free(scene);
-	msk_surr_free(surr);
-	msk_model_free(m);
-	msk_model_free(sk);
-	msk_cli_state_free(&st);
+	free(in->tsel); free(in->ltau); free(r->tau);
+	msk_rd_free(in->rd);
+	free(in->map); free(in->row); free(in->u0); free(in->u1); free(in->lu);
+	free(r->a0); free(r->lm0); msk_motion_free(r->imo); msk_motion_free(r->imo2);
+	free(r->q0); free(r->qd0); free(r->klock); free(r->u); free(r->row); free(r->cols); free(r->labels);
+	msk_sim_free(r->s);
+	msk_scene_free(r->scene);
+	msk_surr_free(r->surr);
+	msk_model_free(r->m);
+	msk_model_free(r->sk);
+	msk_cli_state_free(&r->st);
 	return ret;
+}
+
+int main(int argc, char **argv)
+{
+	static struct run run;
+	struct run *r = &run;
+	int rc;
+
+	r->out = stdout;
+	r->fmt = MSK_FMT_TSV;
+	r->nstep = -1;
+	r->per = 1;
+	r->rootb = -1;
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &r->o))) return rc;
+	if (!r->o.lcm_in && (rc = table_header(r))) return finish(r, rc);
+	if ((rc = load_model(r)) || (rc = initial_state(r))) return finish(r, rc);
+	if ((rc = r->o.lcm_in ? first_message(r) : first_row(r))) return finish(r, rc);
+	if ((rc = start_sim(r)) || (rc = open_output(r)) || (rc = run_loop(r))) return finish(r, rc);
+	return finish(r, 0);
 }
