@@ -165,223 +165,290 @@ done:
 	return status;
 }
 
+/* ---- the solve mode: everything its steps share ---- */
+struct solve {
+	struct opts o;
+	msk_ik_setup *su, *tk;
+	msk_model *m;
+	msk_trc *trc;
+	msk_ik *ik;
+	msk_ik_opts io;
+	msk_err err;
+	msk_msgs un;
+	msk_afile af, ae;
+	FILE *out, *ef;
+	msk_wr *wr;
+	char mpath[1024], tpath[1024], opath[1024], cpath[1024];
+	msk_ik_cfile *cf;
+	const char **names;
+	char (*lab)[MSK_NAME + 8];
+	double *q, *x, *row, *e, t0, t1, *tinit, *qinit;
+	long ninit;
+	int *trc_of, have_af, have_ae, format, nfree;
+	long f0, f1, nbad, nsparse, nfail, nfr;
+	double rms_sum, rms_max, max_max, t_worst;
+	int k_worst;
+};
+
+/* The set-up and task files, the model, the marker file and the time
+ * range.  0, or main's exit status. */
+static int solve_inputs(struct solve *S)
+{
+	const struct opts *o = &S->o;
+	if (o->setup && msk_ik_setup_read(o->setup, &S->su, &S->err)) { tool_err(&S->err); return 1; }
+	if (o->tasks && msk_ik_setup_read(o->tasks, &S->tk, &S->err)) { tool_err(&S->err); return 1; }
+	/* model */
+	if (o->model) snprintf(S->mpath, sizeof S->mpath, "%s", o->model);
+	else if (S->su && S->su->model_file[0]) tool_relpath(o->setup, S->su->model_file, S->mpath, sizeof S->mpath);
+	else snprintf(S->mpath, sizeof S->mpath, "default");
+	if (open_model(o, S->mpath, &S->m, &S->err)) { tool_err(&S->err); return 1; }
+	if (!S->m->nmark) { fprintf(stderr, PROG ": %s: the model has no markers\n", S->mpath); return 1; }
+	/* marker file */
+	if (o->trc) snprintf(S->tpath, sizeof S->tpath, "%s", o->trc);
+	else if (S->su && S->su->marker_file[0]) tool_relpath(o->setup, S->su->marker_file, S->tpath, sizeof S->tpath);
+	else snprintf(S->tpath, sizeof S->tpath, "-");
+	if (msk_trc_read(S->tpath, &S->trc, &S->err)) { tool_err(&S->err); return 1; }
+	/* time range */
+	if (o->range) {
+		double step;
+		if (msk_cli_range(o->range, &S->t0, &S->t1, &step) || !(S->t1 >= S->t0)) {
+			fprintf(stderr, PROG ": -t: time range must be T0:T1 with T0 <= T1, not '%s'\n", o->range);
+			usage(stderr);
+			return 2;
+		}
+	} else if (S->su && S->su->has_range) { S->t0 = S->su->t0; S->t1 = S->su->t1; }
+	if (msk_trc_frames(S->trc, S->t0, S->t1, &S->f0, &S->f1, &S->err)) {
+		if (!o->range && S->su) fprintf(stderr, PROG ": %s: <time_range> %g %g: ", o->setup, S->t0, S->t1);
+		tool_err(&S->err);
+		return 1;
+	}
+	if (isfinite(S->t0) && (S->t0 < S->trc->time[0] - 1e-6 || S->t1 > S->trc->time[S->trc->nframe - 1] + 1e-6) && !o->quiet)
+		fprintf(stderr, PROG ": warning: time range %g..%g s reaches beyond %s (%g..%g s): frames %g..%g s used\n",
+		        S->t0, S->t1, S->tpath, S->trc->time[0], S->trc->time[S->trc->nframe - 1], S->trc->time[S->f0], S->trc->time[S->f1]);
+	return 0;
+}
+
+/* The solver and its tasks, the markers mapped to the file's.  0 or 1. */
+static int solve_tasks(struct solve *S)
+{
+	const struct opts *o = &S->o;
+	msk_model *m = S->m;
+	msk_ik_setup *ts = S->tk ? S->tk : S->su;
+	int i, k, rc, nt = 0, nmiss = 0;
+	msk_ik_opts_default(&S->io);
+	S->io.max_iter = o->maxit;
+	if (!(S->ik = msk_ik_new(m, &S->io))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	if (ts && ts->ntask) {
+		rc = msk_ik_apply_tasks(S->ik, m, ts->task, ts->ntask, ts->file, &S->un, &S->err);
+		if (rc < 0) { tool_err(&S->err); return 1; }
+		for (i = 0; i < S->un.n; i++) fprintf(stderr, PROG ": %s%s\n", o->allow ? "warning: " : "", S->un.line[i]);
+		if (rc > 0 && !o->allow) {
+			fprintf(stderr, PROG ": %d task(s) name what the model lacks (-a ignores them)\n", rc);
+			return 1;
+		}
+		/* from_file tasks: the set-up's <coordinate_file> */
+		S->cpath[0] = 0;
+		if (S->su && S->su->coordinate_file[0]) tool_relpath(o->setup, S->su->coordinate_file, S->cpath, sizeof S->cpath);
+		if (msk_ik_cfile_new(m, S->cpath, ts->task, ts->ntask, ts->file, &S->cf, &S->err)) { tool_err(&S->err); return 1; }
+	}
+	S->trc_of = malloc(sizeof *S->trc_of * (size_t)m->nmark);
+	if (!S->trc_of) return 1;
+	msk_ik_map_trc(m, S->trc, S->trc_of);
+	for (k = 0; k < m->nmark; k++) {
+		if (!(msk_ik_marker_weight(S->ik, k) > 0)) continue;
+		if (S->trc_of[k] >= 0) { nt++; continue; }
+		if (!o->quiet && nmiss++ < 10) fprintf(stderr, PROG ": warning: marker task '%s' has no data in %s: not used\n", m->mark[k].name, S->tpath);
+	}
+	if (!o->quiet && nmiss > 10) fprintf(stderr, PROG ": warning: %d marker tasks in all have no data in %s\n", nmiss, S->tpath);
+	if (!nt) { fprintf(stderr, PROG ": %s: none of the marker tasks is in the file\n", S->tpath); return 1; }
+	S->nfree = msk_ik_nfree(S->ik);
+	return 0;
+}
+
+/* The output table, -e's table, the buffers and -I's start motion.  0 or 1. */
+static int solve_outputs(struct solve *S)
+{
+	const struct opts *o = &S->o;
+	const msk_model *m = S->m;
+	int i;
+	if (o->out) snprintf(S->opath, sizeof S->opath, "%s", o->out);
+	else if (S->su && S->su->output_file[0]) tool_relpath(o->setup, S->su->output_file, S->opath, sizeof S->opath);
+	else S->opath[0] = 0;
+	S->format = ends(S->opath, ".mot") ? MSK_FMT_MOT : ends(S->opath, ".sto") ? MSK_FMT_STO : MSK_FMT_TSV;
+	if (S->opath[0] && strcmp(S->opath, "-")) {
+		if (msk_afile_open(&S->af, S->opath, &S->err)) { tool_err(&S->err); return 1; }
+		S->have_af = 1;
+		S->out = S->af.fp;
+	}
+	if (o->errfile) {
+		if (msk_afile_open(&S->ae, o->errfile, &S->err)) { tool_err(&S->err); return 1; }
+		S->have_ae = 1;
+		S->ef = S->ae.fp;
+		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tcost[m^2]\tflag\n", S->ef);
+		fprintf(S->ef, "## markerik: %s on %s; cost: sum of w |error|^2 + W sum of w_c (q - v)^2; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", S->tpath, S->mpath);
+	}
+	S->names = malloc(sizeof *S->names * (size_t)(m->ncoord + 1));
+	S->lab = malloc(sizeof *S->lab * (size_t)(m->ncoord + 1));
+	S->row = malloc(sizeof *S->row * (size_t)(m->ncoord + 1));
+	S->q = malloc(sizeof *S->q * (size_t)m->ncoord);
+	S->x = malloc(sizeof *S->x * 3 * (size_t)m->nmark);
+	S->e = malloc(sizeof *S->e * (size_t)m->nmark);
+	if (!S->names || !S->lab || !S->row || !S->q || !S->x || !S->e) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	snprintf(S->lab[0], sizeof S->lab[0], "time[s]");
+	for (i = 0; i < m->ncoord; i++)
+		snprintf(S->lab[i + 1], sizeof S->lab[i + 1], "%s[%s]", m->coord[i].name, m->coord[i].type == MSK_COORD_TRANS ? "m" : "deg");
+	for (i = 0; i <= m->ncoord; i++) S->names[i] = S->lab[i];
+	S->wr = msk_wr_new(S->out, S->format, m->ncoord + 1, S->names, 1);
+	if (!S->wr) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	if (S->format == MSK_FMT_TSV) {
+		char c[2300];
+		snprintf(c, sizeof c, "markerik -m %s %s (frames %ld..%ld, %d free coordinates)", S->mpath, S->tpath, S->f0 + 1, S->f1 + 1, S->nfree);
+		msk_wr_comment(S->wr, c);
+	}
+	msk_wr_flush_each(S->wr, o->flush);
+	msk_model_default_q(m, S->q);
+	if (o->init) {
+		int nskip;
+		if (msk_ik_motion_read(m, o->init, &S->ninit, &S->tinit, &S->qinit, &nskip, &S->err)) { tool_err(&S->err); return 1; }
+		if (S->ninit < 1) { fprintf(stderr, PROG ": %s: no rows\n", o->init); return 1; }
+	}
+	return 0;
+}
+
+/* -e: frame f's row of the errors table */
+static void error_row(struct solve *S, long f, int rc, const msk_ik_frame *fr)
+{
+	FILE *ef = S->ef;
+	char b[64];
+	msk_fmt_num(b, sizeof b, S->trc->time[f]); fprintf(ef, "%s\t", b);
+	msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr->rms); fprintf(ef, "%s\t", b);
+	msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr->max); fprintf(ef, "%s\t", b);
+	fprintf(ef, "%s\t%d\t", rc == MSK_EINVAL || fr->worst < 0 ? "-" : S->m->mark[fr->worst].name, rc == MSK_EINVAL ? 0 : fr->nused);
+	msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr->cost);
+	fprintf(ef, "%s\t%s\n", b,
+	        rc ? "failed" : fr->nsparse ? "sparse" : (fr->max >= 0.02 || fr->rms >= 0.01) ? "over" : "best_practice");
+}
+
+/* Frame f solved, its row written.  0 or 1. */
+static int solve_frame(struct solve *S, long f)
+{
+	const struct opts *o = &S->o;
+	const msk_model *m = S->m;
+	const msk_trc *trc = S->trc;
+	const char *tpath = S->tpath;
+	msk_ik_frame fr;
+	int i, rc;
+	if (o->init) {   /* nearest row of the start motion */
+		long a = 0, b = S->ninit - 1;
+		while (b - a > 1) { long c = (a + b) / 2; if (S->tinit[c] <= trc->time[f]) a = c; else b = c; }
+		if (fabs(S->tinit[b] - trc->time[f]) < fabs(S->tinit[a] - trc->time[f])) a = b;
+		memcpy(S->q, S->qinit + (size_t)a * (size_t)m->ncoord, sizeof *S->q * (size_t)m->ncoord);
+	}
+	msk_ik_targets(m, trc, S->trc_of, f, S->x);
+	if (msk_ik_cfile_set(S->ik, S->cf, trc->time[f], &S->err)) { tool_err(&S->err); return 1; }
+	rc = msk_ik_solve(S->ik, S->x, S->q, S->e, &fr);
+	S->nfr++;
+	if (rc == MSK_EINVAL) {
+		if (++S->nfail <= 3)
+			fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): no marker task present: the frame is written as NaN\n",
+			        tpath, trc->line[f], trc->frame[f], trc->time[f]);
+		for (i = 0; i < m->ncoord; i++) S->row[i + 1] = NAN;
+	} else {
+		if (rc == MSK_ECONVERGE && ++S->nfail <= 3) {
+			fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): too few markers for the free coordinates (singular)\n", tpath, trc->line[f], trc->frame[f], trc->time[f]);
+		}
+		for (i = 0; i < m->ncoord; i++) S->row[i + 1] = m->coord[i].type == MSK_COORD_TRANS ? S->q[i] : S->q[i] / MSK_RAD_PER_DEG;
+		if (fr.nsparse) {
+			S->nsparse++;
+			if (o->verbose || S->nsparse <= 3)
+				fprintf(stderr, PROG ": warning: %s:%ld: frame %d (t = %g s): %d body(ies) with fewer than 3 markers (%s: %d): solved from the rest\n",
+				        tpath, trc->line[f], trc->frame[f], trc->time[f], fr.nsparse, m->body[fr.sparse_body].name, fr.sparse_n);
+		}
+		S->rms_sum += fr.rms;
+		if (fr.rms > S->rms_max) S->rms_max = fr.rms;
+		if (fr.max > S->max_max) { S->max_max = fr.max; S->k_worst = fr.worst; S->t_worst = trc->time[f]; }
+		if (fr.max >= 0.02 || fr.rms >= 0.01) S->nbad++;
+		if (o->verbose)
+			fprintf(stderr, PROG ": t = %g s: rms %.2f cm, max %.2f cm (%s), %d markers, %d iterations\n", trc->time[f], 100 * fr.rms,
+			        100 * fr.max, fr.worst >= 0 ? m->mark[fr.worst].name : "-", fr.nused, fr.iters);
+	}
+	S->row[0] = trc->time[f];
+	if (msk_wr_row(S->wr, S->row)) { fprintf(stderr, PROG ": write error\n"); return 1; }
+	if (S->ef) error_row(S, f, rc, &fr);
+	if (isatty(2) && !o->quiet && !o->verbose && (S->nfr % 200 == 0))
+		fprintf(stderr, "\r" PROG ": frame %ld of %ld", S->nfr, S->f1 - S->f0 + 1);
+	return 0;
+}
+
+/* The outputs closed and committed, the summary.  0, or main's exit status. */
+static int solve_close(struct solve *S)
+{
+	const struct opts *o = &S->o;
+	const msk_trc *trc = S->trc;
+	int rc;
+	if (isatty(2) && !o->quiet && !o->verbose && S->nfr >= 200) fputc('\n', stderr);
+	if (S->nfail > 3)
+		fprintf(stderr, PROG ": %ld frames in all failed (no marker present, or too few markers for the free coordinates)\n", S->nfail);
+	if (S->nsparse > 3 && !o->verbose)
+		fprintf(stderr, PROG ": warning: %ld frames in all had a body with fewer than 3 markers\n", S->nsparse);
+	rc = msk_wr_close(S->wr);
+	S->wr = NULL;
+	if (rc) { fprintf(stderr, PROG ": %s: write error\n", S->opath[0] ? S->opath : "stdout"); return 1; }
+	if (S->have_af) { S->have_af = 0; if (msk_afile_commit(&S->af, &S->err)) { tool_err(&S->err); return 1; } }
+	else if (fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); return 1; }
+	if (S->have_ae) { S->have_ae = 0; if (msk_afile_commit(&S->ae, &S->err)) { tool_err(&S->err); return 1; } }
+	if (!o->quiet) {
+		long ok_ = S->nfr - S->nfail;
+		fprintf(stderr, PROG ": %ld frames (%.6g..%.6g s), %d free coordinates: marker RMS mean %.2f cm, worst frame %.2f cm;"
+		        " largest error %.2f cm (%s at %g s); %ld frame(s) beyond best practice (max 2 cm, RMS 1 cm)%s\n",
+		        S->nfr, trc->time[S->f0], trc->time[S->f1], S->nfree, ok_ ? 100 * S->rms_sum / (double)ok_ : 0.0, 100 * S->rms_max, 100 * S->max_max,
+		        S->k_worst >= 0 ? S->m->mark[S->k_worst].name : "-", S->t_worst, S->nbad, S->nfail ? "; some frames failed" : "");
+	}
+	return S->nfail ? 1 : 0;
+}
+
+/* Everything the solve mode holds freed (uncommitted outputs removed). */
+static int solve_free(struct solve *S, int status)
+{
+	if (S->wr) msk_wr_close(S->wr);
+	if (S->have_af) msk_afile_abort(&S->af);
+	if (S->have_ae) msk_afile_abort(&S->ae);
+	msk_msgs_clear(&S->un);
+	msk_ik_free(S->ik);
+	msk_trc_free(S->trc);
+	msk_model_free(S->m);
+	msk_ik_setup_free(S->su);
+	msk_ik_setup_free(S->tk);
+	msk_ik_cfile_free(S->cf);
+	free(S->trc_of); free(S->names); free(S->lab); free(S->row); free(S->q); free(S->x); free(S->e); free(S->tinit); free(S->qinit);
+	return status;
+}
+
+/* The solve mode: every frame of the range, warm-started from the one before */
+static int solve(const struct opts *o)
+{
+	static struct solve s;
+	struct solve *S = &s;
+	long f;
+	int rc;
+	S->o = *o;
+	S->out = stdout;
+	S->t0 = -INFINITY;
+	S->t1 = INFINITY;
+	S->k_worst = -1;
+	if ((rc = solve_inputs(S)) || (rc = solve_tasks(S)) || (rc = solve_outputs(S))) return solve_free(S, rc);
+	for (f = S->f0; f <= S->f1; f++)
+		if (solve_frame(S, f)) return solve_free(S, 1);
+	return solve_free(S, solve_close(S));
+}
+
 int main(int argc, char **argv)
 {
 	struct opts o;
-	msk_ik_setup *su = NULL, *tk = NULL;
-	msk_model *m = NULL;
-	msk_trc *trc = NULL;
-	msk_ik *ik = NULL;
-	msk_ik_opts io;
-	msk_err err;
-	msk_msgs un = { 0 };
-	msk_afile af, ae;
-	FILE *out = stdout, *ef = NULL;
-	msk_wr *wr = NULL;
-	char mpath[1024], tpath[1024], opath[1024], cpath[1024];
-	msk_ik_cfile *cf = NULL;
-	const char **names = NULL;
-	char (*lab)[MSK_NAME + 8] = NULL;
-	double *q = NULL, *x = NULL, *row = NULL, *e = NULL, t0 = -INFINITY, t1 = INFINITY, *tinit = NULL, *qinit = NULL;
-	long ninit = 0;
-	int *trc_of = NULL, rc, i, k, status = 1, have_af = 0, have_ae = 0, format, nfree;
-	long f, f0, f1, nbad = 0, nsparse = 0, nfail = 0, nfr = 0;
-	double rms_sum = 0, rms_max = 0, max_max = 0, t_worst = 0;
-	int k_worst = -1;
+	int rc;
 
-	memset(&err, 0, sizeof err);
 	msk_prov_set(argc, argv);
 	tool_signals();
 	if ((rc = parse(argc, argv, &o))) return rc;
-	if (o.gen) return generate(&o);
-	if (o.setup && msk_ik_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }
-	if (o.tasks && msk_ik_setup_read(o.tasks, &tk, &err)) { tool_err(&err); goto done; }
-	/* model */
-	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
-	else if (su && su->model_file[0]) tool_relpath(o.setup, su->model_file, mpath, sizeof mpath);
-	else snprintf(mpath, sizeof mpath, "default");
-	if (open_model(&o, mpath, &m, &err)) { tool_err(&err); goto done; }
-	if (!m->nmark) { fprintf(stderr, PROG ": %s: the model has no markers\n", mpath); goto done; }
-	/* marker file */
-	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
-	else if (su && su->marker_file[0]) tool_relpath(o.setup, su->marker_file, tpath, sizeof tpath);
-	else snprintf(tpath, sizeof tpath, "-");
-	if (msk_trc_read(tpath, &trc, &err)) { tool_err(&err); goto done; }
-	/* time range */
-	if (o.range) {
-		double step;
-		if (msk_cli_range(o.range, &t0, &t1, &step) || !(t1 >= t0)) {
-			fprintf(stderr, PROG ": -t: time range must be T0:T1 with T0 <= T1, not '%s'\n", o.range);
-			usage(stderr);
-			status = 2;
-			goto done;
-		}
-	} else if (su && su->has_range) { t0 = su->t0; t1 = su->t1; }
-	if (msk_trc_frames(trc, t0, t1, &f0, &f1, &err)) {
-		if (!o.range && su) fprintf(stderr, PROG ": %s: <time_range> %g %g: ", o.setup, t0, t1);
-		tool_err(&err);
-		goto done;
-	}
-	if (isfinite(t0) && (t0 < trc->time[0] - 1e-6 || t1 > trc->time[trc->nframe - 1] + 1e-6) && !o.quiet)
-		fprintf(stderr, PROG ": warning: time range %g..%g s reaches beyond %s (%g..%g s): frames %g..%g s used\n",
-		        t0, t1, tpath, trc->time[0], trc->time[trc->nframe - 1], trc->time[f0], trc->time[f1]);
-	/* the solver and its tasks */
-	msk_ik_opts_default(&io);
-	io.max_iter = o.maxit;
-	if (!(ik = msk_ik_new(m, &io))) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
-	{
-		msk_ik_setup *ts = tk ? tk : su;
-		if (ts && ts->ntask) {
-			rc = msk_ik_apply_tasks(ik, m, ts->task, ts->ntask, ts->file, &un, &err);
-			if (rc < 0) { tool_err(&err); goto done; }
-			for (i = 0; i < un.n; i++) fprintf(stderr, PROG ": %s%s\n", o.allow ? "warning: " : "", un.line[i]);
-			if (rc > 0 && !o.allow) {
-				fprintf(stderr, PROG ": %d task(s) name what the model lacks (-a ignores them)\n", rc);
-				goto done;
-			}
-			/* from_file tasks: the set-up's <coordinate_file> */
-			cpath[0] = 0;
-			if (su && su->coordinate_file[0]) tool_relpath(o.setup, su->coordinate_file, cpath, sizeof cpath);
-			if (msk_ik_cfile_new(m, cpath, ts->task, ts->ntask, ts->file, &cf, &err)) { tool_err(&err); goto done; }
-		}
-	}
-	trc_of = malloc(sizeof *trc_of * (size_t)m->nmark);
-	if (!trc_of) goto done;
-	msk_ik_map_trc(m, trc, trc_of);
-	{
-		int nt = 0, nmiss = 0;
-		for (k = 0; k < m->nmark; k++) {
-			if (!(msk_ik_marker_weight(ik, k) > 0)) continue;
-			if (trc_of[k] >= 0) { nt++; continue; }
-			if (!o.quiet && nmiss++ < 10) fprintf(stderr, PROG ": warning: marker task '%s' has no data in %s: not used\n", m->mark[k].name, tpath);
-		}
-		if (!o.quiet && nmiss > 10) fprintf(stderr, PROG ": warning: %d marker tasks in all have no data in %s\n", nmiss, tpath);
-		if (!nt) { fprintf(stderr, PROG ": %s: none of the marker tasks is in the file\n", tpath); goto done; }
-	}
-	nfree = msk_ik_nfree(ik);
-	/* output */
-	if (o.out) snprintf(opath, sizeof opath, "%s", o.out);
-	else if (su && su->output_file[0]) tool_relpath(o.setup, su->output_file, opath, sizeof opath);
-	else opath[0] = 0;
-	format = ends(opath, ".mot") ? MSK_FMT_MOT : ends(opath, ".sto") ? MSK_FMT_STO : MSK_FMT_TSV;
-	if (opath[0] && strcmp(opath, "-")) {
-		if (msk_afile_open(&af, opath, &err)) { tool_err(&err); goto done; }
-		have_af = 1;
-		out = af.fp;
-	}
-	if (o.errfile) {
-		if (msk_afile_open(&ae, o.errfile, &err)) { tool_err(&err); goto done; }
-		have_ae = 1;
-		ef = ae.fp;
-		fputs("# time[s]\trms[m]\tmax[m]\tworst\tmarkers\tcost[m^2]\tflag\n", ef);
-		fprintf(ef, "## markerik: %s on %s; cost: sum of w |error|^2 + W sum of w_c (q - v)^2; flag: best_practice (max < 2 cm, RMS < 1 cm), over, sparse (a body with < 3 markers), failed\n", tpath, mpath);
-	}
-	names = malloc(sizeof *names * (size_t)(m->ncoord + 1));
-	lab = malloc(sizeof *lab * (size_t)(m->ncoord + 1));
-	row = malloc(sizeof *row * (size_t)(m->ncoord + 1));
-	q = malloc(sizeof *q * (size_t)m->ncoord);
-	x = malloc(sizeof *x * 3 * (size_t)m->nmark);
-	e = malloc(sizeof *e * (size_t)m->nmark);
-	if (!names || !lab || !row || !q || !x || !e) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
-	snprintf(lab[0], sizeof lab[0], "time[s]");
-	for (i = 0; i < m->ncoord; i++)
-		snprintf(lab[i + 1], sizeof lab[i + 1], "%s[%s]", m->coord[i].name, m->coord[i].type == MSK_COORD_TRANS ? "m" : "deg");
-	for (i = 0; i <= m->ncoord; i++) names[i] = lab[i];
-	wr = msk_wr_new(out, format, m->ncoord + 1, names, 1);
-	if (!wr) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
-	if (format == MSK_FMT_TSV) {
-		char c[2300];
-		snprintf(c, sizeof c, "markerik -m %s %s (frames %ld..%ld, %d free coordinates)", mpath, tpath, f0 + 1, f1 + 1, nfree);
-		msk_wr_comment(wr, c);
-	}
-	msk_wr_flush_each(wr, o.flush);
-	msk_model_default_q(m, q);
-	if (o.init) {
-		int nskip;
-		if (msk_ik_motion_read(m, o.init, &ninit, &tinit, &qinit, &nskip, &err)) { tool_err(&err); goto done; }
-		if (ninit < 1) { fprintf(stderr, PROG ": %s: no rows\n", o.init); goto done; }
-	}
-	for (f = f0; f <= f1; f++) {
-		msk_ik_frame fr;
-		if (o.init) {   /* nearest row of the start motion */
-			long a = 0, b = ninit - 1;
-			while (b - a > 1) { long c = (a + b) / 2; if (tinit[c] <= trc->time[f]) a = c; else b = c; }
-			if (fabs(tinit[b] - trc->time[f]) < fabs(tinit[a] - trc->time[f])) a = b;
-			memcpy(q, qinit + (size_t)a * (size_t)m->ncoord, sizeof *q * (size_t)m->ncoord);
-		}
-		msk_ik_targets(m, trc, trc_of, f, x);
-		if (msk_ik_cfile_set(ik, cf, trc->time[f], &err)) { tool_err(&err); goto done; }
-		rc = msk_ik_solve(ik, x, q, e, &fr);
-		nfr++;
-		if (rc == MSK_EINVAL) {
-			if (++nfail <= 3)
-				fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): no marker task present: the frame is written as NaN\n",
-				        tpath, trc->line[f], trc->frame[f], trc->time[f]);
-			for (i = 0; i < m->ncoord; i++) row[i + 1] = NAN;
-		} else {
-			if (rc == MSK_ECONVERGE && ++nfail <= 3) {
-				fprintf(stderr, PROG ": %s:%ld: frame %d (t = %g s): too few markers for the free coordinates (singular)\n", tpath, trc->line[f], trc->frame[f], trc->time[f]);
-			}
-			for (i = 0; i < m->ncoord; i++) row[i + 1] = m->coord[i].type == MSK_COORD_TRANS ? q[i] : q[i] / MSK_RAD_PER_DEG;
-			if (fr.nsparse) {
-				nsparse++;
-				if (o.verbose || nsparse <= 3)
-					fprintf(stderr, PROG ": warning: %s:%ld: frame %d (t = %g s): %d body(ies) with fewer than 3 markers (%s: %d): solved from the rest\n",
-					        tpath, trc->line[f], trc->frame[f], trc->time[f], fr.nsparse, m->body[fr.sparse_body].name, fr.sparse_n);
-			}
-			rms_sum += fr.rms;
-			if (fr.rms > rms_max) rms_max = fr.rms;
-			if (fr.max > max_max) { max_max = fr.max; k_worst = fr.worst; t_worst = trc->time[f]; }
-			if (fr.max >= 0.02 || fr.rms >= 0.01) nbad++;
-			if (o.verbose)
-				fprintf(stderr, PROG ": t = %g s: rms %.2f cm, max %.2f cm (%s), %d markers, %d iterations\n", trc->time[f], 100 * fr.rms,
-				        100 * fr.max, fr.worst >= 0 ? m->mark[fr.worst].name : "-", fr.nused, fr.iters);
-		}
-		row[0] = trc->time[f];
-		if (msk_wr_row(wr, row)) { fprintf(stderr, PROG ": write error\n"); goto done; }
-		if (ef) {
-			char b[64];
-			msk_fmt_num(b, sizeof b, trc->time[f]); fprintf(ef, "%s\t", b);
-			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.rms); fprintf(ef, "%s\t", b);
-			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.max); fprintf(ef, "%s\t", b);
-			fprintf(ef, "%s\t%d\t", rc == MSK_EINVAL || fr.worst < 0 ? "-" : m->mark[fr.worst].name, rc == MSK_EINVAL ? 0 : fr.nused);
-			msk_fmt_num(b, sizeof b, rc == MSK_EINVAL ? NAN : fr.cost);
-			fprintf(ef, "%s\t%s\n", b,
-			        rc ? "failed" : fr.nsparse ? "sparse" : (fr.max >= 0.02 || fr.rms >= 0.01) ? "over" : "best_practice");
-		}
-		if (isatty(2) && !o.quiet && !o.verbose && (nfr % 200 == 0))
-			fprintf(stderr, "\r" PROG ": frame %ld of %ld", nfr, f1 - f0 + 1);
-	}
-	if (isatty(2) && !o.quiet && !o.verbose && nfr >= 200) fputc('\n', stderr);
-	if (nfail > 3)
-		fprintf(stderr, PROG ": %ld frames in all failed (no marker present, or too few markers for the free coordinates)\n", nfail);
-	if (nsparse > 3 && !o.verbose)
-		fprintf(stderr, PROG ": warning: %ld frames in all had a body with fewer than 3 markers\n", nsparse);
-	rc = msk_wr_close(wr);
-	wr = NULL;
-	if (rc) { fprintf(stderr, PROG ": %s: write error\n", opath[0] ? opath : "stdout"); goto done; }
-	if (have_af) { have_af = 0; if (msk_afile_commit(&af, &err)) { tool_err(&err); goto done; } }
-	else if (fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
-	if (have_ae) { have_ae = 0; if (msk_afile_commit(&ae, &err)) { tool_err(&err); goto done; } }
-	if (!o.quiet) {
-		long ok_ = nfr - nfail;
-		fprintf(stderr, PROG ": %ld frames (%.6g..%.6g s), %d free coordinates: marker RMS mean %.2f cm, worst frame %.2f cm;"
-		        " largest error %.2f cm (%s at %g s); %ld frame(s) beyond best practice (max 2 cm, RMS 1 cm)%s\n",
-		        nfr, trc->time[f0], trc->time[f1], nfree, ok_ ? 100 * rms_sum / (double)ok_ : 0.0, 100 * rms_max, 100 * max_max,
-		        k_worst >= 0 ? m->mark[k_worst].name : "-", t_worst, nbad, nfail ? "; some frames failed" : "");
-	}
-	status = nfail ? 1 : 0;
-done:
-	if (wr) msk_wr_close(wr);
-	if (have_af) msk_afile_abort(&af);
-	if (have_ae) msk_afile_abort(&ae);
-	msk_msgs_clear(&un);
-	msk_ik_free(ik);
-	msk_trc_free(trc);
-	msk_model_free(m);
-	msk_ik_setup_free(su);
-	msk_ik_setup_free(tk);
-	msk_ik_cfile_free(cf);
-	free(trc_of); free(names); free(lab); free(row); free(q); free(x); free(e); free(tinit); free(qinit);
-	return status;
+	return o.gen ? generate(&o) : solve(&o);
 }
