@@ -151,130 +151,192 @@ static int range(const char *opt, const char *spec, double *t0, double *t1)
 	return 0;
 }
 
-int main(int argc, char **argv)
-{
+/* ---- the run: everything main's steps share ---- */
+struct run {
 	struct opts o;
-	msk_scale_setup *su = NULL;
-	msk_model *m = NULL;
-	msk_trc *trc = NULL, *ptrc = NULL;
+	msk_scale_setup *su;
+	msk_model *m;
+	msk_trc *trc, *ptrc;
 	msk_err err;
-	msk_msgs warn = { 0 };
+	msk_msgs warn;
 	char mpath[1024], tpath[1024], ppath[1024], kpath[1024];
-	double *s = NULL, *q = NULL, mass0, t0 = -INFINITY, t1 = INFINITY, pt0 = -INFINITY, pt1 = INFINITY, M;
-	int status = 1, i, rc, preserve = 1, need_trc = 0;
+	double *s, *q, mass0, t0, t1, pt0, pt1;
+	int preserve;
+};
 
-	memset(&err, 0, sizeof err);
-	msk_prov_set(argc, argv);
-	tool_signals();
-	if ((rc = parse(argc, argv, &o))) return rc;
-	if (o.range && (rc = range("-t", o.range, &t0, &t1))) return rc;
-	if (o.prange && (rc = range("-T", o.prange, &pt0, &pt1))) return rc;
-	if (o.setup && msk_scale_setup_read(o.setup, &su, &err)) { tool_err(&err); goto done; }
-	if (o.model) snprintf(mpath, sizeof mpath, "%s", o.model);
-	else if (su && su->model_file[0]) tool_relpath(o.setup, su->model_file, mpath, sizeof mpath);
-	else snprintf(mpath, sizeof mpath, "default");
-	if (msk_model_open(mpath, &m, &err)) { tool_err(&err); goto done; }
-	if (o.markers) snprintf(kpath, sizeof kpath, "%s", o.markers);
-	else if (su && su->marker_set_file[0]) tool_relpath(o.setup, su->marker_set_file, kpath, sizeof kpath);
-	else kpath[0] = 0;
-	if (kpath[0]) {
+/* The set-up, the model and its marker set.  0 or 1. */
+static int read_model(struct run *r)
+{
+	const struct opts *o = &r->o;
+	int i;
+	if (o->setup && msk_scale_setup_read(o->setup, &r->su, &r->err)) { tool_err(&r->err); return 1; }
+	if (o->model) snprintf(r->mpath, sizeof r->mpath, "%s", o->model);
+	else if (r->su && r->su->model_file[0]) tool_relpath(o->setup, r->su->model_file, r->mpath, sizeof r->mpath);
+	else snprintf(r->mpath, sizeof r->mpath, "default");
+	if (msk_model_open(r->mpath, &r->m, &r->err)) { tool_err(&r->err); return 1; }
+	if (o->markers) snprintf(r->kpath, sizeof r->kpath, "%s", o->markers);
+	else if (r->su && r->su->marker_set_file[0]) tool_relpath(o->setup, r->su->marker_set_file, r->kpath, sizeof r->kpath);
+	else r->kpath[0] = 0;
+	if (r->kpath[0]) {
 		msk_osim_report rep;
-		if (msk_osim_markers(kpath, m, &rep, &err)) { tool_err(&err); goto done; }
-		for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", kpath, rep.line[i]);
+		if (msk_osim_markers(r->kpath, r->m, &rep, &r->err)) { tool_err(&r->err); return 1; }
+		for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", r->kpath, rep.line[i]);
 		msk_osim_report_clear(&rep);
 	}
-	/* the static trial(s) */
-	if (o.trc) snprintf(tpath, sizeof tpath, "%s", o.trc);
-	else if (su && su->marker_file[0]) tool_relpath(o.setup, su->marker_file, tpath, sizeof tpath);
-	else tpath[0] = 0;
-	if (o.trc) snprintf(ppath, sizeof ppath, "%s", o.trc);
-	else if (su && su->placer_marker_file[0]) tool_relpath(o.setup, su->placer_marker_file, ppath, sizeof ppath);
-	else snprintf(ppath, sizeof ppath, "%s", tpath);
+	return 0;
+}
+
+/* The static trial(s): the measurements' and the placer's.  0 or 1. */
+static int read_trials(struct run *r)
+{
+	const struct opts *o = &r->o;
+	const msk_scale_setup *su = r->su;
+	int i, need_trc = 0;
+	if (o->trc) snprintf(r->tpath, sizeof r->tpath, "%s", o->trc);
+	else if (su && su->marker_file[0]) tool_relpath(o->setup, su->marker_file, r->tpath, sizeof r->tpath);
+	else r->tpath[0] = 0;
+	if (o->trc) snprintf(r->ppath, sizeof r->ppath, "%s", o->trc);
+	else if (su && su->placer_marker_file[0]) tool_relpath(o->setup, su->placer_marker_file, r->ppath, sizeof r->ppath);
+	else snprintf(r->ppath, sizeof r->ppath, "%s", r->tpath);
 	if (su && su->scaler_apply)
 		for (i = 0; i < su->norder; i++) if (su->order[i] == 0) need_trc = 1;
-	if (need_trc && !tpath[0]) { fprintf(stderr, PROG ": measurements need a static trial (operand or the set-up's marker_file)\n"); goto done; }
-	if (tpath[0] && (need_trc || (!o.noplace && su && su->placer_apply && !strcmp(tpath, ppath))) &&
-	    msk_trc_read(tpath, &trc, &err)) { tool_err(&err); goto done; }
-	if (!o.range && su && su->has_range) { t0 = su->t0; t1 = su->t1; }
-	/* factors */
-	if (!(s = malloc(sizeof *s * 3 * (size_t)m->nbody)) || !(q = malloc(sizeof *q * (size_t)(m->ncoord + 1)))) { fprintf(stderr, PROG ": out of memory\n"); goto done; }
-	for (i = 0; i < 3 * m->nbody; i++) s[i] = 1;
-	if (su && su->scaler_apply && (rc = msk_scale_factors(m, su, trc, t0, t1, s, &warn, &err))) { tool_warnings(&warn); tool_err(&err); goto done; }
-	tool_warnings(&warn);
-	if (o.manual && (rc = manual(m, o.manual, s))) { status = rc; goto done; }
-	mass0 = msk_model_total_mass(m);
-	if (su && su->scaler_apply) preserve = su->preserve_mass;
-	if (o.volume) preserve = 0;
-	M = o.mass > 0 ? o.mass : su && su->mass > 0 ? su->mass : mass0;
-	if (msk_scale_apply(m, s, &err) || msk_scale_mass(m, s, M, preserve)) { tool_err(&err); goto done; }
-	if (o.verbose)
+	if (need_trc && !r->tpath[0]) { fprintf(stderr, PROG ": measurements need a static trial (operand or the set-up's marker_file)\n"); return 1; }
+	if (r->tpath[0] && (need_trc || (!o->noplace && su && su->placer_apply && !strcmp(r->tpath, r->ppath))) &&
+	    msk_trc_read(r->tpath, &r->trc, &r->err)) { tool_err(&r->err); return 1; }
+	if (!o->range && su && su->has_range) { r->t0 = su->t0; r->t1 = su->t1; }
+	return 0;
+}
+
+/* The factors (measured, then -M's), applied with the masses.  0, or
+ * main's exit status. */
+static int scale(struct run *r)
+{
+	const struct opts *o = &r->o;
+	const msk_scale_setup *su = r->su;
+	msk_model *m = r->m;
+	double M;
+	int i, rc;
+	if (!(r->s = malloc(sizeof *r->s * 3 * (size_t)m->nbody)) || !(r->q = malloc(sizeof *r->q * (size_t)(m->ncoord + 1)))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+	for (i = 0; i < 3 * m->nbody; i++) r->s[i] = 1;
+	if (su && su->scaler_apply && msk_scale_factors(m, su, r->trc, r->t0, r->t1, r->s, &r->warn, &r->err)) { tool_warnings(&r->warn); tool_err(&r->err); return 1; }
+	tool_warnings(&r->warn);
+	if (o->manual && (rc = manual(m, o->manual, r->s))) return rc;
+	r->mass0 = msk_model_total_mass(m);
+	if (su && su->scaler_apply) r->preserve = su->preserve_mass;
+	if (o->volume) r->preserve = 0;
+	M = o->mass > 0 ? o->mass : su && su->mass > 0 ? su->mass : r->mass0;
+	if (msk_scale_apply(m, r->s, &r->err) || msk_scale_mass(m, r->s, M, r->preserve)) { tool_err(&r->err); return 1; }
+	if (o->verbose)
 		for (i = 1; i < m->nbody; i++)
-			fprintf(stderr, PROG ": %s: factors %.6g %.6g %.6g, mass %.6g kg\n", m->body[i].name, s[3 * i], s[3 * i + 1], s[3 * i + 2], m->body[i].mass);
-	/* marker placement */
-	if (!o.noplace && (!su || su->placer_apply) && ppath[0]) {
-		long f0, f1;
-		msk_ik_frame fr;
-		int moved;
-		if (!o.prange && su && su->placer_has_range) { pt0 = su->pt0; pt1 = su->pt1; }
-		if (!trc || strcmp(tpath, ppath)) {
-			if (msk_trc_read(ppath, &ptrc, &err)) { tool_err(&err); goto done; }
-		}
-		{
-			const msk_trc *pt = ptrc ? ptrc : trc;
-			if (msk_trc_frames(pt, pt0, pt1, &f0, &f1, &err)) { tool_err(&err); goto done; }
-			moved = msk_scale_place(m, pt, f0, f1, su ? su->task : NULL, su ? su->ntask : 0, su ? su->file : "", su ? su->max_marker_movement : -1,
-			                        q, &fr, &warn, &err);
-			for (i = 0; i < warn.n; i++) fprintf(stderr, PROG ": %s%s\n", o.allow ? "warning: " : "", warn.line[i]);
-			if (warn.n && !o.allow && moved >= 0) {
-				fprintf(stderr, PROG ": %d placement task(s) name what the model lacks (-a ignores them)\n", warn.n);
-				msk_msgs_clear(&warn);
-				goto done;
-			}
-			msk_msgs_clear(&warn);
-			if (moved < 0) { tool_err(&err); goto done; }
-			if (!o.quiet)
-				fprintf(stderr, PROG ": static pose from %s (%g..%g s, mean of %ld frames): marker RMS %.2f cm, largest %.2f cm (%s); %d markers moved\n",
-				        pt->file, pt->time[f0], pt->time[f1], f1 - f0 + 1, 100 * fr.rms, 100 * fr.max, fr.worst >= 0 ? m->mark[fr.worst].name : "-", moved);
-		}
+			fprintf(stderr, PROG ": %s: factors %.6g %.6g %.6g, mass %.6g kg\n", m->body[i].name, r->s[3 * i], r->s[3 * i + 1], r->s[3 * i + 2], m->body[i].mass);
+	return 0;
+}
+
+/* Marker placement on the placer's static trial.  0 or 1. */
+static int place(struct run *r)
+{
+	const struct opts *o = &r->o;
+	const msk_scale_setup *su = r->su;
+	const msk_trc *pt;
+	long f0, f1;
+	msk_ik_frame fr;
+	int i, moved;
+	if (!o->prange && su && su->placer_has_range) { r->pt0 = su->pt0; r->pt1 = su->pt1; }
+	if (!r->trc || strcmp(r->tpath, r->ppath)) {
+		if (msk_trc_read(r->ppath, &r->ptrc, &r->err)) { tool_err(&r->err); return 1; }
 	}
-	if (o.factors) {
-		msk_afile af;
-		char b[64];
-		int k;
-		if (msk_afile_open(&af, o.factors, &err)) { tool_err(&err); goto done; }
-		fputs("# body\tsx\tsy\tsz\tmass[kg]\n", af.fp);
-		fprintf(af.fp, "## scalemodel -m %s: total mass %s kg\n", mpath, (msk_fmt_num(b, sizeof b, msk_model_total_mass(m)), b));
-		for (i = 1; i < m->nbody; i++) {
-			fprintf(af.fp, "%s", m->body[i].name);
-			for (k = 0; k < 3; k++) { msk_fmt_num(b, sizeof b, s[3 * i + k]); fprintf(af.fp, "\t%s", b); }
-			msk_fmt_num(b, sizeof b, m->body[i].mass);
-			fprintf(af.fp, "\t%s\n", b);
-		}
-		if (ferror(af.fp)) { msk_afile_abort(&af); fprintf(stderr, PROG ": %s: write error\n", o.factors); goto done; }
-		if (msk_afile_commit(&af, &err)) { tool_err(&err); goto done; }
+	pt = r->ptrc ? r->ptrc : r->trc;
+	if (msk_trc_frames(pt, r->pt0, r->pt1, &f0, &f1, &r->err)) { tool_err(&r->err); return 1; }
+	moved = msk_scale_place(r->m, pt, f0, f1, su ? su->task : NULL, su ? su->ntask : 0, su ? su->file : "", su ? su->max_marker_movement : -1,
+	                        r->q, &fr, &r->warn, &r->err);
+	for (i = 0; i < r->warn.n; i++) fprintf(stderr, PROG ": %s%s\n", o->allow ? "warning: " : "", r->warn.line[i]);
+	if (r->warn.n && !o->allow && moved >= 0) {
+		fprintf(stderr, PROG ": %d placement task(s) name what the model lacks (-a ignores them)\n", r->warn.n);
+		msk_msgs_clear(&r->warn);
+		return 1;
 	}
-	if (o.out && strcmp(o.out, "-")) {
-		size_t n = strlen(o.out);
-		if (n > 5 && !strcmp(o.out + n - 5, ".osim")) {
+	msk_msgs_clear(&r->warn);
+	if (moved < 0) { tool_err(&r->err); return 1; }
+	if (!o->quiet)
+		fprintf(stderr, PROG ": static pose from %s (%g..%g s, mean of %ld frames): marker RMS %.2f cm, largest %.2f cm (%s); %d markers moved\n",
+		        pt->file, pt->time[f0], pt->time[f1], f1 - f0 + 1, 100 * fr.rms, 100 * fr.max, fr.worst >= 0 ? r->m->mark[fr.worst].name : "-", moved);
+	return 0;
+}
+
+/* -f: the factors table.  0 or 1. */
+static int write_factors(struct run *r)
+{
+	const char *path = r->o.factors;
+	const msk_model *m = r->m;
+	msk_afile af;
+	char b[64];
+	int i, k;
+	if (msk_afile_open(&af, path, &r->err)) { tool_err(&r->err); return 1; }
+	fputs("# body\tsx\tsy\tsz\tmass[kg]\n", af.fp);
+	fprintf(af.fp, "## scalemodel -m %s: total mass %s kg\n", r->mpath, (msk_fmt_num(b, sizeof b, msk_model_total_mass(m)), b));
+	for (i = 1; i < m->nbody; i++) {
+		fprintf(af.fp, "%s", m->body[i].name);
+		for (k = 0; k < 3; k++) { msk_fmt_num(b, sizeof b, r->s[3 * i + k]); fprintf(af.fp, "\t%s", b); }
+		msk_fmt_num(b, sizeof b, m->body[i].mass);
+		fprintf(af.fp, "\t%s\n", b);
+	}
+	if (ferror(af.fp)) { msk_afile_abort(&af); fprintf(stderr, PROG ": %s: write error\n", path); return 1; }
+	if (msk_afile_commit(&af, &r->err)) { tool_err(&r->err); return 1; }
+	return 0;
+}
+
+/* The scaled model: -o (.osim: OpenSim 4) or stdout.  0 or 1. */
+static int write_model(struct run *r)
+{
+	const struct opts *o = &r->o;
+	int i, rc;
+	if (o->out && strcmp(o->out, "-")) {
+		size_t n = strlen(o->out);
+		if (n > 5 && !strcmp(o->out + n - 5, ".osim")) {
 			/* OpenSim 4 (lib/osim_export.c); what it cannot hold is listed */
 			msk_msgs xr = { 0 };
-			rc = msk_osim_export(m, o.out, &xr, &err);
-			if (!rc && !o.quiet)
-				for (i = 0; i < xr.n; i++) fprintf(stderr, PROG ": %s: not in OpenSim: %s\n", o.out, xr.line[i]);
+			rc = msk_osim_export(r->m, o->out, &xr, &r->err);
+			if (!rc && !o->quiet)
+				for (i = 0; i < xr.n; i++) fprintf(stderr, PROG ": %s: not in OpenSim: %s\n", o->out, xr.line[i]);
 			msk_msgs_clear(&xr);
-			if (rc) { tool_err(&err); goto done; }
-		} else if (msk_model_save(m, o.out, &err)) { tool_err(&err); goto done; }
+			if (rc) { tool_err(&r->err); return 1; }
+		} else if (msk_model_save(r->m, o->out, &r->err)) { tool_err(&r->err); return 1; }
 	} else {
-		if (msk_model_write(m, stdout) || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); goto done; }
+		if (msk_model_write(r->m, stdout) || fflush(stdout) || ferror(stdout)) { fprintf(stderr, PROG ": stdout: write error\n"); return 1; }
 	}
-	if (!o.quiet) fprintf(stderr, PROG ": %s scaled: mass %.6g -> %.6g kg (%s)\n", mpath, mass0, msk_model_total_mass(m), preserve ? "mass distribution preserved" : "masses by volume");
-	status = 0;
-done:
-	msk_msgs_clear(&warn);
-	msk_scale_setup_free(su);
-	msk_model_free(m);
-	msk_trc_free(trc);
-	msk_trc_free(ptrc);
-	free(s); free(q);
+	if (!o->quiet) fprintf(stderr, PROG ": %s scaled: mass %.6g -> %.6g kg (%s)\n", r->mpath, r->mass0, msk_model_total_mass(r->m), r->preserve ? "mass distribution preserved" : "masses by volume");
+	return 0;
+}
+
+/* Everything freed; status returned */
+static int finish(struct run *r, int status)
+{
+	msk_msgs_clear(&r->warn);
+	msk_scale_setup_free(r->su);
+	msk_model_free(r->m);
+	msk_trc_free(r->trc);
+	msk_trc_free(r->ptrc);
+	free(r->s); free(r->q);
 	return status;
+}
+
+int main(int argc, char **argv)
+{
+	static struct run run;
+	struct run *r = &run;
+	const struct opts *o = &r->o;
+	int rc;
+
+	r->t0 = r->pt0 = -INFINITY;
+	r->t1 = r->pt1 = INFINITY;
+	r->preserve = 1;
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &r->o))) return rc;
+	if (o->range && (rc = range("-t", o->range, &r->t0, &r->t1))) return rc;
+	if (o->prange && (rc = range("-T", o->prange, &r->pt0, &r->pt1))) return rc;
+	if ((rc = read_model(r)) || (rc = read_trials(r)) || (rc = scale(r))) return finish(r, rc);
+	if (!o->noplace && (!r->su || r->su->placer_apply) && r->ppath[0] && (rc = place(r))) return finish(r, rc);
+	if (o->factors && (rc = write_factors(r))) return finish(r, rc);
+	return finish(r, write_model(r));
 }
