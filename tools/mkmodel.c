@@ -219,121 +219,158 @@ static void summary(const msk_model *m)
 	}
 }
 
-int main(int argc, char **argv)
-{
+/* ---- the run: everything main's steps share ---- */
+struct run {
 	struct opts o;
-	msk_model *m = NULL;
-	msk_msgs warn = { 0 }, chk = { 0 };
+	msk_model *m;
+	msk_msgs warn, chk;
 	msk_err err;
 	char dir[1024], buf[1200];
-	int rc, ret = 1, i, nerr, from_tables = 0;
+	int from_tables;
 	const char *what;     /* the file or folder named in messages */
+};
 
-	msk_prov_set(argc, argv);
-	tool_signals();
-	if ((rc = parse(argc, argv, &o))) return rc;
-	memset(&err, 0, sizeof err);
-	if (o.osim) {
-		msk_osim_report rep;
-		memset(&rep, 0, sizeof rep);
-		rc = msk_osim_import(o.osim, &m, &rep, &err);
-		if (!rc && !o.quiet) {
-			fprintf(stderr, PROG ": %s: OpenSim document version %d: %d bodies, %d joints, %d coordinates, "
-			        "%d muscles, %d wrap objects, %d constraints, %d ligaments\n", o.osim, rep.version,
-			        rep.nbody, rep.njoint, rep.ncoord, rep.nmus, rep.nwrap, rep.nconstraint, rep.nlig);
-			for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", o.osim, rep.line[i]);
-		}
-		msk_osim_report_clear(&rep);
-		if (!rc) {
-			/* the paper's Table 7 groups (the default model's groups.tsv)
-			 * on a model that has every muscle they name (Arnold's names) */
-			snprintf(dir, sizeof dir, "%s/models/default/groups.tsv", msk_sharedir());
-			if (is_file(dir) && groups_present(m, dir)) {
-				/* a file msk exported (mkmodel -x) carries them already */
-				if (!o.quiet)
-					fprintf(stderr, PROG ": %s: Table 7 groups already in the file's ForceSet\n", o.osim);
-			} else if (is_file(dir)) {
-				rc = msk_model_read_groups(m, dir, 1, &err);
-				if (rc == 1 && !o.quiet)
-					fprintf(stderr, PROG ": %s: Table 7 groups not mapped (the model lacks muscles of %s)\n", o.osim, dir);
-				else if (!rc && !o.quiet)
-					fprintf(stderr, PROG ": %s: Table 7 groups mapped by muscle name (%s)\n", o.osim, dir);
-				if (rc == 1) rc = 0;
-			}
-		}
-	} else {
-		/* a table folder (a path, or NAME under $MSK_SHAREDIR/models/), or
-		 * else any model msk_model_open takes (.msk, .osim) */
-		if (is_dir(o.dir)) snprintf(dir, sizeof dir, "%s", o.dir);
-		else snprintf(dir, sizeof dir, "%s/models/%s", msk_sharedir(), o.dir);
-		if (is_dir(dir) && (strchr(o.dir, '/') == NULL || is_dir(o.dir)))
-			rc = msk_model_build(dir, &m, &warn, &err), from_tables = 1;
-		else
-			rc = msk_model_open(o.dir, &m, &err);
+/* -i: the OpenSim file imported, with the paper's Table 7 groups where its
+ * muscles have them.  An msk error code. */
+static int import_osim(struct run *r)
+{
+	const struct opts *o = &r->o;
+	msk_osim_report rep;
+	int i, rc;
+	memset(&rep, 0, sizeof rep);
+	rc = msk_osim_import(o->osim, &r->m, &rep, &r->err);
+	if (!rc && !o->quiet) {
+		fprintf(stderr, PROG ": %s: OpenSim document version %d: %d bodies, %d joints, %d coordinates, "
+		        "%d muscles, %d wrap objects, %d constraints, %d ligaments\n", o->osim, rep.version,
+		        rep.nbody, rep.njoint, rep.ncoord, rep.nmus, rep.nwrap, rep.nconstraint, rep.nlig);
+		for (i = 0; i < rep.n; i++) fprintf(stderr, PROG ": %s: %s\n", o->osim, rep.line[i]);
 	}
-	what = o.osim ? o.osim : from_tables ? dir : o.dir;
+	msk_osim_report_clear(&rep);
+	if (!rc) {
+		/* the paper's Table 7 groups (the default model's groups.tsv)
+		 * on a model that has every muscle they name (Arnold's names) */
+		snprintf(r->dir, sizeof r->dir, "%s/models/default/groups.tsv", msk_sharedir());
+		if (is_file(r->dir) && groups_present(r->m, r->dir)) {
+			/* a file msk exported (mkmodel -x) carries them already */
+			if (!o->quiet)
+				fprintf(stderr, PROG ": %s: Table 7 groups already in the file's ForceSet\n", o->osim);
+		} else if (is_file(r->dir)) {
+			rc = msk_model_read_groups(r->m, r->dir, 1, &r->err);
+			if (rc == 1 && !o->quiet)
+				fprintf(stderr, PROG ": %s: Table 7 groups not mapped (the model lacks muscles of %s)\n", o->osim, r->dir);
+			else if (!rc && !o->quiet)
+				fprintf(stderr, PROG ": %s: Table 7 groups mapped by muscle name (%s)\n", o->osim, r->dir);
+			if (rc == 1) rc = 0;
+		}
+	}
+	return rc;
+}
+
+/* The operand: a table folder (a path, or NAME under $MSK_SHAREDIR/models/),
+ * or else any model msk_model_open takes (.msk, .osim).  An msk error code. */
+static int read_operand(struct run *r)
+{
+	const char *d = r->o.dir;
+	if (is_dir(d)) snprintf(r->dir, sizeof r->dir, "%s", d);
+	else snprintf(r->dir, sizeof r->dir, "%s/models/%s", msk_sharedir(), d);
+	if (is_dir(r->dir) && (strchr(d, '/') == NULL || is_dir(d))) {
+		r->from_tables = 1;
+		return msk_model_build(r->dir, &r->m, &r->warn, &r->err);
+	}
+	return msk_model_open(d, &r->m, &r->err);
+}
+
+/* The model read, validated and perturbed (-P), its warnings and checks
+ * shown.  0, or main's exit status. */
+static int load(struct run *r)
+{
+	struct opts *o = &r->o;
+	int i, rc, nerr;
+	rc = o->osim ? import_osim(r) : read_operand(r);
+	r->what = o->osim ? o->osim : r->from_tables ? r->dir : o->dir;
 	/* the element rules every reader applies (the .msk reader and
 	 * msk_model_open already did) */
-	if (!rc && (o.osim || from_tables)) rc = msk_model_validate(m, what, &err);
-	if (!rc && o.perturb) {
+	if (!rc && (o->osim || r->from_tables)) rc = msk_model_validate(r->m, r->what, &r->err);
+	if (!rc && o->perturb) {
+		msk_model *m = r->m;
 		size_t k = strlen(m->source);
-		rc = msk_model_perturb(m, &o.pert, &warn, &err);
+		rc = msk_model_perturb(m, &o->pert, &r->warn, &r->err);
 		if (!rc && k < sizeof m->source)
 			snprintf(m->source + k, sizeof m->source - k, " (perturbed: -P %s:%s:%s -S %llu)",
-			         msk_num(o.pert.sd_f0).s, msk_num(o.pert.sd_lopt).s, msk_num(o.pert.sd_lts).s, o.pert.seed);
+			         msk_num(o->pert.sd_f0).s, msk_num(o->pert.sd_lopt).s, msk_num(o->pert.sd_lts).s, o->pert.seed);
 	}
 	if (rc) {
-		msk_err_format(&err, buf, sizeof buf);
-		fprintf(stderr, PROG ": %s\n", buf[0] ? buf : msk_strerror(rc));
-		if (rc == MSK_ERANGE && o.perturb && strstr(buf, "perturbation SDs")) ret = 2;   /* -P out of range */
-		goto out;
+		msk_err_format(&r->err, r->buf, sizeof r->buf);
+		fprintf(stderr, PROG ": %s\n", r->buf[0] ? r->buf : msk_strerror(rc));
+		if (rc == MSK_ERANGE && o->perturb && strstr(r->buf, "perturbation SDs")) return 2;   /* -P out of range */
+		return 1;
 	}
-	if (!o.quiet)
-		for (i = 0; i < warn.n; i++) fprintf(stderr, PROG ": warning: %s\n", warn.line[i]);
+	if (!o->quiet)
+		for (i = 0; i < r->warn.n; i++) fprintf(stderr, PROG ": warning: %s\n", r->warn.line[i]);
 	/* left/right mirror differences are errors in our own tables, warnings
 	 * in imported models (Arnold's trunk muscles differ slightly by side) */
-	nerr = msk_model_check(m, from_tables, &chk);
-	for (i = 0; i < chk.n; i++)
-		if (!o.quiet || !strncmp(chk.line[i], "error", 5)) fprintf(stderr, PROG ": %s: %s\n", what, chk.line[i]);
+	nerr = msk_model_check(r->m, r->from_tables, &r->chk);
+	for (i = 0; i < r->chk.n; i++)
+		if (!o->quiet || !strncmp(r->chk.line[i], "error", 5)) fprintf(stderr, PROG ": %s: %s\n", r->what, r->chk.line[i]);
 	if (nerr) {
-		fprintf(stderr, PROG ": %s: %d check%s failed; no model written\n", what, nerr, nerr > 1 ? "s" : "");
-		goto out;
+		fprintf(stderr, PROG ": %s: %d check%s failed; no model written\n", r->what, nerr, nerr > 1 ? "s" : "");
+		return 1;
 	}
-	if (o.verbose)
+	return 0;
+}
+
+/* -v, -s, -x, and the compiled model (-o or stdout).  0 or 1. */
+static int write_out(struct run *r)
+{
+	const struct opts *o = &r->o;
+	const msk_model *m = r->m;
+	int i, rc;
+	if (o->verbose)
 		fprintf(stderr, PROG ": %s: %d bodies, %d joints, %d coordinates, %d muscles, %d ligaments, %d wrap surfaces\n",
-		        what, m->nbody - 1, m->njoint, m->ncoord, m->nmus, m->nlig, m->nwrap);
-	if (o.summary) summary(m);
-	if (o.xosim && !o.check_only) {
+		        r->what, m->nbody - 1, m->njoint, m->ncoord, m->nmus, m->nlig, m->nwrap);
+	if (o->summary) summary(m);
+	if (o->xosim && !o->check_only) {
 		msk_msgs xr = { 0 };
-		rc = msk_osim_export(m, o.xosim, &xr, &err);
-		if (!rc && !o.quiet)
-			for (i = 0; i < xr.n; i++) fprintf(stderr, PROG ": %s: not in OpenSim: %s\n", o.xosim, xr.line[i]);
+		rc = msk_osim_export(m, o->xosim, &xr, &r->err);
+		if (!rc && !o->quiet)
+			for (i = 0; i < xr.n; i++) fprintf(stderr, PROG ": %s: not in OpenSim: %s\n", o->xosim, xr.line[i]);
 		msk_msgs_clear(&xr);
 		if (rc) {
-			msk_err_format(&err, buf, sizeof buf);
-			fprintf(stderr, PROG ": %s\n", buf[0] ? buf : msk_strerror(rc));
-			goto out;
+			msk_err_format(&r->err, r->buf, sizeof r->buf);
+			fprintf(stderr, PROG ": %s\n", r->buf[0] ? r->buf : msk_strerror(rc));
+			return 1;
 		}
 	}
-	if (!o.check_only) {
-		if (o.out) {
-			if ((rc = msk_model_save(m, o.out, &err))) {
-				msk_err_format(&err, buf, sizeof buf);
-				fprintf(stderr, PROG ": %s\n", buf);
-				goto out;
+	if (!o->check_only) {
+		if (o->out) {
+			if (msk_model_save(m, o->out, &r->err)) {
+				msk_err_format(&r->err, r->buf, sizeof r->buf);
+				fprintf(stderr, PROG ": %s\n", r->buf);
+				return 1;
 			}
-		} else if (!o.summary && !o.xosim) {
+		} else if (!o->summary && !o->xosim) {
 			msk_model_write(m, stdout);
 		}
 	}
-	ret = 0;
-out:
+	return 0;
+}
+
+int main(int argc, char **argv)
+{
+	static struct run run;
+	struct run *r = &run;
+	int rc, ret;
+
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &r->o))) return rc;
+	if (!(ret = load(r))) ret = write_out(r);
 	if (fflush(stdout) || ferror(stdout) || fclose(stdout)) {
 		fprintf(stderr, PROG ": write error: %s\n", strerror(errno));
 		ret = 1;
 	}
-	msk_msgs_clear(&warn);
-	msk_msgs_clear(&chk);
-	msk_model_free(m);
+	msk_msgs_clear(&r->warn);
+	msk_msgs_clear(&r->chk);
+	msk_model_free(r->m);
 	return ret;
 }
