@@ -316,42 +316,38 @@ static void residuals(const msk_model *m, const msk_invdyn_res *r, const msk_inv
 	}
 }
 
-int main(int argc, char **argv)
+/* The model m0 with its root freed unless -W, and -p's coordinates locked
+ * where given (when the motion lacks them).  0, or main's exit status. */
+static int prepare_model(const struct opts *o, msk_model **m0, msk_model **mp, double **hold, msk_err *err)
 {
-	struct opts o;
-	msk_model *m0 = NULL, *m = NULL;
-	msk_motion *mo = NULL;
-	msk_invdyn_loads *L = NULL;
-	msk_invdyn_res *r = NULL;
-	msk_invdyn_opts io;
-	msk_msgs warn = { 0, 0, NULL };
-	msk_err err;
-	char prov[2048];
-	double *hold = NULL;
-	int rc, ret = 1, c;
-
-	msk_prov_set(argc, argv);
-	tool_signals();
-	if ((rc = parse(argc, argv, &o))) return rc;
-	if (msk_model_open(o.model, &m0, &err)) return report(&err);
-	if (o.weld) { m = m0; m0 = NULL; }
-	else if (msk_invdyn_free_root(m0, &m, &err)) { report(&err); goto out; }
-	if (o.pose) {
+	msk_model *m;
+	int c, rc;
+	if (o->weld) { *mp = *m0; *m0 = NULL; }
+	else if (msk_invdyn_free_root(*m0, mp, err)) { report(err); return 1; }
+	m = *mp;
+	if (o->pose) {
 		/* hold the given coordinates (when the motion lacks them): lock them there */
-		if (!(hold = malloc((size_t)m->ncoord * sizeof *hold))) { fprintf(stderr, PROG ": out of memory\n"); goto out; }
-		for (c = 0; c < m->ncoord; c++) hold[c] = NAN;
-		if ((rc = tool_pose(m, o.pose, hold, 0, 'p'))) { ret = rc; goto out; }
-		for (c = 0; c < m->ncoord; c++) if (!isnan(hold[c])) { m->coord[c].locked = 1; m->coord[c].def = hold[c]; }
+		if (!(*hold = malloc((size_t)m->ncoord * sizeof **hold))) { fprintf(stderr, PROG ": out of memory\n"); return 1; }
+		for (c = 0; c < m->ncoord; c++) (*hold)[c] = NAN;
+		if ((rc = tool_pose(m, o->pose, *hold, 0, 'p'))) return rc;
+		for (c = 0; c < m->ncoord; c++) if (!isnan((*hold)[c])) { m->coord[c].locked = 1; m->coord[c].def = (*hold)[c]; }
 	}
-	if ((rc = msk_motion_read(o.motion ? o.motion : "-", m, MSK_MOTION_ALL, &mo, &warn, &err))) {
-		tool_warnings(&warn);
-		report(&err);
-		if (rc == MSK_ENOTFOUND && strstr(err.msg, "missing coordinate"))
+	return 0;
+}
+
+/* The motion, -X's coordinates negated, its range checked.  0 or 1. */
+static int read_motion(const struct opts *o, const msk_model *m, msk_motion **mo, msk_msgs *warn, msk_err *err)
+{
+	int rc, c;
+	if ((rc = msk_motion_read(o->motion ? o->motion : "-", m, MSK_MOTION_ALL, mo, warn, err))) {
+		tool_warnings(warn);
+		report(err);
+		if (rc == MSK_ENOTFOUND && strstr(err->msg, "missing coordinate"))
 			fprintf(stderr, PROG ": (give the motion that coordinate, or hold it with -p)\n");
-		goto out;
+		return 1;
 	}
-	if (o.neg) {
-		const char *p = o.neg;
+	if (o->neg) {
+		const char *p = o->neg;
 		while (*p) {
 			const char *e = strchr(p, ',');
 			char nm[MSK_NAME];
@@ -359,35 +355,70 @@ int main(int argc, char **argv)
 			if (n >= sizeof nm) n = sizeof nm - 1;
 			memcpy(nm, p, n); nm[n] = 0;
 			c = msk_model_coord(m, nm);
-			if (c < 0 || msk_motion_negate(mo, m, c)) {
+			if (c < 0 || msk_motion_negate(*mo, m, c)) {
 				fprintf(stderr, PROG ": -X: '%s' is not an independent coordinate of model '%s'\n", nm, m->name);
-				goto out;
+				return 1;
 			}
 			p = e ? e + 1 : p + n;
 		}
 	}
-	msk_motion_check_range(mo, m, &warn);
-	if (!o.quiet) tool_warnings(&warn);
-	else msk_msgs_clear(&warn);
-	if (o.xml && msk_invdyn_loads_xml(o.xml, o.data, m, &L, &err)) { report(&err); goto out; }
-	if (o.grf && msk_invdyn_loads_table(o.grf, o.gmap, m, &L, &err)) { report(&err); goto out; }
+	msk_motion_check_range(*mo, m, warn);
+	if (!o->quiet) tool_warnings(warn);
+	else msk_msgs_clear(warn);
+	return 0;
+}
+
+/* -x / -y's external loads and the inverse dynamics run.  0 or 1. */
+static int run(const struct opts *o, const msk_model *m, const msk_motion *mo, msk_invdyn_loads **L, msk_invdyn_res **r, msk_err *err)
+{
+	msk_invdyn_opts io;
+	int rc;
+	if (o->xml && msk_invdyn_loads_xml(o->xml, o->data, m, L, err)) { report(err); return 1; }
+	if (o->grf && msk_invdyn_loads_table(o->grf, o->gmap, m, L, err)) { report(err); return 1; }
 	msk_invdyn_opts_default(&io);
-	io.fc = o.fc;
-	io.t0 = o.t0; io.t1 = o.t1;
-	if ((rc = msk_invdyn_run(m, mo, L, &io, &r, &err))) {
-		if (rc == MSK_ERANGE && strstr(err.msg, "Nyquist")) fprintf(stderr, PROG ": -f %g: %s\n", o.fc, err.msg);
-		else report(&err);
-		goto out;
+	io.fc = o->fc;
+	io.t0 = o->t0; io.t1 = o->t1;
+	if ((rc = msk_invdyn_run(m, mo, *L, &io, r, err))) {
+		if (rc == MSK_ERANGE && strstr(err->msg, "Nyquist")) fprintf(stderr, PROG ": -f %g: %s\n", o->fc, err->msg);
+		else report(err);
+		return 1;
 	}
+	return 0;
+}
+
+/* The results written (-s: the sizing table, else the series), after the
+ * provenance line, -v's summary and the residuals.  main's exit status. */
+static int write_out(const struct opts *o, const msk_model *m, const msk_invdyn_loads *L, const msk_invdyn_res *r)
+{
+	char prov[2048];
 	snprintf(prov, sizeof prov, "invdyn -m %s%s%s%s%s -f %g%s%s: %s, recursive Newton-Euler, coordinates %s, quintic spline; %s %s",
-	         o.model, o.xml ? " -x " : o.grf ? " -y " : "", o.xml ? o.xml : o.grf ? o.grf : "",
-	         o.neg ? " -X " : "", o.neg ? o.neg : "", o.fc, o.weld ? " -W" : "", o.per_kg ? " -n" : "",
-	         o.motion ? o.motion : "<stdin>", o.fc > 0 ? "low-pass filtered (3rd-order Butterworth, forward and backward)" : "not filtered",
-	         o.weld ? "root as in the model" : "free root", L ? "with external loads" : "without external loads");
-	if (o.verbose) fprintf(stderr, PROG ": %ld frames %.6g-%.6g s, model '%s' %.6g kg, %d loads\n", r->n, r->t[0], r->t[r->n - 1], m->name, msk_model_total_mass(m), L ? L->n : 0);
-	if (!o.quiet && !o.weld) residuals(m, r, L);
-	ret = o.size ? write_sizing(&o, m, r, prov) : write_series(&o, m, r, prov);
-out:
+	         o->model, o->xml ? " -x " : o->grf ? " -y " : "", o->xml ? o->xml : o->grf ? o->grf : "",
+	         o->neg ? " -X " : "", o->neg ? o->neg : "", o->fc, o->weld ? " -W" : "", o->per_kg ? " -n" : "",
+	         o->motion ? o->motion : "<stdin>", o->fc > 0 ? "low-pass filtered (3rd-order Butterworth, forward and backward)" : "not filtered",
+	         o->weld ? "root as in the model" : "free root", L ? "with external loads" : "without external loads");
+	if (o->verbose) fprintf(stderr, PROG ": %ld frames %.6g-%.6g s, model '%s' %.6g kg, %d loads\n", r->n, r->t[0], r->t[r->n - 1], m->name, msk_model_total_mass(m), L ? L->n : 0);
+	if (!o->quiet && !o->weld) residuals(m, r, L);
+	return o->size ? write_sizing(o, m, r, prov) : write_series(o, m, r, prov);
+}
+
+int main(int argc, char **argv)
+{
+	struct opts o;
+	msk_model *m0 = NULL, *m = NULL;
+	msk_motion *mo = NULL;
+	msk_invdyn_loads *L = NULL;
+	msk_invdyn_res *r = NULL;
+	msk_msgs warn = { 0, 0, NULL };
+	msk_err err;
+	double *hold = NULL;
+	int rc, ret = 1;
+
+	msk_prov_set(argc, argv);
+	tool_signals();
+	if ((rc = parse(argc, argv, &o))) return rc;
+	if (msk_model_open(o.model, &m0, &err)) return report(&err);
+	if ((rc = prepare_model(&o, &m0, &m, &hold, &err))) ret = rc;
+	else if (!read_motion(&o, m, &mo, &warn, &err) && !run(&o, m, mo, &L, &r, &err)) ret = write_out(&o, m, L, r);
 	ret = tool_stdout_close(ret);
 	msk_msgs_clear(&warn);
 	free(hold);
