@@ -715,13 +715,6 @@ struct run {
 	msk_cli_state st;
 };
 
-/* err's message on stderr */
-static void run_err(struct run *r)
-{
-	msk_err_format(&r->err, r->buf, sizeof r->buf);
-	fprintf(stderr, PROG ": %s\n", r->buf);
-}
-
 /* The table's header first: its msk-state lines set defaults, the model
  * among them.  0, or main's exit status. */
 static int table_header(struct run *r)
@@ -772,7 +765,7 @@ static int load_model(struct run *r)
 		snprintf(r->spath, sizeof r->spath, "%s/data/scene_%s.tsv", msk_sharedir(), nm);
 		o->scene = r->spath;
 	}
-	if (msk_model_open(o->model, &r->m, &r->err)) { run_err(r); return 1; }
+	if (msk_model_open(o->model, &r->m, &r->err)) { tool_err(&r->err); return 1; }
 	m = r->m;
 	r->in.m = m;
 	r->in.step = o->step;
@@ -788,7 +781,7 @@ static int load_model(struct run *r)
 	r->in.ltau = calloc((size_t)m->ncoord + 1, sizeof(double));
 	r->tau = calloc((size_t)m->ncoord + 1, sizeof(double));
 	if (!r->q0 || !r->qd0 || !r->klock || !r->u || !r->in.u0 || !r->in.u1 || !r->in.lu || !r->in.tsel || !r->in.ltau || !r->tau) return 1;
-	if (o->scene && msk_scene_read(o->scene, &r->scene, &r->err)) { run_err(r); return 1; }
+	if (o->scene && msk_scene_read(o->scene, &r->scene, &r->err)) { tool_err(&r->err); return 1; }
 	if (o->scene && !m->nsphere) { fprintf(stderr, PROG ": -G: model %s has no contact spheres (contact.tsv)\n", m->name); return 1; }
 	msk_model_default_q(m, r->q0);
 	if (o->free_pelvis && root_body(m) >= 0) {
@@ -798,7 +791,7 @@ static int load_model(struct run *r)
 		memcpy(r->root_q6, r->q0 + m->ncoord, sizeof r->root_q6);
 	}
 	r->pm = r->sk ? r->sk : m;
-	if (!o->lcm_in && open_table(&r->in, m, o, &r->err)) { run_err(r); return 1; }
+	if (!o->lcm_in && open_table(&r->in, m, o, &r->err)) { tool_err(&r->err); return 1; }
 	return 0;
 }
 
@@ -860,7 +853,7 @@ static int initial_state(struct run *r)
 static int first_message(struct run *r)
 {
 	int rc;
-	if (msk_lcmio_rx_open(r->o.lcm_in, r->o.chan_in, &r->in.rx, &r->err) || (rc = lcm_take(&r->in, 2, &r->err)) < 0) { run_err(r); return 1; }
+	if (msk_lcmio_rx_open(r->o.lcm_in, r->o.chan_in, &r->in.rx, &r->err) || (rc = lcm_take(&r->in, 2, &r->err)) < 0) { tool_err(&r->err); return 1; }
 	if (rc == 0) { fprintf(stderr, PROG ": no message on LCM channel %s within 2 s\n", r->o.chan_in); return 1; }
 	r->t0 = r->in.lt;
 	memcpy(r->u, r->in.lu, sizeof(double) * (size_t)r->m->nmus);
@@ -871,7 +864,7 @@ static int first_message(struct run *r)
 static int first_row(struct run *r)
 {
 	int rc = next_row(&r->in, r->m, &r->err);
-	if (rc < 0) { run_err(r); return 1; }
+	if (rc < 0) { tool_err(&r->err); return 1; }
 	if (rc == 0) { fprintf(stderr, PROG ": %s: no data rows\n", r->in.name); return 1; }
 	r->t0 = r->in.t1;
 	memcpy(r->u, r->in.u1, sizeof(double) * (size_t)r->m->nmus);
@@ -904,11 +897,11 @@ static int start_sim(struct run *r)
 		static const char *const what[] = { "loaded from the cache", "built and cached", "built (the cached one was damaged or stale) and cached", "built (no cache folder)" };
 		int cst;
 		double t1 = wall();
-		if (msk_surr_cached(m, NULL, NULL, &r->surr, &cst, &r->err)) { run_err(r); return 1; }
+		if (msk_surr_cached(m, NULL, NULL, &r->surr, &cst, &r->err)) { tool_err(&r->err); return 1; }
 		so->surr = r->surr;
 		if (o->verbose) fprintf(stderr, PROG ": fitted paths %s in %.3f s\n", what[cst], wall() - t1);
 	}
-	if (msk_sim_new(m, so, &r->s, &r->err) || msk_sim_start_state(r->s, r->u, r->a0, r->lm0, &r->err)) { run_err(r); return 1; }
+	if (msk_sim_new(m, so, &r->s, &r->err) || msk_sim_start_state(r->s, r->u, r->a0, r->lm0, &r->err)) { tool_err(&r->err); return 1; }
 	if (o->lcm_tau) {
 		/* -E: torques on every coordinate that can take one; the first
 		 * command is needed before the first step */
@@ -958,7 +951,7 @@ static int open_output(struct run *r)
 	const struct opts *o = &r->o;
 	if (o->out) {
 		r->fmt = msk_table_format_for_name(o->out);
-		if (msk_afile_open(&r->af, o->out, &r->err)) { run_err(r); return 1; }
+		if (msk_afile_open(&r->af, o->out, &r->err)) { tool_err(&r->err); return 1; }
 		r->out = r->af.fp;
 		r->opened = 1;
 	}
@@ -977,7 +970,7 @@ static int step_lcm(struct run *r, double t)
 	int rc;
 	while (in->lt < t - 1e-12) {
 		rc = lcm_take(in, r->o.realtime ? 1 : 0.2, &r->err);
-		if (rc < 0) { run_err(r); return -1; }
+		if (rc < 0) { tool_err(&r->err); return -1; }
 		if (rc == 0) break;
 	}
 	if (in->lt < t - 1e-12) {
@@ -994,7 +987,7 @@ static int step_table(struct run *r, double tm)
 {
 	input *in = &r->in;
 	while (!in->eof && in->t1 < tm - 1e-9) {
-		if (next_row(in, r->m, &r->err) < 0) { run_err(r); return -1; }
+		if (next_row(in, r->m, &r->err) < 0) { tool_err(&r->err); return -1; }
 	}
 	if (in->t1 < tm - 1e-9) {
 		if (r->nstep >= 0) {
@@ -1046,7 +1039,7 @@ static int step_sim(struct run *r, double t)
 		}
 	}
 	msk_sim_set_excitation(r->s, r->u);
-	if (msk_sim_step(r->s, &r->err)) { run_err(r); return -1; }
+	if (msk_sim_step(r->s, &r->err)) { tool_err(&r->err); return -1; }
 	return 0;
 }
 
@@ -1114,7 +1107,7 @@ static int finish(struct run *r, int ret)
 	}
 	if (r->opened) {
 		if (ret == 0) {
-			if (msk_afile_commit(&r->af, &r->err)) { run_err(r); ret = 1; }
+			if (msk_afile_commit(&r->af, &r->err)) { tool_err(&r->err); ret = 1; }
 		} else msk_afile_abort(&r->af);
 	}
 	ret = tool_stdout_close(ret);
