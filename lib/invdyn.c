@@ -8,7 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define PI 3.14159265358979323846
+#define PI MSK_PI
 
 /* ------------------------------------------------------------------ */
 /* a skeleton with a free root */

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEG (3.14159265358979323846 / 180)
+#define DEG (MSK_PI / 180)
 
 void msk_motion_free(msk_motion *mo)
 {

@@ -31,7 +31,7 @@ static const char view_page_body[] =
 	"<label>muscle <select id=\"muscle\"><option value=\"-1\">(pick)</option></select></label></div>\n"
 	"<pre id=\"status\">{}</pre>\n";
 
-#define PI 3.14159265358979323846
+#define PI MSK_PI
 
 static double nrm3(const double a[3]) { return sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
 
