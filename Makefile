@@ -184,9 +184,12 @@ FUZZ_BUILD      ?= build-fuzz
 FUZZ_CC         ?= clang
 FUZZ_CXX        ?= clang++
 FUZZ_BINS := $(patsubst tests/fuzz/%.c,$(BUILD)/fuzz/%,$(sort $(wildcard tests/fuzz/fuzz_*.c)))
+# linked by the C++ driver: the library's Eigen module (linalg.cc) needs the
+# C++ half of UBSan's runtime, which clang's C driver does not link
 $(BUILD)/fuzz/%: tests/fuzz/%.c $(LIB_A) $(HDRS)
 	@mkdir -p $(@D)
-	$(CC) $(CPPFLAGS) $(CFLAGS) -fsanitize=fuzzer $< $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
+	$(CC) $(CPPFLAGS) $(CFLAGS) -c $< -o $@.o
+	$(CXX) -fsanitize=fuzzer $@.o $(LIB_A) $(LDFLAGS) $(LDLIBS) -o $@
 
 .PHONY: fuzz fuzz-check fuzz-bins
 fuzz-bins: $(LIB_A) $(FUZZ_BINS)
