@@ -67,3 +67,10 @@ nomuscle_model() {
 		[ -f "$1/$f.tsv" ] && { grep '^#' "$1/$f.tsv" > "$1/$f.tsv.tmp"; mv "$1/$f.tsv.tmp" "$1/$f.tsv"; }
 	done
 }
+
+# opensim_python: ROOT (the source tree) and PY (build/venv-opensim's python
+# with OpenSim 4.6 from PyPI, made by mk/opensim.sh), or skip the test
+opensim_python() {
+	ROOT=$(cd "$TESTDIR/../.." && pwd)
+	PY=$(cd "$ROOT" && MSK_OSIM_VENV=$ROOT/build/venv-opensim sh mk/opensim.sh) || skip "OpenSim (pip install opensim) cannot be installed"
+}

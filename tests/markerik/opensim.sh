@@ -24,8 +24,7 @@
 [ "${MSK_SAN:-0}" = 1 ] && skip "OpenSim runs in Python: tested in the plain build's pass"
 H=$SHARED/reference/opensim/hamner_pipeline
 [ -f "$H/Setup_IK.xml" ] || skip "no $H"
-ROOT=$(cd "$TESTDIR/../.." && pwd)
-PY=$(cd "$ROOT" && MSK_OSIM_VENV=$ROOT/build/venv-opensim sh mk/opensim.sh) || skip "OpenSim (pip install opensim) cannot be installed"
+opensim_python
 os() { "$PY" "$TESTDIR/osim_ik.py" "$@"; }
 reg=$H/outputReference/subject02_registered.osim
 ref=$H/outputReference/ResultsIK/subject02_running_ik.mot

@@ -18,8 +18,7 @@
 #    on msk's import-then-export against OpenSim's on the original file.
 . "$TESTDIR/../lib.sh"
 [ "${MSK_SAN:-0}" = 1 ] && skip "OpenSim runs in Python: tested in the plain build's pass"
-ROOT=$(cd "$TESTDIR/../.." && pwd)
-PY=$(cd "$ROOT" && MSK_OSIM_VENV=$ROOT/build/venv-opensim sh mk/opensim.sh) || skip "OpenSim (pip install opensim) cannot be installed"
+opensim_python
 ma() { "$PY" "$TESTDIR/osim_ma.py" "$@"; }
 
 # 1

@@ -25,8 +25,7 @@
 #    by several per cent of the force (see the report of issue 12).
 . "$TESTDIR/../lib.sh"
 [ "${MSK_SAN:-0}" = 1 ] && skip "OpenSim runs in Python: tested in the plain build's pass"
-ROOT=$(cd "$TESTDIR/../.." && pwd)
-PY=$(cd "$ROOT" && MSK_OSIM_VENV=$ROOT/build/venv-opensim sh mk/opensim.sh) || skip "OpenSim (pip install opensim) cannot be installed"
+opensim_python
 src="$MSK_SHAREDIR/models/default.msk"
 [ -f "$src" ] || skip "no compiled default model"
 

@@ -17,8 +17,7 @@
 [ "${MSK_SAN:-0}" = 1 ] && skip "OpenSim runs in Python: tested in the plain build's pass"
 H=$SHARED/reference/opensim/hamner_pipeline
 [ -f "$H/Setup_Scale.xml" ] || skip "no $H"
-ROOT=$(cd "$TESTDIR/../.." && pwd)
-PY=$(cd "$ROOT" && MSK_OSIM_VENV=$ROOT/build/venv-opensim sh mk/opensim.sh) || skip "OpenSim (pip install opensim) cannot be installed"
+opensim_python
 awk '/<MarkerPlacer/ { q = 1 } q && /<IKTaskSet/ { p = 1 } p { print } /<\/IKTaskSet>/ { p = 0 }' "$H/Setup_Scale.xml" > tasks.xml
 [ "$(grep -c '<IKCoordinateTask' tasks.xml)" -eq 19 ] || die "MarkerPlacer's IKTaskSet: $(grep -c '<IKCoordinateTask' tasks.xml) coordinate tasks, 19 expected"
 grep -q '<time_range>  *0.50*  *4.50* *</time_range>' "$H/Setup_Scale.xml" || die "Setup_Scale.xml: placement time range is not 0.5..4.5"
